@@ -1,0 +1,182 @@
+//! The viewer: an orbit camera, a lit scene, the hand and the egui panel.
+//!
+//! ```sh
+//! cargo run --release --features viewer --example hand
+//! # a screenshot of a pose, then exit:
+//! cargo run --release --features viewer --example hand -- --preset fist --screenshot fist.png
+//! ```
+//!
+//! Drag with the left mouse button to orbit, scroll to zoom.
+
+use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
+use bevy::prelude::*;
+use bevy::render::view::screenshot::{Screenshot, save_to_disk};
+use bevy::window::WindowResolution;
+use bevy_egui::EguiPlugin;
+use bevy_egui::input::EguiWantsInput;
+use bevy_hand::debug::HandDebugPlugin;
+use bevy_hand::prelude::*;
+use bevy_hand::ui::HandPanelPlugin;
+
+/// Command-line options.
+#[derive(Resource, Default)]
+struct Options {
+    preset: Option<Preset>,
+    screenshot: Option<String>,
+    /// Frames to wait before the screenshot, so the pipelines have compiled.
+    frames: u32,
+}
+
+fn options() -> Options {
+    let mut o = Options {
+        frames: 150,
+        ..default()
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--preset" => {
+                let name = args.next().unwrap_or_default();
+                o.preset = Preset::ALL.into_iter().find(|p| p.name() == name);
+                if o.preset.is_none() {
+                    eprintln!("unknown preset {name:?}; use rest, fist, point, extend or pinch");
+                    std::process::exit(2);
+                }
+            }
+            "--screenshot" => o.screenshot = args.next(),
+            "--frames" => o.frames = args.next().and_then(|s| s.parse().ok()).unwrap_or(150),
+            other => {
+                eprintln!("unknown argument {other:?}");
+                std::process::exit(2);
+            }
+        }
+    }
+    o
+}
+
+fn main() {
+    App::new()
+        .insert_resource(ClearColor(Color::srgb(0.13, 0.14, 0.17)))
+        .insert_resource(options())
+        .add_plugins(DefaultPlugins.set(WindowPlugin {
+            primary_window: Some(Window {
+                title: "bevy_hand".into(),
+                resolution: WindowResolution::new(1280, 800),
+                ..default()
+            }),
+            ..default()
+        }))
+        .add_plugins((
+            EguiPlugin::default(),
+            HandPlugin::default(),
+            HandPanelPlugin,
+            HandDebugPlugin,
+        ))
+        .add_systems(Startup, setup)
+        .add_systems(Update, (orbit_camera, screenshot))
+        .run();
+}
+
+/// Spherical coordinates of the camera about a focus point (m, rad).
+#[derive(Component)]
+struct Orbit {
+    focus: Vec3,
+    distance: f32,
+    yaw: f32,
+    pitch: f32,
+}
+
+impl Orbit {
+    fn transform(&self) -> Transform {
+        let dir = Vec3::new(
+            self.yaw.sin() * self.pitch.cos(),
+            self.pitch.sin(),
+            self.yaw.cos() * self.pitch.cos(),
+        );
+        Transform::from_translation(self.focus + dir * self.distance)
+            .looking_at(self.focus, Vec3::Y)
+    }
+}
+
+fn setup(mut commands: Commands, options: Res<Options>) {
+    // Hand upright, palm towards the camera: hand +X (fingers) → world +Y, hand +Y (dorsal) →
+    // world −Z. For a right hand the thumb is then on the viewer's right.
+    let rotation = Quat::from_mat3(&Mat3::from_cols(Vec3::Y, Vec3::NEG_Z, Vec3::NEG_X));
+    let mut forces = TendonForces::default();
+    if let Some(p) = options.preset {
+        forces.target = p.forces();
+        forces.transition = 0.0;
+    } else {
+        forces.target = Preset::Rest.forces();
+    }
+    commands.spawn((Hand::default(), forces, Transform::from_rotation(rotation)));
+
+    let orbit = Orbit {
+        focus: Vec3::new(0.0, 0.085, 0.0),
+        distance: 0.36,
+        yaw: 0.55,
+        pitch: 0.2,
+    };
+    commands.spawn((Camera3d::default(), orbit.transform(), orbit));
+    commands.spawn((
+        DirectionalLight {
+            illuminance: 9000.0,
+            shadow_maps_enabled: true,
+            ..default()
+        },
+        Transform::from_xyz(0.4, 0.8, 1.0).looking_at(Vec3::ZERO, Vec3::Y),
+    ));
+    commands.spawn((
+        PointLight {
+            intensity: 4000.0,
+            range: 3.0,
+            color: Color::srgb(0.8, 0.85, 1.0),
+            ..default()
+        },
+        Transform::from_xyz(-0.4, 0.3, -0.3),
+    ));
+    commands.insert_resource(GlobalAmbientLight {
+        brightness: 250.0,
+        ..default()
+    });
+}
+
+fn orbit_camera(
+    buttons: Res<ButtonInput<MouseButton>>,
+    motion: Res<AccumulatedMouseMotion>,
+    scroll: Res<AccumulatedMouseScroll>,
+    egui_input: Res<EguiWantsInput>,
+    mut camera: Query<(&mut Orbit, &mut Transform)>,
+) {
+    if egui_input.wants_any_pointer_input() {
+        return;
+    }
+    for (mut orbit, mut transform) in &mut camera {
+        if buttons.pressed(MouseButton::Left) {
+            orbit.yaw -= motion.delta.x * 0.006;
+            orbit.pitch = (orbit.pitch + motion.delta.y * 0.006).clamp(-1.5, 1.5);
+        }
+        orbit.distance = (orbit.distance * (1.0 - 0.1 * scroll.delta.y)).clamp(0.1, 2.0);
+        *transform = orbit.transform();
+    }
+}
+
+fn screenshot(
+    mut commands: Commands,
+    options: Res<Options>,
+    mut frame: Local<u32>,
+    mut exit: MessageWriter<AppExit>,
+) {
+    let Some(path) = &options.screenshot else {
+        return;
+    };
+    *frame += 1;
+    if *frame == options.frames {
+        commands
+            .spawn(Screenshot::primary_window())
+            .observe(save_to_disk(path.clone()));
+    }
+    if *frame == options.frames + 20 {
+        exit.write(AppExit::Success);
+    }
+}

@@ -1,0 +1,224 @@
+//! The generic adult right hand, with the sources of its numbers.
+//!
+//! - Bone lengths, joint centre to joint centre: Buryanov & Kotiuk (2010), "Proportions of hand
+//!   segments", Int. J. Morphol. 28(3), Table I.
+//! - Ranges of motion: Eaton, "Joint range of motion" tables (AAOS, *Joint Motion: Method of
+//!   Measuring and Recording*).
+//! - Flexor moment arms: Ketchum et al. (1978), J. Hand Surg. 3(6), as tabulated by Brand &
+//!   Hollister, *Clinical Mechanics of the Hand*.
+//! - Extensor, interosseus and thumb moment arms: estimates to be refined against An et al.
+//!   (1983), J. Biomech. 16(6).
+//! - Passive stiffness: about 0.04 N·m/rad at the MCP (measured); 0.03 at the PIP and 0.02 at
+//!   the DIP are estimates.
+//!
+//! Positions of the metacarpal bases and the carpals are this crate's own layout, chosen so
+//! the metacarpal heads form the distal transverse arch and the hand breadth is about 80 mm.
+
+use super::model::{
+    DigitModel, DofModel, FixedBoneModel, FixedBoneShape, HandModel, JointLimits, MetacarpalModel,
+    MomentArm, SegmentModel, TendonModel,
+};
+use super::names::{Digit, DofKind, Side, TendonKind};
+
+/// Density of bulk soft tissue (kg/m³), used for segment masses.
+pub const TISSUE_DENSITY: f64 = 1100.0;
+
+const MM: f64 = 1e-3;
+
+/// Bone lengths (mm) per digit: metacarpal, proximal, middle, distal (Buryanov & Kotiuk 2010,
+/// Table I). The thumb has no middle phalanx (0 here).
+const BONE_LENGTHS_MM: [[f64; 4]; 5] = [
+    [46.22, 31.57, 0.0, 21.67],
+    [68.12, 39.78, 22.38, 15.82],
+    [64.60, 44.63, 26.33, 17.40],
+    [58.00, 41.37, 25.65, 17.30],
+    [53.69, 32.74, 18.11, 15.96],
+];
+
+/// Flexor moment arms (mm) for index, middle, ring, little: FDP at DIP, PIP, MCP, then FDS at
+/// PIP, MCP (Ketchum 1978).
+const FLEXOR_ARMS_MM: [[f64; 5]; 4] = [
+    [6.5, 9.8, 10.1, 8.3, 12.1],
+    [7.0, 10.7, 11.6, 8.7, 14.0],
+    [6.8, 10.4, 10.4, 8.5, 13.0],
+    [6.0, 8.5, 8.9, 7.4, 9.8],
+];
+
+/// Metacarpal base (mm), axis and bone radius (mm) per digit; the crate's own layout.
+const METACARPAL_LAYOUT: [([f64; 3], [f64; 3], [f64; 3], f64); 5] = [
+    // Thumb: points distally, radially (−Z) and palmarly (−Y); its nail faces radially, so
+    // its flexion curls it across the palm.
+    (
+        [24.0, -8.0, -26.0],
+        [0.62, -0.42, -0.66],
+        [-0.2, 0.55, -0.6],
+        4.8,
+    ),
+    ([32.0, 0.0, -15.0], [1.0, 0.0, -0.14], [0.0, 1.0, 0.0], 4.4),
+    ([33.0, 0.0, -2.0], [1.0, 0.0, -0.02], [0.0, 1.0, 0.0], 4.4),
+    ([32.0, -1.5, 10.0], [1.0, -0.02, 0.11], [0.0, 1.0, 0.0], 4.0),
+    ([30.0, -3.0, 21.0], [1.0, -0.04, 0.3], [0.0, 1.0, 0.0], 3.8),
+];
+
+/// Mid-shaft phalanx bone radii (mm): proximal, middle, distal.
+const PHALANX_RADII_MM: [f64; 3] = [4.4, 3.7, 3.1];
+
+/// Passive rotational stiffness (N·m/rad).
+const STIFFNESS_MCP: f64 = 0.04;
+const STIFFNESS_MCP_ABDUCTION: f64 = 0.04;
+const STIFFNESS_PIP: f64 = 0.03;
+const STIFFNESS_DIP: f64 = 0.02;
+const STIFFNESS_THUMB_IP: f64 = 0.03;
+
+impl HandModel {
+    /// The generic adult right hand: 29 bones, 5 digits (4 DOF per finger, 2 for the thumb),
+    /// 5 tendons per finger and 2 for the thumb. Needs no asset files.
+    pub fn generic() -> Self {
+        let digits = Digit::ALL.iter().map(|&d| generic_digit(d)).collect();
+        Self {
+            side: Side::Right,
+            digits,
+            fixed_bones: generic_fixed_bones(),
+        }
+    }
+}
+
+impl Default for HandModel {
+    /// The generic right hand.
+    fn default() -> Self {
+        HandModel::generic()
+    }
+}
+
+fn segment(length_mm: f64, radius_mm: f64) -> SegmentModel {
+    // Mass of bone plus soft tissue: a cylinder about twice the bone radius.
+    let outer = 2.0 * radius_mm * MM;
+    let length = length_mm * MM;
+    SegmentModel {
+        length,
+        radius: radius_mm * MM,
+        mass: TISSUE_DENSITY * std::f64::consts::PI * outer * outer * length,
+    }
+}
+
+fn dof(kind: DofKind, segment: usize, limits_deg: (f64, f64), stiffness: f64) -> DofModel {
+    DofModel {
+        kind,
+        segment,
+        limits: JointLimits::degrees(limits_deg.0, limits_deg.1),
+        stiffness,
+        rest_angle: 0.0,
+    }
+}
+
+fn tendon(kind: TendonKind, arms_mm: &[f64]) -> TendonModel {
+    TendonModel {
+        kind,
+        moment_arms: arms_mm
+            .iter()
+            .map(|&r| MomentArm::constant(r * MM))
+            .collect(),
+    }
+}
+
+fn generic_digit(digit: Digit) -> DigitModel {
+    let i = digit.index();
+    let lengths = BONE_LENGTHS_MM[i];
+    let (base, axis, dorsal, mc_radius) = METACARPAL_LAYOUT[i];
+    let metacarpal = MetacarpalModel {
+        base: base.map(|v| v * MM),
+        axis,
+        dorsal,
+        length: lengths[0] * MM,
+        radius: mc_radius * MM,
+    };
+    if digit.is_thumb() {
+        return DigitModel {
+            digit,
+            metacarpal,
+            phalanges: vec![
+                segment(lengths[1], PHALANX_RADII_MM[0] + 0.4),
+                segment(lengths[3], PHALANX_RADII_MM[2] + 0.4),
+            ],
+            dofs: vec![
+                dof(DofKind::McpFlexion, 0, (-10.0, 60.0), STIFFNESS_MCP),
+                dof(DofKind::Ip, 1, (-15.0, 80.0), STIFFNESS_THUMB_IP),
+            ],
+            // DOF order: MCP, IP. Estimated arms: MCP ±8 mm, IP ±6 mm.
+            tendons: vec![
+                tendon(TendonKind::Fpl, &[8.0, 6.0]),
+                tendon(TendonKind::Epl, &[-8.0, -6.0]),
+            ],
+        };
+    }
+    let [fdp_dip, fdp_pip, fdp_mcp, fds_pip, fds_mcp] = FLEXOR_ARMS_MM[i - 1];
+    DigitModel {
+        digit,
+        metacarpal,
+        phalanges: vec![
+            segment(lengths[1], PHALANX_RADII_MM[0]),
+            segment(lengths[2], PHALANX_RADII_MM[1]),
+            segment(lengths[3], PHALANX_RADII_MM[2]),
+        ],
+        dofs: vec![
+            dof(DofKind::McpFlexion, 0, (-30.0, 90.0), STIFFNESS_MCP),
+            dof(
+                DofKind::McpAbduction,
+                0,
+                (-20.0, 20.0),
+                STIFFNESS_MCP_ABDUCTION,
+            ),
+            dof(DofKind::Pip, 1, (0.0, 100.0), STIFFNESS_PIP),
+            dof(DofKind::Dip, 2, (-10.0, 80.0), STIFFNESS_DIP),
+        ],
+        // DOF order: MCP flexion, MCP abduction, PIP, DIP.
+        tendons: vec![
+            tendon(TendonKind::Ext, &[-9.0, 0.0, -4.0, -3.0]),
+            // INL pulls towards −Z (the thumb side of a right hand), INR towards +Z.
+            tendon(TendonKind::Inl, &[7.0, -5.0, -4.0, -3.0]),
+            tendon(TendonKind::Inr, &[7.0, 5.0, -4.0, -3.0]),
+            tendon(TendonKind::Fdp, &[fdp_mcp, 0.0, fdp_pip, fdp_dip]),
+            tendon(TendonKind::Fds, &[fds_mcp, 0.0, fds_pip, 0.0]),
+        ],
+    }
+}
+
+fn ellipsoid(name: &str, centre_mm: [f64; 3], radii_mm: [f64; 3]) -> FixedBoneModel {
+    FixedBoneModel {
+        name: name.to_string(),
+        position: centre_mm.map(|v| v * MM),
+        axis: [1.0, 0.0, 0.0],
+        shape: FixedBoneShape::Ellipsoid {
+            radii: radii_mm.map(|v| v * MM),
+        },
+    }
+}
+
+fn long_bone(name: &str, start_mm: [f64; 3], length_mm: f64, radius_mm: f64) -> FixedBoneModel {
+    FixedBoneModel {
+        name: name.to_string(),
+        position: start_mm.map(|v| v * MM),
+        axis: [1.0, 0.0, 0.0],
+        shape: FixedBoneShape::Long {
+            length: length_mm * MM,
+            radius: radius_mm * MM,
+        },
+    }
+}
+
+fn generic_fixed_bones() -> Vec<FixedBoneModel> {
+    vec![
+        long_bone("radius", [-62.0, 0.0, -11.0], 60.0, 8.5),
+        long_bone("ulna", [-64.0, 0.0, 14.0], 58.0, 6.5),
+        // Proximal carpal row.
+        ellipsoid("scaphoid", [8.0, 0.0, -13.0], [9.0, 6.0, 6.5]),
+        ellipsoid("lunate", [7.0, 1.0, -1.0], [7.5, 6.0, 6.5]),
+        ellipsoid("triquetrum", [8.0, 0.0, 10.5], [7.0, 5.0, 5.5]),
+        ellipsoid("pisiform", [10.0, -8.0, 14.0], [4.5, 4.0, 4.0]),
+        // Distal carpal row.
+        ellipsoid("trapezium", [20.0, -3.5, -21.0], [7.5, 6.0, 6.0]),
+        ellipsoid("trapezoid", [22.0, 0.0, -11.0], [7.0, 5.5, 5.0]),
+        ellipsoid("capitate", [21.0, 0.0, -1.0], [10.5, 7.0, 6.5]),
+        ellipsoid("hamate", [21.0, -0.5, 10.0], [9.5, 6.5, 6.0]),
+    ]
+}

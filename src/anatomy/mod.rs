@@ -1,0 +1,26 @@
+//! What a hand is: digits, bones, joints, degrees of freedom, tendons, limits, moment arms and
+//! stiffness. Plain data, no ECS.
+//!
+//! | item | what |
+//! |---|---|
+//! | [`HandModel`] | a whole hand; [`HandModel::generic`], [`HandModel::scaled`], [`HandModel::from_ron`] |
+//! | [`DigitModel`] | a metacarpal and its phalanxes, DOFs and tendons |
+//! | [`DofModel`] | one rotational DOF: limits (rad), stiffness (N·m/rad) |
+//! | [`TendonModel`] | one tendon's moment arms (m) about each DOF |
+//! | [`ModelError`] | a validation failure naming the field and value |
+
+mod generic;
+mod model;
+mod names;
+mod ron_io;
+mod scale;
+mod validate;
+
+pub use generic::TISSUE_DENSITY;
+pub use model::{
+    DigitModel, DofModel, FixedBoneModel, FixedBoneShape, HandModel, JointLimits, MetacarpalModel,
+    MomentArm, SegmentModel, TendonModel,
+};
+pub use names::{Digit, DofAxis, DofKind, Side, TendonKind};
+pub use ron_io::HandModelReadError;
+pub use validate::ModelError;

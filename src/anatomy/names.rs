@@ -1,0 +1,208 @@
+//! Names of the digits, degrees of freedom and tendons, with their fixed indices.
+
+use serde::{Deserialize, Serialize};
+
+/// Which hand a model describes. A left hand is the mirror image of a right hand through the
+/// hand frame's XY plane (Z flips sign).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Side {
+    /// A right hand: +Z points from the thumb towards the little finger.
+    #[default]
+    Right,
+    /// A left hand: the mirror of [`Side::Right`].
+    Left,
+}
+
+impl Side {
+    /// The sign applied to hand-frame Z coordinates: +1 for a right hand, −1 for a left one.
+    pub fn z_sign(self) -> f64 {
+        match self {
+            Side::Right => 1.0,
+            Side::Left => -1.0,
+        }
+    }
+}
+
+/// One of the five digits, in the fixed order used by every per-digit array of the crate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub enum Digit {
+    /// The thumb (pollex): two phalanxes, two flexion DOFs.
+    Thumb,
+    /// The index finger.
+    Index,
+    /// The middle finger.
+    Middle,
+    /// The ring finger.
+    Ring,
+    /// The little finger.
+    Little,
+}
+
+impl Digit {
+    /// Number of digits.
+    pub const COUNT: usize = 5;
+    /// All digits, in index order.
+    pub const ALL: [Digit; Digit::COUNT] = [
+        Digit::Thumb,
+        Digit::Index,
+        Digit::Middle,
+        Digit::Ring,
+        Digit::Little,
+    ];
+
+    /// Position of this digit in per-digit arrays.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Lower-case English name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Digit::Thumb => "thumb",
+            Digit::Index => "index",
+            Digit::Middle => "middle",
+            Digit::Ring => "ring",
+            Digit::Little => "little",
+        }
+    }
+
+    /// `true` for the thumb, which has no middle phalanx and no abduction DOF in this model.
+    pub fn is_thumb(self) -> bool {
+        self == Digit::Thumb
+    }
+}
+
+/// The axis a degree of freedom turns about, in the frame of the bone before it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DofAxis {
+    /// Flexion–extension: a positive angle moves the fingertip towards −Y (palmar).
+    Flexion,
+    /// Abduction–adduction: a positive angle moves the fingertip towards +Z of a right hand
+    /// (ulnar, towards the little finger).
+    Abduction,
+}
+
+/// A named joint degree of freedom. Angles are in rad; 0 is the straight, flat hand.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum DofKind {
+    /// Metacarpophalangeal flexion (positive = flexion).
+    McpFlexion,
+    /// Metacarpophalangeal abduction (positive = towards the little finger of a right hand).
+    McpAbduction,
+    /// Proximal interphalangeal flexion.
+    Pip,
+    /// Distal interphalangeal flexion.
+    Dip,
+    /// Interphalangeal flexion of the thumb.
+    Ip,
+}
+
+impl DofKind {
+    /// Number of DOF kinds; per-digit angle arrays have this many slots.
+    pub const COUNT: usize = 5;
+    /// All kinds, in index order.
+    pub const ALL: [DofKind; DofKind::COUNT] = [
+        DofKind::McpFlexion,
+        DofKind::McpAbduction,
+        DofKind::Pip,
+        DofKind::Dip,
+        DofKind::Ip,
+    ];
+
+    /// Position in per-digit angle arrays.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The axis this DOF turns about.
+    pub fn axis(self) -> DofAxis {
+        match self {
+            DofKind::McpAbduction => DofAxis::Abduction,
+            _ => DofAxis::Flexion,
+        }
+    }
+
+    /// Short anatomical label.
+    pub fn name(self) -> &'static str {
+        match self {
+            DofKind::McpFlexion => "MCP",
+            DofKind::McpAbduction => "MCP abd",
+            DofKind::Pip => "PIP",
+            DofKind::Dip => "DIP",
+            DofKind::Ip => "IP",
+        }
+    }
+}
+
+/// A tendon. The fingers have EXT, INL, INR, FDP and FDS (paper §2.1); the thumb has a
+/// flexor (FPL) and an extensor (EPL).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum TendonKind {
+    /// Extensor (digitorum): extends all three finger joints.
+    Ext,
+    /// Interosseus on the thumb side (−Z of a right hand): flexes MCP, abducts towards −Z,
+    /// extends PIP and DIP.
+    Inl,
+    /// Interosseus on the little-finger side (+Z of a right hand).
+    Inr,
+    /// Flexor digitorum profundus: flexes MCP, PIP and DIP.
+    Fdp,
+    /// Flexor digitorum superficialis: flexes MCP and PIP.
+    Fds,
+    /// Flexor pollicis longus (thumb flexor).
+    Fpl,
+    /// Extensor pollicis longus (thumb extensor).
+    Epl,
+}
+
+impl TendonKind {
+    /// Number of tendon kinds; per-digit force arrays have this many slots.
+    pub const COUNT: usize = 7;
+    /// All kinds, in index order.
+    pub const ALL: [TendonKind; TendonKind::COUNT] = [
+        TendonKind::Ext,
+        TendonKind::Inl,
+        TendonKind::Inr,
+        TendonKind::Fdp,
+        TendonKind::Fds,
+        TendonKind::Fpl,
+        TendonKind::Epl,
+    ];
+    /// The finger tendons, in the paper's order.
+    pub const FINGER: [TendonKind; 5] = [
+        TendonKind::Ext,
+        TendonKind::Inl,
+        TendonKind::Inr,
+        TendonKind::Fdp,
+        TendonKind::Fds,
+    ];
+    /// The thumb tendons.
+    pub const THUMB: [TendonKind; 2] = [TendonKind::Fpl, TendonKind::Epl];
+
+    /// Position in per-digit force arrays.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Upper-case abbreviation, as in the paper.
+    pub fn name(self) -> &'static str {
+        match self {
+            TendonKind::Ext => "EXT",
+            TendonKind::Inl => "INL",
+            TendonKind::Inr => "INR",
+            TendonKind::Fdp => "FDP",
+            TendonKind::Fds => "FDS",
+            TendonKind::Fpl => "FPL",
+            TendonKind::Epl => "EPL",
+        }
+    }
+
+    /// The tendons a digit has in the generic model.
+    pub fn of_digit(digit: Digit) -> &'static [TendonKind] {
+        if digit.is_thumb() {
+            &TendonKind::THUMB
+        } else {
+            &TendonKind::FINGER
+        }
+    }
+}

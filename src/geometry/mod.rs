@@ -1,0 +1,7 @@
+//! Procedural meshes and mesh helpers, engine-neutral.
+
+mod bone_mesh;
+mod mesh_data;
+
+pub use bone_mesh::{BONE_RINGS, BONE_SEGMENTS, BONE_TRIANGLES, BoneProfile, bone_meshes};
+pub use mesh_data::MeshData;

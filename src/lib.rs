@@ -1,0 +1,21 @@
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+
+pub mod anatomy;
+pub mod geometry;
+pub mod plugin;
+pub mod skeleton;
+
+/// The types most users need.
+pub mod prelude {
+    pub use crate::anatomy::{Digit, DofKind, HandModel, Side, TendonKind};
+    pub use crate::plugin::{
+        Hand, HandDrive, HandInputError, HandModelAsset, HandModelHandle, HandPlugin, HandSettings,
+        HandStats, HandSystems, HandTimings, JointAngles, Phalanx, TendonForces,
+    };
+    pub use crate::skeleton::Preset;
+}
+#[cfg(feature = "debug")]
+pub mod debug;
+#[cfg(feature = "egui")]
+pub mod ui;

@@ -1,0 +1,153 @@
+//! The components a user reads and writes.
+
+use bevy::prelude::*;
+
+use crate::anatomy::{Digit, DofKind, HandModel, TendonKind};
+use crate::skeleton::{AngleTable, BoneId, ForceTable, ForceTransition};
+
+use super::stats::HandStats;
+
+/// The root of a simulated hand. Its `Transform` places the hand frame (+X towards the
+/// fingertips, +Y dorsal, m) in the world.
+///
+/// Spawning it creates one child entity per bone (29 for the generic hand). Replacing or
+/// mutating `model` rebuilds them; an invalid model is rejected with a
+/// [`HandInputError`](super::HandInputError) and the last good model is kept.
+#[derive(Component, Clone, Debug, Default, Reflect)]
+#[reflect(Component)]
+#[require(TendonForces, JointAngles, HandDrive, HandStats, Transform)]
+pub struct Hand {
+    /// The anatomy being simulated.
+    #[reflect(ignore)]
+    pub model: HandModel,
+}
+
+impl Hand {
+    /// A hand of the given model.
+    pub fn new(model: HandModel) -> Self {
+        Self { model }
+    }
+}
+
+/// The tendon forces the user asks for, on the [`Hand`] entity.
+///
+/// Changing `target` starts a linear transition from the forces applied at that moment to the
+/// new target over `transition` seconds (paper §2.3). Tendons only pull: a negative or
+/// non-finite entry is rejected with a [`HandInputError`](super::HandInputError), logged, and
+/// `target` is restored to the previous valid value.
+#[derive(Component, Clone, Debug, PartialEq, Reflect)]
+#[reflect(Component)]
+pub struct TendonForces {
+    /// Target force per digit and tendon (N), indexed `[Digit::index()][TendonKind::index()]`.
+    pub target: ForceTable,
+    /// Duration of the transition to a new target (s).
+    pub transition: f64,
+}
+
+impl Default for TendonForces {
+    fn default() -> Self {
+        Self {
+            target: ForceTable::default(),
+            transition: 0.5,
+        }
+    }
+}
+
+impl TendonForces {
+    /// Target force of one tendon (N).
+    pub fn get(&self, digit: Digit, tendon: TendonKind) -> f64 {
+        self.target[digit.index()][tendon.index()]
+    }
+
+    /// Sets the target force of one tendon (N).
+    pub fn set(&mut self, digit: Digit, tendon: TendonKind, newtons: f64) {
+        self.target[digit.index()][tendon.index()] = newtons;
+    }
+
+    /// Builder form of [`TendonForces::set`].
+    pub fn with(mut self, digit: Digit, tendon: TendonKind, newtons: f64) -> Self {
+        self.set(digit, tendon, newtons);
+        self
+    }
+
+    /// Builder: the transition duration (s).
+    pub fn with_transition(mut self, seconds: f64) -> Self {
+        self.transition = seconds;
+        self
+    }
+}
+
+/// The solved joint angles, on the [`Hand`] entity. Written by
+/// [`HandSystems::Equilibrium`](super::HandSystems::Equilibrium).
+#[derive(Component, Clone, Debug, Default, PartialEq, Reflect)]
+#[reflect(Component)]
+pub struct JointAngles {
+    /// Joint angle (rad), indexed `[Digit::index()][DofKind::index()]`.
+    pub angles: AngleTable,
+    /// Torque the joint limit carries (N·m): the KKT multiplier, positive when the lower
+    /// limit holds the joint, negative for the upper limit, 0 when free.
+    pub limit_torque: AngleTable,
+    /// Net tendon (and gravity) torque about each DOF (N·m).
+    pub drive_torque: AngleTable,
+}
+
+impl JointAngles {
+    /// One angle (rad).
+    pub fn get(&self, digit: Digit, dof: DofKind) -> f64 {
+        self.angles[digit.index()][dof.index()]
+    }
+
+    /// One angle (degrees), for display.
+    pub fn degrees(&self, digit: Digit, dof: DofKind) -> f64 {
+        self.get(digit, dof).to_degrees()
+    }
+}
+
+/// A bone of a hand: a child of the [`Hand`] entity whose `Transform` is its pose in the
+/// hand frame.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Reflect)]
+#[reflect(Component)]
+pub struct Bone {
+    /// The hand this bone belongs to.
+    pub hand: Entity,
+    /// Index into the hand's bone layout ([`crate::skeleton::bone_layout`]).
+    pub index: usize,
+}
+
+/// Marks a bone that moves: a phalanx. (Not `Reflect`: the core's [`Digit`] stays free of
+/// engine traits.)
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Phalanx {
+    /// Which digit.
+    pub digit: Digit,
+    /// 0 = proximal, then middle (fingers) and distal.
+    pub segment: usize,
+}
+
+impl Phalanx {
+    pub(crate) fn from_bone(id: BoneId) -> Option<Self> {
+        match id {
+            BoneId::Phalanx(digit, segment) => Some(Self { digit, segment }),
+            _ => None,
+        }
+    }
+}
+
+/// The force transition in progress, on the [`Hand`] entity. Written by
+/// [`HandSystems::Drive`](super::HandSystems::Drive); read it for the forces actually applied.
+#[derive(Component, Clone, Debug, Default)]
+pub struct HandDrive {
+    pub(crate) transition: ForceTransition,
+}
+
+impl HandDrive {
+    /// The forces applied at the last step (N).
+    pub fn applied(&self) -> &ForceTable {
+        self.transition.current()
+    }
+
+    /// Fraction of the current transition done, in [0, 1].
+    pub fn progress(&self) -> f64 {
+        self.transition.progress()
+    }
+}

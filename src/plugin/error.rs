@@ -1,0 +1,28 @@
+//! Errors about user input, sent as Bevy messages.
+
+use bevy::prelude::*;
+use thiserror::Error;
+
+use crate::anatomy::ModelError;
+use crate::skeleton::ForceError;
+
+/// Something a user gave a hand was rejected; the hand kept its last good state.
+/// Read these with `MessageReader<HandInputError>`; each is also logged as a warning.
+#[derive(Message, Clone, Debug, PartialEq)]
+pub struct HandInputError {
+    /// The hand entity.
+    pub hand: Entity,
+    /// What was wrong.
+    pub error: HandError,
+}
+
+/// The kinds of rejected input.
+#[derive(Clone, Debug, PartialEq, Error)]
+pub enum HandError {
+    /// Bad tendon forces or transition duration.
+    #[error(transparent)]
+    Force(#[from] ForceError),
+    /// A hand model that does not validate.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+}

@@ -1,0 +1,57 @@
+//! Meshes and materials for the bones (feature `render`).
+
+use bevy::prelude::*;
+
+use crate::anatomy::HandModel;
+use crate::geometry::bone_meshes;
+
+use super::mesh::to_bevy_mesh;
+
+/// The materials the plugin gives the parts of a hand. Change them to restyle every hand.
+#[derive(Resource, Clone, Debug)]
+pub struct HandMaterials {
+    /// Bones: an ivory, slightly glossy material.
+    pub bone: Handle<StandardMaterial>,
+}
+
+fn materials(world: &mut World) -> Option<HandMaterials> {
+    if let Some(m) = world.get_resource::<HandMaterials>() {
+        return Some(m.clone());
+    }
+    let mut assets = world.get_resource_mut::<Assets<StandardMaterial>>()?;
+    let bone = assets.add(StandardMaterial {
+        base_color: Color::srgb(0.93, 0.89, 0.80),
+        perceptual_roughness: 0.55,
+        reflectance: 0.35,
+        ..default()
+    });
+    let m = HandMaterials { bone };
+    world.insert_resource(m.clone());
+    Some(m)
+}
+
+/// Gives each bone entity its mesh and the bone material, and the hand a `Visibility`.
+/// Does nothing in an app without a renderer's asset types.
+pub(crate) fn attach_bone_meshes(
+    world: &mut World,
+    hand: Entity,
+    model: &HandModel,
+    bones: &[Entity],
+) {
+    let Some(materials) = materials(world) else {
+        return;
+    };
+    let Some(mut meshes) = world.get_resource_mut::<Assets<Mesh>>() else {
+        return;
+    };
+    let handles: Vec<Handle<Mesh>> = bone_meshes(model)
+        .iter()
+        .map(|m| meshes.add(to_bevy_mesh(m)))
+        .collect();
+    for (&bone, mesh) in bones.iter().zip(handles) {
+        world
+            .entity_mut(bone)
+            .insert((Mesh3d(mesh), MeshMaterial3d(materials.bone.clone())));
+    }
+    world.entity_mut(hand).insert_if_new(Visibility::default());
+}

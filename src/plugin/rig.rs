@@ -1,0 +1,118 @@
+//! Building the bone entities of a hand from its model, and rebuilding them when it changes.
+
+use bevy::prelude::*;
+
+use crate::anatomy::HandModel;
+use crate::skeleton::{BoneId, BonePose, bone_layout, pose_hand};
+
+use super::components::{Bone, Hand, JointAngles, Phalanx};
+use super::error::{HandError, HandInputError};
+
+/// The validated model a hand is simulating, and its bone entities. Internal.
+#[derive(Component, Debug)]
+pub(crate) struct HandRig {
+    pub model: HandModel,
+    pub bones: Vec<Entity>,
+    /// Scratch buffer for forward kinematics, reused every step.
+    pub poses: Vec<BonePose>,
+}
+
+pub(crate) fn pose_to_transform(pose: &BonePose) -> Transform {
+    Transform {
+        translation: pose.translation.as_vec3(),
+        rotation: pose.rotation.as_quat().normalize(),
+        scale: Vec3::ONE,
+    }
+}
+
+fn bone_name(model: &HandModel, id: BoneId) -> String {
+    match id {
+        BoneId::Fixed(i) => model.fixed_bones[i].name.clone(),
+        BoneId::Metacarpal(d) => format!("{} metacarpal", d.name()),
+        BoneId::Phalanx(d, s) => {
+            let n = model.digit(d).phalanges.len();
+            let which = match (s, n) {
+                (0, _) => "proximal",
+                (s, n) if s + 1 == n => "distal",
+                _ => "middle",
+            };
+            format!("{} {which} phalanx", d.name())
+        }
+    }
+}
+
+/// Spawns (or respawns) the bones of `hand` from its `Hand::model`. An invalid model is
+/// reported and, if the hand already had a good one, `Hand::model` is restored to it.
+pub(crate) fn rebuild_rig(world: &mut World, hand: Entity) {
+    let Some(model) = world.get::<Hand>(hand).map(|h| h.model.clone()) else {
+        return;
+    };
+    if let Err(error) = model.validate() {
+        warn!("hand {hand}: rejected model: {error}; keeping the last good model");
+        world.write_message(HandInputError {
+            hand,
+            error: HandError::Model(error),
+        });
+        let good = world.get::<HandRig>(hand).map(|r| r.model.clone());
+        if let (Some(good), Some(mut h)) = (good, world.get_mut::<Hand>(hand)) {
+            h.model = good;
+        }
+        return;
+    }
+    if world.get::<HandRig>(hand).is_some_and(|r| r.model == model) {
+        return;
+    }
+    if let Some(old) = world.entity_mut(hand).take::<HandRig>() {
+        for bone in old.bones {
+            world.despawn(bone);
+        }
+    }
+    let layout = bone_layout(&model);
+    let mut poses = vec![BonePose::default(); layout.len()];
+    let angles = world
+        .get::<JointAngles>(hand)
+        .map(|a| a.angles)
+        .unwrap_or_default();
+    pose_hand(&model, &angles, &mut poses);
+    let bones: Vec<Entity> = layout
+        .iter()
+        .enumerate()
+        .map(|(index, &id)| {
+            let mut e = world.spawn((
+                Bone { hand, index },
+                Name::new(bone_name(&model, id)),
+                pose_to_transform(&poses[index]),
+                ChildOf(hand),
+            ));
+            if let Some(p) = Phalanx::from_bone(id) {
+                e.insert(p);
+            }
+            e.id()
+        })
+        .collect();
+    #[cfg(feature = "render")]
+    super::render::attach_bone_meshes(world, hand, &model, &bones);
+    world.entity_mut(hand).insert(HandRig {
+        model,
+        bones,
+        poses,
+    });
+}
+
+/// Observer: a `Hand` was inserted (spawned or replaced).
+pub(crate) fn on_hand_inserted(insert: On<Insert, Hand>, mut commands: Commands) {
+    let hand = insert.entity;
+    commands.queue(move |world: &mut World| rebuild_rig(world, hand));
+}
+
+/// A `Hand` was mutated in place: rebuild if its model differs from the simulated one.
+pub(crate) fn rebuild_changed_hands(
+    hands: Query<(Entity, &Hand, Option<&HandRig>), Changed<Hand>>,
+    mut commands: Commands,
+) {
+    for (hand, h, rig) in &hands {
+        if rig.is_some_and(|r| r.model != h.model) {
+            commands.queue(move |world: &mut World| rebuild_rig(world, hand));
+        }
+    }
+}

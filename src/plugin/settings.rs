@@ -1,0 +1,32 @@
+//! The global configuration resource.
+
+use bevy::prelude::*;
+
+/// Simulation settings shared by every hand. Edit it at run time (the viewer's panel does).
+#[derive(Resource, Clone, Debug, PartialEq, Reflect)]
+#[reflect(Resource)]
+pub struct HandSettings {
+    /// When `false`, no stage runs.
+    pub enabled: bool,
+    /// Whether the equilibrium includes the gravity potential of the segment masses. Off by
+    /// default, as in the paper.
+    pub gravity_enabled: bool,
+    /// Gravitational acceleration in world coordinates (m/s²).
+    pub gravity: Vec3,
+    /// Equilibrium convergence tolerance, as an angle (rad).
+    pub solver_tolerance: f64,
+    /// Most Newton iterations per digit per step.
+    pub solver_max_iterations: u32,
+}
+
+impl Default for HandSettings {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            gravity_enabled: false,
+            gravity: Vec3::new(0.0, -9.81, 0.0),
+            solver_tolerance: 1e-10,
+            solver_max_iterations: 50,
+        }
+    }
+}

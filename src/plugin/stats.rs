@@ -1,0 +1,29 @@
+//! Per-hand statistics and stage timings.
+
+use bevy::prelude::*;
+
+/// What the last step of one hand cost and how well it converged.
+#[derive(Component, Clone, Debug, Default, PartialEq, Reflect)]
+#[reflect(Component)]
+pub struct HandStats {
+    /// Newton iterations of the equilibrium solve, summed over digits.
+    pub solver_iterations: u32,
+    /// Largest KKT residual of the equilibrium (N·m).
+    pub kkt_residual: f64,
+    /// Whether every digit met the solver tolerance.
+    pub converged: bool,
+    /// Fraction of the current force transition done, in [0, 1].
+    pub transition_progress: f64,
+    /// Fixed steps simulated so far.
+    pub steps: u64,
+}
+
+/// Wall-clock time of each stage of the last fixed step, summed over all hands (µs).
+#[derive(Resource, Clone, Debug, Default, PartialEq, Reflect)]
+#[reflect(Resource)]
+pub struct HandTimings {
+    /// Drive: force transitions (µs).
+    pub drive_us: f64,
+    /// Equilibrium, forward kinematics and bone transforms (µs).
+    pub equilibrium_us: f64,
+}

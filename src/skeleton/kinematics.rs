@@ -1,0 +1,203 @@
+//! Forward kinematics: joint angles to bone poses in the hand frame (paper §2.2).
+//!
+//! Each joint connects a phalanx to the bone before it and turns about a point fixed in that
+//! bone. A bone's local frame has its origin at its proximal joint centre, +X along the bone
+//! towards the fingertip and +Y dorsal.
+
+use glam::{DQuat, DVec3};
+
+use crate::anatomy::{
+    Digit, DigitModel, DofAxis, FixedBoneModel, HandModel, MetacarpalModel, Side,
+};
+
+use super::tables::AngleTable;
+
+/// Most DOFs a digit may have.
+pub const MAX_DOFS: usize = 4;
+/// Most phalanxes a digit may have.
+pub const MAX_PHALANGES: usize = 3;
+
+/// A rigid placement of a bone in the hand frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BonePose {
+    /// Orientation of the bone's local frame.
+    pub rotation: DQuat,
+    /// Position of the bone's local origin (m).
+    pub translation: DVec3,
+}
+
+impl Default for BonePose {
+    fn default() -> Self {
+        Self {
+            rotation: DQuat::IDENTITY,
+            translation: DVec3::ZERO,
+        }
+    }
+}
+
+impl BonePose {
+    /// A point given in the bone's frame (m), in the hand frame (m).
+    pub fn transform_point(&self, p: DVec3) -> DVec3 {
+        self.translation + self.rotation * p
+    }
+
+    /// The mirror image through the hand's XY plane (a right-hand pose to a left-hand one).
+    /// For a rotation R this is S·R·S with S = diag(1, 1, −1), itself a rotation.
+    pub fn mirrored(&self) -> Self {
+        let q = self.rotation;
+        Self {
+            rotation: DQuat::from_xyzw(-q.x, -q.y, q.z, q.w),
+            translation: DVec3::new(self.translation.x, self.translation.y, -self.translation.z),
+        }
+    }
+
+    /// Mirrored when `side` is [`Side::Left`].
+    pub fn for_side(&self, side: Side) -> Self {
+        match side {
+            Side::Right => *self,
+            Side::Left => self.mirrored(),
+        }
+    }
+}
+
+/// The rotation whose local X is `axis` and whose local Y is `dorsal` made orthogonal to it.
+pub fn frame_rotation(axis: DVec3, dorsal: DVec3) -> DQuat {
+    let x = axis.normalize();
+    let y = (dorsal - x * x.dot(dorsal)).normalize();
+    let z = x.cross(y);
+    DQuat::from_mat3(&glam::DMat3::from_cols(x, y, z))
+}
+
+/// The fixed pose of a digit's metacarpal; its head is the MCP joint centre.
+pub fn metacarpal_pose(mc: &MetacarpalModel) -> BonePose {
+    BonePose {
+        rotation: frame_rotation(DVec3::from_array(mc.axis), DVec3::from_array(mc.dorsal)),
+        translation: DVec3::from_array(mc.base),
+    }
+}
+
+/// The fixed pose of a carpal, radius or ulna.
+pub fn fixed_bone_pose(bone: &FixedBoneModel) -> BonePose {
+    let axis = DVec3::from_array(bone.axis).normalize();
+    // Any dorsal vector not parallel to the axis will do; prefer +Y.
+    let up = if axis.y.abs() < 0.9 {
+        DVec3::Y
+    } else {
+        DVec3::Z
+    };
+    BonePose {
+        rotation: frame_rotation(axis, up),
+        translation: DVec3::from_array(bone.position),
+    }
+}
+
+/// The local axis a DOF turns about; a positive angle turns the bone the anatomical way.
+pub fn local_axis(axis: DofAxis) -> DVec3 {
+    match axis {
+        // Rz(−a): +X turns towards −Y (palmar).
+        DofAxis::Flexion => DVec3::NEG_Z,
+        // Ry(−a): +X turns towards +Z (ulnar, for a right hand).
+        DofAxis::Abduction => DVec3::NEG_Y,
+    }
+}
+
+/// Poses and joint geometry of one digit, in the right-hand frame.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct DigitKinematics {
+    /// `bones[0]` is the metacarpal, `bones[1 + s]` the phalanx `s`.
+    pub bones: [BonePose; 1 + MAX_PHALANGES],
+    /// Number of valid entries in `bones`.
+    pub bone_count: usize,
+    /// Centre of rotation of each DOF, in model DOF order (m).
+    pub pivots: [DVec3; MAX_DOFS],
+    /// Unit axis of each DOF in the hand frame; a positive angle turns about it.
+    pub axes: [DVec3; MAX_DOFS],
+    /// The fingertip: the distal end of the last phalanx (m).
+    pub tip: DVec3,
+}
+
+/// Forward kinematics of a digit. `angles[j]` (rad) belongs to `model.dofs[j]`. At one joint,
+/// abduction is applied before flexion, so flexion turns about the abducted axis.
+pub fn digit_kinematics(model: &DigitModel, angles: &[f64; MAX_DOFS]) -> DigitKinematics {
+    let mut k = DigitKinematics::default();
+    let base = metacarpal_pose(&model.metacarpal);
+    k.bones[0] = base;
+    let mut rotation = base.rotation;
+    let mut joint = base.transform_point(DVec3::X * model.metacarpal.length);
+    let count = model.phalanges.len().min(MAX_PHALANGES);
+    for (s, segment) in model.phalanges.iter().take(count).enumerate() {
+        for pass in [DofAxis::Abduction, DofAxis::Flexion] {
+            for (j, dof) in model.dofs.iter().enumerate().take(MAX_DOFS) {
+                if dof.segment != s || dof.kind.axis() != pass {
+                    continue;
+                }
+                let local = local_axis(pass);
+                k.pivots[j] = joint;
+                k.axes[j] = rotation * local;
+                rotation *= DQuat::from_axis_angle(local, angles[j]);
+            }
+        }
+        k.bones[1 + s] = BonePose {
+            rotation,
+            translation: joint,
+        };
+        joint += rotation * (DVec3::X * segment.length);
+    }
+    k.bone_count = 1 + count;
+    k.tip = joint;
+    k
+}
+
+/// What one bone of a hand is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BoneId {
+    /// `HandModel::fixed_bones[i]`.
+    Fixed(usize),
+    /// The metacarpal of a digit.
+    Metacarpal(Digit),
+    /// Phalanx `s` (0 = proximal) of a digit.
+    Phalanx(Digit, usize),
+}
+
+/// The order of the bones of a hand: the fixed bones, then for each digit its metacarpal and
+/// phalanxes. [`pose_hand`] writes poses in this order.
+pub fn bone_layout(model: &HandModel) -> Vec<BoneId> {
+    let mut ids: Vec<BoneId> = (0..model.fixed_bones.len()).map(BoneId::Fixed).collect();
+    for d in &model.digits {
+        ids.push(BoneId::Metacarpal(d.digit));
+        for s in 0..d.phalanges.len().min(MAX_PHALANGES) {
+            ids.push(BoneId::Phalanx(d.digit, s));
+        }
+    }
+    ids
+}
+
+/// The angles of one digit in model DOF order (rad), read from a table indexed by DOF kind.
+pub fn digit_angles(model: &DigitModel, table: &AngleTable) -> [f64; MAX_DOFS] {
+    let mut a = [0.0; MAX_DOFS];
+    for (j, dof) in model.dofs.iter().enumerate().take(MAX_DOFS) {
+        a[j] = table[model.digit.index()][dof.kind.index()];
+    }
+    a
+}
+
+/// Poses of every bone (hand frame, m), in [`bone_layout`] order, mirrored for a left hand.
+/// `out` must hold at least [`HandModel::bone_count`] entries; extra entries are untouched.
+pub fn pose_hand(model: &HandModel, angles: &AngleTable, out: &mut [BonePose]) {
+    let mut i = 0;
+    for bone in &model.fixed_bones {
+        if let Some(slot) = out.get_mut(i) {
+            *slot = fixed_bone_pose(bone).for_side(model.side);
+        }
+        i += 1;
+    }
+    for d in &model.digits {
+        let k = digit_kinematics(d, &digit_angles(d, angles));
+        for pose in &k.bones[..k.bone_count] {
+            if let Some(slot) = out.get_mut(i) {
+                *slot = pose.for_side(model.side);
+            }
+            i += 1;
+        }
+    }
+}

@@ -1,0 +1,103 @@
+//! Named tendon-force sets for common poses of the generic hand.
+
+use crate::anatomy::{Digit, TendonKind};
+
+use super::tables::ForceTable;
+
+/// A named pose, given as the tendon forces that produce it. The forces were worked out from
+/// the generic model's moment arms and stiffness by solving τ = k·a for the wanted angles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Preset {
+    /// Relaxed: a little tone in the flexors gives the natural resting curl (about 15–25°).
+    Rest,
+    /// Every flexor hard on: all joints at their flexion limits.
+    Fist,
+    /// Index straight, the other fingers in a fist, the thumb half flexed.
+    Point,
+    /// Open hand: extensors on, fingers spread by the interossei.
+    Extend,
+    /// Index tip and thumb tip brought together: index MCP about 40°, PIP 45°, DIP 20°,
+    /// thumb MCP and IP about 30°.
+    Pinch,
+}
+
+impl Preset {
+    /// Every preset, in menu order.
+    pub const ALL: [Preset; 5] = [
+        Preset::Rest,
+        Preset::Fist,
+        Preset::Point,
+        Preset::Extend,
+        Preset::Pinch,
+    ];
+
+    /// Display name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Rest => "rest",
+            Preset::Fist => "fist",
+            Preset::Point => "point",
+            Preset::Extend => "extend",
+            Preset::Pinch => "pinch",
+        }
+    }
+
+    /// The tendon forces (N).
+    pub fn forces(self) -> ForceTable {
+        use TendonKind::*;
+        let mut t = ForceTable::default();
+        let mut set = |d: Digit, k: TendonKind, f: f64| t[d.index()][k.index()] = f;
+        let fingers = [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little];
+        let rest = |set: &mut dyn FnMut(Digit, TendonKind, f64), d: Digit| {
+            set(d, Fdp, 1.0);
+            set(d, Fds, 0.5);
+            set(d, Ext, 0.5);
+        };
+        let fist = |set: &mut dyn FnMut(Digit, TendonKind, f64), d: Digit| {
+            set(d, Fdp, 20.0);
+            set(d, Fds, 15.0);
+        };
+        match self {
+            Preset::Rest => {
+                for d in fingers {
+                    rest(&mut set, d);
+                }
+                set(Digit::Thumb, Fpl, 0.8);
+                set(Digit::Thumb, Epl, 0.4);
+            }
+            Preset::Fist => {
+                for d in fingers {
+                    fist(&mut set, d);
+                }
+                set(Digit::Thumb, Fpl, 12.0);
+            }
+            Preset::Point => {
+                for d in [Digit::Middle, Digit::Ring, Digit::Little] {
+                    fist(&mut set, d);
+                }
+                set(Digit::Index, Ext, 1.5);
+                set(Digit::Thumb, Fpl, 4.0);
+            }
+            Preset::Extend => {
+                for d in fingers {
+                    set(d, Ext, 1.5);
+                }
+                set(Digit::Index, Inl, 1.2);
+                set(Digit::Ring, Inr, 0.8);
+                set(Digit::Little, Inr, 1.5);
+                set(Digit::Thumb, Epl, 2.0);
+            }
+            Preset::Pinch => {
+                set(Digit::Index, Fdp, 1.25);
+                set(Digit::Index, Fds, 1.55);
+                set(Digit::Index, Ext, 0.38);
+                for d in [Digit::Middle, Digit::Ring, Digit::Little] {
+                    rest(&mut set, d);
+                }
+                set(Digit::Thumb, Fpl, 2.8);
+                set(Digit::Thumb, Epl, 0.2);
+            }
+        }
+        t
+    }
+}

@@ -1,0 +1,128 @@
+//! The egui control panel (feature `egui`): tendon sliders, presets, the joint-angle readout
+//! and stage timings.
+
+use bevy::prelude::*;
+use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
+
+use crate::anatomy::{Digit, TendonKind};
+use crate::plugin::{Hand, HandSettings, HandStats, HandTimings, JointAngles, TendonForces};
+use crate::skeleton::Preset;
+
+/// Most force a slider offers (N): the top of unresisted motion with headroom.
+pub const SLIDER_MAX_NEWTONS: f64 = 50.0;
+
+/// Adds the panel. Needs `bevy_egui::EguiPlugin`.
+pub struct HandPanelPlugin;
+
+impl Plugin for HandPanelPlugin {
+    fn build(&self, app: &mut App) {
+        app.add_systems(EguiPrimaryContextPass, panel);
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn panel(
+    mut contexts: EguiContexts,
+    mut hands: Query<(&Hand, &mut TendonForces, &JointAngles, &HandStats)>,
+    mut settings: ResMut<HandSettings>,
+    timings: Res<HandTimings>,
+    #[cfg(feature = "debug")] mut gizmos: ResMut<crate::debug::HandGizmos>,
+) -> Result {
+    let ctx = contexts.ctx_mut()?;
+    let Some((hand, mut forces, angles, stats)) = hands.iter_mut().next() else {
+        return Ok(());
+    };
+    egui::Window::new("bevy_hand")
+        .default_pos([8.0, 8.0])
+        .default_width(330.0)
+        .show(ctx, |ui| {
+            egui::ScrollArea::vertical()
+                .max_height(ui.ctx().content_rect().height() - 60.0)
+                .show(ui, |ui| {
+                    ui.horizontal_wrapped(|ui| {
+                        ui.label("Preset:");
+                        for preset in Preset::ALL {
+                            if ui.button(preset.name()).clicked() {
+                                forces.target = preset.forces();
+                            }
+                        }
+                    });
+                    let mut duration = forces.transition;
+                    ui.add(egui::Slider::new(&mut duration, 0.0..=2.0).text("transition (s)"));
+                    if duration != forces.transition {
+                        forces.transition = duration;
+                    }
+                    ui.horizontal(|ui| {
+                        ui.checkbox(&mut settings.enabled, "simulate");
+                        ui.checkbox(&mut settings.gravity_enabled, "gravity");
+                    });
+                    #[cfg(feature = "debug")]
+                    ui.horizontal(|ui| {
+                        ui.checkbox(&mut gizmos.joints, "joint gizmos");
+                        ui.checkbox(&mut gizmos.torques, "torque gizmos");
+                    });
+                    ui.separator();
+                    for digit in Digit::ALL {
+                        let model = hand.model.digit(digit);
+                        egui::CollapsingHeader::new(format!("{} tendons (N)", digit.name()))
+                            .default_open(digit == Digit::Index)
+                            .show(ui, |ui| {
+                                for tendon in TendonKind::of_digit(digit) {
+                                    if model.tendon_index(*tendon).is_none() {
+                                        continue;
+                                    }
+                                    let mut f = forces.get(digit, *tendon);
+                                    ui.add(
+                                        egui::Slider::new(&mut f, 0.0..=SLIDER_MAX_NEWTONS)
+                                            .text(tendon.name()),
+                                    );
+                                    if f != forces.get(digit, *tendon) {
+                                        forces.set(digit, *tendon, f);
+                                    }
+                                }
+                            });
+                    }
+                    ui.separator();
+                    ui.label("Joint angles (deg); * = held by a limit");
+                    egui::Grid::new("angles").striped(true).show(ui, |ui| {
+                        for digit in Digit::ALL {
+                            ui.label(digit.name());
+                            for dof in &hand.model.digit(digit).dofs {
+                                let k = dof.kind.index();
+                                let limit = if angles.limit_torque[digit.index()][k] != 0.0 {
+                                    "*"
+                                } else {
+                                    ""
+                                };
+                                ui.label(format!(
+                                    "{} {:.1}{limit}",
+                                    dof.kind.name(),
+                                    angles.angles[digit.index()][k].to_degrees()
+                                ));
+                            }
+                            ui.end_row();
+                        }
+                    });
+                    ui.separator();
+                    ui.label(format!(
+                        "stage µs: drive {:.1}, equilibrium {:.1}",
+                        timings.drive_us, timings.equilibrium_us
+                    ));
+                    ui.label(format!(
+                        "solver: {} iterations, KKT residual {:.1e} N·m{}",
+                        stats.solver_iterations,
+                        stats.kkt_residual,
+                        if stats.converged {
+                            ""
+                        } else {
+                            " (not converged)"
+                        }
+                    ));
+                    ui.label(format!(
+                        "transition {:.0}% done",
+                        100.0 * stats.transition_progress
+                    ));
+                });
+        });
+    Ok(())
+}

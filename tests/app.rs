@@ -1,0 +1,293 @@
+//! Headless Bevy App tests with `MinimalPlugins`.
+
+use std::time::Duration;
+
+use bevy::asset::AssetPlugin;
+use bevy::prelude::*;
+use bevy::time::TimeUpdateStrategy;
+use bevy_hand::plugin::Bone;
+use bevy_hand::prelude::*;
+use bevy_hand::skeleton::{AngleTable, SolverOptions, solve_hand};
+
+fn app() -> App {
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, TransformPlugin, HandPlugin::default()))
+        .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
+            10,
+        )));
+    app
+}
+
+fn spawn_hand(app: &mut App) -> Entity {
+    let hand = app.world_mut().spawn(Hand::default()).id();
+    app.update();
+    hand
+}
+
+fn steps(app: &App, hand: Entity) -> u64 {
+    app.world().get::<HandStats>(hand).unwrap().steps
+}
+
+/// Updates until `n` more fixed steps have run.
+fn run_steps(app: &mut App, hand: Entity, n: u64) {
+    let target = steps(app, hand) + n;
+    let mut guard = 0;
+    while steps(app, hand) < target {
+        app.update();
+        guard += 1;
+        assert!(guard < 10 * n + 10, "fixed steps are not running");
+    }
+}
+
+#[test]
+fn spawning_a_hand_creates_29_bones_of_which_14_are_phalanxes() {
+    let mut app = app();
+    let hand = spawn_hand(&mut app);
+    let world = app.world_mut();
+    let bones: Vec<_> = world
+        .query::<(&Bone, &ChildOf)>()
+        .iter(world)
+        .map(|(b, c)| (b.hand, c.parent()))
+        .collect();
+    assert_eq!(bones.len(), 29);
+    assert!(bones.iter().all(|&(h, p)| h == hand && p == hand));
+    assert_eq!(world.query::<&Phalanx>().iter(world).count(), 14);
+}
+
+#[test]
+fn angles_move_during_a_transition_and_settle_at_the_equilibrium() {
+    let mut app = app();
+    let hand = spawn_hand(&mut app);
+    let target = Preset::Pinch.forces();
+    app.world_mut()
+        .get_mut::<TendonForces>(hand)
+        .unwrap()
+        .target = target;
+    app.world_mut()
+        .get_mut::<TendonForces>(hand)
+        .unwrap()
+        .transition = 0.2;
+
+    let mut last = 0.0;
+    let mut moved = 0;
+    for _ in 0..20 {
+        run_steps(&mut app, hand, 1);
+        let a = app
+            .world()
+            .get::<JointAngles>(hand)
+            .unwrap()
+            .get(Digit::Index, DofKind::Pip);
+        assert!(a >= last, "PIP must flex monotonically during the ramp");
+        if a > last {
+            moved += 1;
+        }
+        last = a;
+    }
+    assert!(
+        moved >= 15,
+        "the angle should change on most steps of the ramp, changed on {moved}"
+    );
+    run_steps(&mut app, hand, 5);
+    let expected = solve_hand(
+        &HandModel::generic(),
+        &target,
+        &AngleTable::default(),
+        &SolverOptions::default(),
+    );
+    let got = app.world().get::<JointAngles>(hand).unwrap();
+    for d in 0..5 {
+        for k in 0..5 {
+            assert!((got.angles[d][k] - expected.angles[d][k]).abs() < 1e-9);
+        }
+    }
+    assert!((got.degrees(Digit::Index, DofKind::Pip) - 45.0).abs() < 1.0);
+
+    // The phalanx transforms follow the angles.
+    let world = app.world_mut();
+    let moved_bones = world
+        .query::<(&Phalanx, &Transform)>()
+        .iter(world)
+        .filter(|(p, t)| p.digit == Digit::Index && p.segment == 2 && t.translation.y < -0.01)
+        .count();
+    assert_eq!(
+        moved_bones, 1,
+        "the flexed index distal phalanx sits palmar of the rest pose"
+    );
+}
+
+#[test]
+fn bad_forces_are_rejected_with_a_message_and_the_state_is_kept() {
+    let mut app = app();
+    let hand = spawn_hand(&mut app);
+    let mut good = TendonForces::default().with(Digit::Middle, TendonKind::Fdp, 0.5);
+    good.transition = 0.0;
+    *app.world_mut().get_mut::<TendonForces>(hand).unwrap() = good.clone();
+    run_steps(&mut app, hand, 3);
+    let before = app.world().get::<JointAngles>(hand).unwrap().clone();
+    for bad in [-3.0, f64::NAN, f64::INFINITY] {
+        app.world_mut().get_mut::<TendonForces>(hand).unwrap().set(
+            Digit::Ring,
+            TendonKind::Ext,
+            bad,
+        );
+        run_steps(&mut app, hand, 2);
+        assert_eq!(
+            app.world().get::<TendonForces>(hand).unwrap(),
+            &good,
+            "forces restored"
+        );
+        assert_eq!(
+            app.world().get::<JointAngles>(hand).unwrap(),
+            &before,
+            "angles kept"
+        );
+        let messages = app.world().resource::<Messages<HandInputError>>();
+        let mut cursor = messages.get_cursor();
+        let last = cursor
+            .read(messages)
+            .last()
+            .cloned()
+            .expect("an error message");
+        assert_eq!(last.hand, hand);
+        assert!(last.error.to_string().contains("Ring"), "{}", last.error);
+    }
+}
+
+#[test]
+fn an_invalid_model_is_rejected_and_the_last_good_model_kept() {
+    let mut app = app();
+    let hand = spawn_hand(&mut app);
+    let mut bad = HandModel::generic();
+    bad.digits[1].dofs[0].stiffness = -1.0;
+    app.world_mut().get_mut::<Hand>(hand).unwrap().model = bad;
+    app.update();
+    app.update();
+    assert_eq!(
+        app.world().get::<Hand>(hand).unwrap().model,
+        HandModel::generic()
+    );
+    let messages = app.world().resource::<Messages<HandInputError>>();
+    let mut cursor = messages.get_cursor();
+    let errors: Vec<_> = cursor.read(messages).collect();
+    assert_eq!(errors.len(), 1);
+    assert!(errors[0].error.to_string().contains("stiffness"));
+    // Still simulating, with all 29 bones.
+    let world = app.world_mut();
+    assert_eq!(world.query::<&Bone>().iter(world).count(), 29);
+}
+
+#[test]
+fn changing_the_model_rebuilds_the_bones() {
+    let mut app = app();
+    let hand = spawn_hand(&mut app);
+    let bigger = HandModel::generic().scaled(0.2, 0.09).unwrap();
+    app.world_mut().get_mut::<Hand>(hand).unwrap().model = bigger;
+    app.update();
+    let world = app.world_mut();
+    assert_eq!(
+        world.query::<&Bone>().iter(world).count(),
+        29,
+        "old bones despawned"
+    );
+}
+
+fn run_fist_and_release(app: &mut App, hand: Entity) -> (JointAngles, Vec<Transform>) {
+    for (preset, n) in [(Preset::Fist, 40), (Preset::Rest, 30), (Preset::Point, 25)] {
+        app.world_mut()
+            .get_mut::<TendonForces>(hand)
+            .unwrap()
+            .target = preset.forces();
+        run_steps(app, hand, n);
+    }
+    let angles = app.world().get::<JointAngles>(hand).unwrap().clone();
+    let world = app.world_mut();
+    let mut bones: Vec<(usize, Transform)> = world
+        .query::<(&Bone, &Transform)>()
+        .iter(world)
+        .map(|(b, t)| (b.index, *t))
+        .collect();
+    bones.sort_by_key(|b| b.0);
+    (angles, bones.into_iter().map(|b| b.1).collect())
+}
+
+#[test]
+fn two_identical_runs_are_bit_identical() {
+    let mut a = app();
+    let ha = spawn_hand(&mut a);
+    let mut b = app();
+    let hb = spawn_hand(&mut b);
+    let (angles_a, bones_a) = run_fist_and_release(&mut a, ha);
+    let (angles_b, bones_b) = run_fist_and_release(&mut b, hb);
+    for (x, y) in angles_a
+        .angles
+        .iter()
+        .flatten()
+        .zip(angles_b.angles.iter().flatten())
+    {
+        assert_eq!(x.to_bits(), y.to_bits());
+    }
+    assert_eq!(bones_a, bones_b);
+}
+
+#[test]
+fn gravity_flexes_a_relaxed_palm_down_hand_and_not_a_palm_up_one() {
+    let mut app = app();
+    app.world_mut()
+        .resource_mut::<HandSettings>()
+        .gravity_enabled = true;
+    let down = app.world_mut().spawn(Hand::default()).id();
+    // Palm up: the dorsal +Y axis points down the world −Y.
+    let up = app
+        .world_mut()
+        .spawn((
+            Hand::default(),
+            Transform::from_rotation(Quat::from_rotation_x(std::f32::consts::PI)),
+        ))
+        .id();
+    app.update();
+    run_steps(&mut app, down, 5);
+    let a_down = app
+        .world()
+        .get::<JointAngles>(down)
+        .unwrap()
+        .get(Digit::Middle, DofKind::McpFlexion);
+    let a_up = app
+        .world()
+        .get::<JointAngles>(up)
+        .unwrap()
+        .get(Digit::Middle, DofKind::McpFlexion);
+    assert!(a_down > 0.01, "palm down flexes: {a_down}");
+    assert!(a_up < -0.01, "palm up extends: {a_up}");
+}
+
+#[test]
+fn a_hand_model_loads_from_its_ron_asset() {
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        TransformPlugin,
+        AssetPlugin {
+            file_path: concat!(env!("CARGO_MANIFEST_DIR"), "/assets").into(),
+            ..default()
+        },
+        HandPlugin::default(),
+    ));
+    let handle: Handle<HandModelAsset> = app
+        .world()
+        .resource::<AssetServer>()
+        .load("hands/generic.hand.ron");
+    // Start from a different model so the asset visibly replaces it.
+    let small = HandModel::generic().scaled(0.16, 0.07).unwrap();
+    let hand = app
+        .world_mut()
+        .spawn((Hand::new(small), HandModelHandle(handle)))
+        .id();
+    for _ in 0..500 {
+        app.update();
+        if app.world().get::<Hand>(hand).unwrap().model == HandModel::generic() {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    panic!("the asset never loaded");
+}
