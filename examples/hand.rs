@@ -112,9 +112,10 @@ fn setup(mut commands: Commands, options: Res<Options>) {
     commands.spawn((Hand::default(), forces, Transform::from_rotation(rotation)));
 
     let orbit = Orbit {
-        focus: Vec3::new(0.0, 0.085, 0.0),
-        distance: 0.36,
-        yaw: 0.55,
+        // Left of the hand's centre, so the hand sits right of the panel.
+        focus: Vec3::new(0.035, 0.09, 0.0),
+        distance: 0.34,
+        yaw: 0.5,
         pitch: 0.2,
     };
     commands.spawn((Camera3d::default(), orbit.transform(), orbit));

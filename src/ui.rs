@@ -32,97 +32,106 @@ fn panel(
     let Some((hand, mut forces, angles, stats)) = hands.iter_mut().next() else {
         return Ok(());
     };
-    egui::Window::new("bevy_hand")
-        .default_pos([8.0, 8.0])
-        .default_width(330.0)
-        .show(ctx, |ui| {
-            egui::ScrollArea::vertical()
-                .max_height(ui.ctx().content_rect().height() - 60.0)
-                .show(ui, |ui| {
-                    ui.horizontal_wrapped(|ui| {
-                        ui.label("Preset:");
-                        for preset in Preset::ALL {
-                            if ui.button(preset.name()).clicked() {
-                                forces.target = preset.forces();
-                            }
+    let ctx = ctx.clone();
+    // A full-height side panel, laid out in a background Ui over the whole viewport (the
+    // pattern of bevy_egui's side_panel example).
+    let mut root = egui::Ui::new(
+        ctx.clone(),
+        "bevy_hand_root".into(),
+        egui::UiBuilder::new()
+            .layer_id(egui::LayerId::background())
+            .max_rect(ctx.viewport_rect()),
+    );
+    egui::Panel::left("bevy_hand_panel")
+        .resizable(true)
+        .default_size(330.0)
+        .show(&mut root, |ui| {
+            ui.heading("bevy_hand");
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                ui.horizontal_wrapped(|ui| {
+                    ui.label("Preset:");
+                    for preset in Preset::ALL {
+                        if ui.button(preset.name()).clicked() {
+                            forces.target = preset.forces();
                         }
-                    });
-                    let mut duration = forces.transition;
-                    ui.add(egui::Slider::new(&mut duration, 0.0..=2.0).text("transition (s)"));
-                    if duration != forces.transition {
-                        forces.transition = duration;
                     }
-                    ui.horizontal(|ui| {
-                        ui.checkbox(&mut settings.enabled, "simulate");
-                        ui.checkbox(&mut settings.gravity_enabled, "gravity");
-                    });
-                    #[cfg(feature = "debug")]
-                    ui.horizontal(|ui| {
-                        ui.checkbox(&mut gizmos.joints, "joint gizmos");
-                        ui.checkbox(&mut gizmos.torques, "torque gizmos");
-                    });
-                    ui.separator();
-                    for digit in Digit::ALL {
-                        let model = hand.model.digit(digit);
-                        egui::CollapsingHeader::new(format!("{} tendons (N)", digit.name()))
-                            .default_open(digit == Digit::Index)
-                            .show(ui, |ui| {
-                                for tendon in TendonKind::of_digit(digit) {
-                                    if model.tendon_index(*tendon).is_none() {
-                                        continue;
-                                    }
-                                    let mut f = forces.get(digit, *tendon);
-                                    ui.add(
-                                        egui::Slider::new(&mut f, 0.0..=SLIDER_MAX_NEWTONS)
-                                            .text(tendon.name()),
-                                    );
-                                    if f != forces.get(digit, *tendon) {
-                                        forces.set(digit, *tendon, f);
-                                    }
-                                }
-                            });
-                    }
-                    ui.separator();
-                    ui.label("Joint angles (deg); * = held by a limit");
-                    egui::Grid::new("angles").striped(true).show(ui, |ui| {
-                        for digit in Digit::ALL {
-                            ui.label(digit.name());
-                            for dof in &hand.model.digit(digit).dofs {
-                                let k = dof.kind.index();
-                                let limit = if angles.limit_torque[digit.index()][k] != 0.0 {
-                                    "*"
-                                } else {
-                                    ""
-                                };
-                                ui.label(format!(
-                                    "{} {:.1}{limit}",
-                                    dof.kind.name(),
-                                    angles.angles[digit.index()][k].to_degrees()
-                                ));
-                            }
-                            ui.end_row();
-                        }
-                    });
-                    ui.separator();
-                    ui.label(format!(
-                        "stage µs: drive {:.1}, equilibrium {:.1}",
-                        timings.drive_us, timings.equilibrium_us
-                    ));
-                    ui.label(format!(
-                        "solver: {} iterations, KKT residual {:.1e} N·m{}",
-                        stats.solver_iterations,
-                        stats.kkt_residual,
-                        if stats.converged {
-                            ""
-                        } else {
-                            " (not converged)"
-                        }
-                    ));
-                    ui.label(format!(
-                        "transition {:.0}% done",
-                        100.0 * stats.transition_progress
-                    ));
                 });
+                let mut duration = forces.transition;
+                ui.add(egui::Slider::new(&mut duration, 0.0..=2.0).text("transition (s)"));
+                if duration != forces.transition {
+                    forces.transition = duration;
+                }
+                ui.horizontal(|ui| {
+                    ui.checkbox(&mut settings.enabled, "simulate");
+                    ui.checkbox(&mut settings.gravity_enabled, "gravity");
+                });
+                #[cfg(feature = "debug")]
+                ui.horizontal(|ui| {
+                    ui.checkbox(&mut gizmos.joints, "joint gizmos");
+                    ui.checkbox(&mut gizmos.torques, "torque gizmos");
+                });
+                ui.separator();
+                for digit in Digit::ALL {
+                    let model = hand.model.digit(digit);
+                    egui::CollapsingHeader::new(format!("{} tendons (N)", digit.name()))
+                        .default_open(digit == Digit::Index)
+                        .show(ui, |ui| {
+                            for tendon in TendonKind::of_digit(digit) {
+                                if model.tendon_index(*tendon).is_none() {
+                                    continue;
+                                }
+                                let mut f = forces.get(digit, *tendon);
+                                ui.add(
+                                    egui::Slider::new(&mut f, 0.0..=SLIDER_MAX_NEWTONS)
+                                        .text(tendon.name()),
+                                );
+                                if f != forces.get(digit, *tendon) {
+                                    forces.set(digit, *tendon, f);
+                                }
+                            }
+                        });
+                }
+                ui.separator();
+                ui.label("Joint angles (deg); * = held by a limit");
+                egui::Grid::new("angles").striped(true).show(ui, |ui| {
+                    for digit in Digit::ALL {
+                        ui.label(digit.name());
+                        for dof in &hand.model.digit(digit).dofs {
+                            let k = dof.kind.index();
+                            let limit = if angles.limit_torque[digit.index()][k] != 0.0 {
+                                "*"
+                            } else {
+                                ""
+                            };
+                            ui.label(format!(
+                                "{} {:.1}{limit}",
+                                dof.kind.name(),
+                                angles.angles[digit.index()][k].to_degrees()
+                            ));
+                        }
+                        ui.end_row();
+                    }
+                });
+                ui.separator();
+                ui.label(format!(
+                    "stage µs: drive {:.1}, equilibrium {:.1}",
+                    timings.drive_us, timings.equilibrium_us
+                ));
+                ui.label(format!(
+                    "solver: {} iterations, KKT residual {:.1e} N·m{}",
+                    stats.solver_iterations,
+                    stats.kkt_residual,
+                    if stats.converged {
+                        ""
+                    } else {
+                        " (not converged)"
+                    }
+                ));
+                ui.label(format!(
+                    "transition {:.0}% done",
+                    100.0 * stats.transition_progress
+                ));
+            });
         });
     Ok(())
 }

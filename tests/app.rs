@@ -100,7 +100,7 @@ fn angles_move_during_a_transition_and_settle_at_the_equilibrium() {
             assert!((got.angles[d][k] - expected.angles[d][k]).abs() < 1e-9);
         }
     }
-    assert!((got.degrees(Digit::Index, DofKind::Pip) - 45.0).abs() < 1.0);
+    assert!((got.degrees(Digit::Index, DofKind::Pip) - 70.0).abs() < 0.1);
 
     // The phalanx transforms follow the angles.
     let world = app.world_mut();

@@ -151,8 +151,8 @@ fn more_fdp_never_extends_any_joint() {
             &SolverOptions::default(),
         );
         for step in 1..=40 {
-            for d in 1..5 {
-                forces[d][TendonKind::Fdp.index()] += 0.25 * step as f64 / 10.0;
+            for row in &mut forces[1..5] {
+                row[TendonKind::Fdp.index()] += 0.25 * step as f64 / 10.0;
             }
             let sol = solve_hand(&model, &forces, &previous.angles, &SolverOptions::default());
             for d in 1..5 {

@@ -272,3 +272,29 @@ fn bone_meshes_are_closed_200_triangle_surfaces() {
         }
     }
 }
+
+#[test]
+fn the_pinch_preset_brings_the_thumb_and_index_pads_together() {
+    use bevy_hand::skeleton::{digit_angles, digit_kinematics};
+    let m = HandModel::generic();
+    let a = solve_hand(
+        &m,
+        &Preset::Pinch.forces(),
+        &AngleTable::default(),
+        &SolverOptions::default(),
+    )
+    .angles;
+    let pad = |digit: Digit| {
+        let d = m.digit(digit);
+        let k = digit_kinematics(d, &digit_angles(d, &a));
+        let distal = &k.bones[k.bone_count - 1];
+        // The pulp: a little behind the bone tip, on the palmar (−Y) side of the distal bone.
+        k.tip + distal.rotation * glam::DVec3::new(-0.004, -0.0055, 0.0)
+    };
+    let gap = (pad(Digit::Thumb) - pad(Digit::Index)).length();
+    assert!(gap < 0.003, "pads {gap} m apart");
+    let deg = |d: Digit, k: DofKind| a[d.index()][k.index()].to_degrees();
+    assert!((deg(Digit::Index, DofKind::McpFlexion) - 54.0).abs() < 0.1);
+    assert!((deg(Digit::Index, DofKind::Pip) - 70.0).abs() < 0.1);
+    assert!((deg(Digit::Thumb, DofKind::Ip) - 28.65).abs() < 0.1);
+}

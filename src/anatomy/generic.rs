@@ -45,13 +45,18 @@ const FLEXOR_ARMS_MM: [[f64; 5]; 4] = [
 ];
 
 /// Metacarpal base (mm), axis and bone radius (mm) per digit; the crate's own layout.
-const METACARPAL_LAYOUT: [([f64; 3], [f64; 3], [f64; 3], f64); 5] = [
-    // Thumb: points distally, radially (−Z) and palmarly (−Y); its nail faces radially, so
-    // its flexion curls it across the palm.
+/// Base (mm), axis, dorsal direction and mid-shaft radius (mm) of one metacarpal.
+type MetacarpalLayout = ([f64; 3], [f64; 3], [f64; 3], f64);
+
+const METACARPAL_LAYOUT: [MetacarpalLayout; 5] = [
+    // Thumb: points distally, palmarly (−Y) and radially (−Z), its nail facing radially, so
+    // flexion curls it across the palm. With only the paper's two thumb DOFs the metacarpal is
+    // fixed, so it is set in partial opposition: the orientation was searched so that the
+    // pinch preset brings the thumb and index pads together.
     (
         [24.0, -8.0, -26.0],
-        [0.62, -0.42, -0.66],
-        [-0.2, 0.55, -0.6],
+        [0.788, -0.498, -0.363],
+        [-0.328, 0.160, -0.931],
         4.8,
     ),
     ([32.0, 0.0, -15.0], [1.0, 0.0, -0.14], [0.0, 1.0, 0.0], 4.4),

@@ -3,7 +3,6 @@
 use std::time::Instant;
 
 use bevy::prelude::*;
-use glam::DVec3;
 
 use crate::skeleton::{SolverOptions, pose_hand, solve_hand};
 
@@ -23,17 +22,17 @@ pub(crate) fn drive(
     let start = Instant::now();
     let dt = time.delta_secs_f64();
     for (hand, mut forces, mut drive) in &mut hands {
-        if forces.target != *drive.transition.target() {
-            if let Err(error) = drive.transition.retarget(&forces.target, forces.transition) {
-                warn!("hand {hand}: {error}; keeping the previous forces");
-                errors.write(HandInputError {
-                    hand,
-                    error: HandError::Force(error),
-                });
-                forces.target = *drive.transition.target();
-                if !forces.transition.is_finite() || forces.transition < 0.0 {
-                    forces.transition = drive.transition.duration();
-                }
+        if forces.target != *drive.transition.target()
+            && let Err(error) = drive.transition.retarget(&forces.target, forces.transition)
+        {
+            warn!("hand {hand}: {error}; keeping the previous forces");
+            errors.write(HandInputError {
+                hand,
+                error: HandError::Force(error),
+            });
+            forces.target = *drive.transition.target();
+            if !forces.transition.is_finite() || forces.transition < 0.0 {
+                forces.transition = drive.transition.duration();
             }
         }
         drive.transition.advance(dt);
@@ -58,7 +57,7 @@ pub(crate) fn equilibrium(
     for (mut rig, drive, mut angles, mut stats, global) in &mut hands {
         let gravity = settings.gravity_enabled.then(|| {
             let to_hand = global.map_or(Quat::IDENTITY, |g| g.rotation().inverse());
-            DVec3::from((to_hand * settings.gravity).as_dvec3())
+            (to_hand * settings.gravity).as_dvec3()
         });
         let options = SolverOptions {
             tolerance: settings.solver_tolerance,

@@ -16,8 +16,8 @@ pub enum Preset {
     Point,
     /// Open hand: extensors on, fingers spread by the interossei.
     Extend,
-    /// Index tip and thumb tip brought together: index MCP about 40°, PIP 45°, DIP 20°,
-    /// thumb MCP and IP about 30°.
+    /// Index pad and thumb pad brought together: index MCP 54°, PIP 70°, DIP 20°, thumb MCP
+    /// and IP 28.6° (0.5 rad).
     Pinch,
 }
 
@@ -88,13 +88,13 @@ impl Preset {
                 set(Digit::Thumb, Epl, 2.0);
             }
             Preset::Pinch => {
-                set(Digit::Index, Fdp, 1.25);
-                set(Digit::Index, Fds, 1.55);
-                set(Digit::Index, Ext, 0.38);
+                set(Digit::Index, Fdp, 2.0901);
+                set(Digit::Index, Fds, 3.0091);
+                set(Digit::Index, Ext, 2.2021);
                 for d in [Digit::Middle, Digit::Ring, Digit::Little] {
                     rest(&mut set, d);
                 }
-                set(Digit::Thumb, Fpl, 2.8);
+                set(Digit::Thumb, Fpl, 2.7);
                 set(Digit::Thumb, Epl, 0.2);
             }
         }

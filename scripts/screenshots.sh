@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Renders the README's pictures: the viewer under Xvfb on Mesa's software Vulkan (llvmpipe),
+# one PNG per preset in docs/images/.
+#
+#   bash scripts/screenshots.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if ! command -v Xvfb >/dev/null || ! ldconfig -p | grep -q libvulkan.so.1; then
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq mesa-vulkan-drivers libvulkan1 xvfb
+fi
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-/var/tmp/bevy_hand-target}"
+cargo build --release --features viewer --example hand
+Xvfb :97 -screen 0 1280x800x24 >/dev/null 2>&1 &
+xvfb=$!
+trap 'kill $xvfb' EXIT
+sleep 1
+mkdir -p docs/images
+for preset in rest fist point pinch extend; do
+    DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset "$preset" \
+        --screenshot "docs/images/skeleton_$preset.png"
+done
+ls -l docs/images
