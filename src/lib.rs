@@ -2,9 +2,11 @@
 #![warn(missing_docs)]
 
 pub mod anatomy;
+pub mod collision;
 pub mod geometry;
 pub mod plugin;
 pub mod skeleton;
+pub mod tissue;
 
 /// The types most users need.
 pub mod prelude {

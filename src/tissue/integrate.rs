@@ -1,0 +1,251 @@
+//! Time integrators for the mass-spring meshes (paper §3.4), and the stable substep.
+
+use glam::DVec3;
+
+use super::mesh::TissueMesh;
+use super::springs::{spring_forces, stiffness_damping_product};
+
+/// How the tissue springs are integrated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Integrator {
+    /// The paper's predictor-corrector, read plainly: predict with an explicit Euler step,
+    /// evaluate the spring forces at the prediction, then take a second Euler step from the
+    /// current state with those predicted forces (v' = v + h·a(x̃, ṽ), x' = x + h·v'). First
+    /// order, strongly damping.
+    PaperPredictorCorrector,
+    /// Symplectic (semi-implicit) Euler: v' = v + h·a(x, v), x' = x + h·v'. First order,
+    /// no numerical damping of the undamped oscillator.
+    #[default]
+    SymplecticEuler,
+    /// Classical fourth-order Runge–Kutta on (x, v).
+    Rk4,
+    /// Linearised backward Euler (Baraff & Witkin 1998) solved by conjugate gradients:
+    /// unconditionally stable, first order, damps high frequencies.
+    ImplicitEuler,
+}
+
+impl Integrator {
+    /// Every integrator, in menu order.
+    pub const ALL: [Integrator; 4] = [
+        Integrator::PaperPredictorCorrector,
+        Integrator::SymplecticEuler,
+        Integrator::Rk4,
+        Integrator::ImplicitEuler,
+    ];
+
+    /// Display name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::PaperPredictorCorrector => "paper predictor-corrector",
+            Integrator::SymplecticEuler => "symplectic Euler",
+            Integrator::Rk4 => "RK4",
+            Integrator::ImplicitEuler => "implicit Euler (CG)",
+        }
+    }
+
+    /// Order of accuracy in the step h.
+    pub fn order(self) -> u32 {
+        match self {
+            Integrator::Rk4 => 4,
+            _ => 1,
+        }
+    }
+
+    /// Largest stable step (s) for the test equation x'' = −ω²x − γx' with `omega2` = ω²
+    /// (1/s²) and `gamma` = γ (1/s), with a 10 % margin; infinite for the implicit scheme.
+    pub fn stable_step(self, omega2: f64, gamma: f64) -> f64 {
+        if omega2 <= 0.0 && gamma <= 0.0 {
+            return f64::INFINITY;
+        }
+        let omega = omega2.max(0.0).sqrt();
+        // Symplectic Euler is stable for h·γ < 2 and h²ω² < 4 − 2hγ.
+        let symplectic = if omega2 > 0.0 {
+            (-gamma + (gamma * gamma + 4.0 * omega2).sqrt()) / omega2
+        } else {
+            2.0 / gamma
+        };
+        0.9 * match self {
+            // The corrector re-evaluates at an Euler prediction; half the symplectic limit was
+            // verified stable by the hard-case tests.
+            Integrator::PaperPredictorCorrector => 0.5 * symplectic,
+            Integrator::SymplecticEuler => symplectic,
+            // RK4 reaches 2.83/ω on the imaginary axis and 2.78/γ on the real one.
+            Integrator::Rk4 => 2.6 / (omega + gamma),
+            Integrator::ImplicitEuler => return f64::INFINITY,
+        }
+    }
+}
+
+/// Scratch buffers reused by every substep: no allocation per step once warm.
+#[derive(Clone, Debug, Default)]
+pub struct IntegratorWorkspace {
+    f: Vec<DVec3>,
+    x1: Vec<DVec3>,
+    v1: Vec<DVec3>,
+    kx: [Vec<DVec3>; 4],
+    kv: [Vec<DVec3>; 4],
+    r: Vec<DVec3>,
+    p: Vec<DVec3>,
+    ap: Vec<DVec3>,
+    dv: Vec<DVec3>,
+    /// Conjugate-gradient iterations used by the last implicit substep.
+    pub cg_iterations: u32,
+}
+
+fn resize(v: &mut Vec<DVec3>, n: usize) {
+    v.clear();
+    v.resize(n, DVec3::ZERO);
+}
+
+/// Acceleration (m/s²) from forces; zero on pinned nodes.
+fn accel(mesh: &TissueMesh, pinned: &[bool], f: &mut [DVec3]) {
+    for (i, a) in f.iter_mut().enumerate() {
+        *a = if pinned[i] || mesh.masses[i] <= 0.0 {
+            DVec3::ZERO
+        } else {
+            *a / mesh.masses[i]
+        };
+    }
+}
+
+/// Advances `mesh` by `h` (s). Nodes with `pinned[i]` (attached, or held on a contact plane)
+/// keep their position and get zero velocity.
+pub fn substep(
+    mesh: &mut TissueMesh,
+    pinned: &[bool],
+    integrator: Integrator,
+    h: f64,
+    ws: &mut IntegratorWorkspace,
+) {
+    let n = mesh.node_count();
+    resize(&mut ws.f, n);
+    match integrator {
+        Integrator::SymplecticEuler => {
+            spring_forces(mesh, &mesh.positions, &mesh.velocities, &mut ws.f);
+            accel(mesh, pinned, &mut ws.f);
+            for i in 0..n {
+                mesh.velocities[i] += ws.f[i] * h;
+                mesh.positions[i] += mesh.velocities[i] * h;
+            }
+        }
+        Integrator::PaperPredictorCorrector => {
+            spring_forces(mesh, &mesh.positions, &mesh.velocities, &mut ws.f);
+            accel(mesh, pinned, &mut ws.f);
+            resize(&mut ws.x1, n);
+            resize(&mut ws.v1, n);
+            for i in 0..n {
+                ws.x1[i] = mesh.positions[i] + mesh.velocities[i] * h;
+                ws.v1[i] = mesh.velocities[i] + ws.f[i] * h;
+            }
+            spring_forces(mesh, &ws.x1, &ws.v1, &mut ws.f);
+            accel(mesh, pinned, &mut ws.f);
+            for i in 0..n {
+                mesh.velocities[i] += ws.f[i] * h;
+                mesh.positions[i] += mesh.velocities[i] * h;
+            }
+        }
+        Integrator::Rk4 => rk4(mesh, pinned, h, ws),
+        Integrator::ImplicitEuler => implicit(mesh, pinned, h, ws),
+    }
+    for i in 0..n {
+        if pinned[i] {
+            mesh.velocities[i] = DVec3::ZERO;
+        }
+    }
+}
+
+fn rk4(mesh: &mut TissueMesh, pinned: &[bool], h: f64, ws: &mut IntegratorWorkspace) {
+    let n = mesh.node_count();
+    resize(&mut ws.x1, n);
+    resize(&mut ws.v1, n);
+    for k in 0..4 {
+        resize(&mut ws.kx[k], n);
+        resize(&mut ws.kv[k], n);
+    }
+    let scale = [0.0, 0.5, 0.5, 1.0];
+    for stage in 0..4 {
+        for i in 0..n {
+            let (dx, dv) = if stage == 0 {
+                (DVec3::ZERO, DVec3::ZERO)
+            } else {
+                (ws.kx[stage - 1][i], ws.kv[stage - 1][i])
+            };
+            ws.x1[i] = mesh.positions[i] + dx * (h * scale[stage]);
+            ws.v1[i] = mesh.velocities[i] + dv * (h * scale[stage]);
+        }
+        spring_forces(mesh, &ws.x1, &ws.v1, &mut ws.f);
+        accel(mesh, pinned, &mut ws.f);
+        for i in 0..n {
+            ws.kx[stage][i] = if pinned[i] { DVec3::ZERO } else { ws.v1[i] };
+            ws.kv[stage][i] = ws.f[i];
+        }
+    }
+    for i in 0..n {
+        let k = |a: &[Vec<DVec3>; 4]| (a[0][i] + a[1][i] * 2.0 + a[2][i] * 2.0 + a[3][i]) / 6.0;
+        mesh.positions[i] += k(&ws.kx) * h;
+        mesh.velocities[i] += k(&ws.kv) * h;
+    }
+}
+
+fn implicit(mesh: &mut TissueMesh, pinned: &[bool], h: f64, ws: &mut IntegratorWorkspace) {
+    let n = mesh.node_count();
+    for v in [&mut ws.r, &mut ws.p, &mut ws.ap, &mut ws.dv, &mut ws.x1] {
+        resize(v, n);
+    }
+    // rhs = h·f(x, v) − h²·K·v
+    spring_forces(mesh, &mesh.positions, &mesh.velocities, &mut ws.f);
+    stiffness_damping_product(
+        mesh,
+        &mesh.positions,
+        h * h,
+        0.0,
+        &mesh.velocities,
+        &mut ws.x1,
+    );
+    for i in 0..n {
+        ws.r[i] = if pinned[i] {
+            DVec3::ZERO
+        } else {
+            ws.f[i] * h - ws.x1[i]
+        };
+    }
+    // Solve (M + h·C + h²·K)·Δv = rhs on the free nodes by conjugate gradients, from Δv = 0.
+    let apply = |mesh: &TissueMesh, x: &[DVec3], out: &mut [DVec3]| {
+        stiffness_damping_product(mesh, &mesh.positions, h * h, h, x, out);
+        for i in 0..n {
+            out[i] = if pinned[i] {
+                DVec3::ZERO
+            } else {
+                out[i] + x[i] * mesh.masses[i]
+            };
+        }
+    };
+    ws.p.copy_from_slice(&ws.r);
+    let dot = |a: &[DVec3], b: &[DVec3]| a.iter().zip(b).map(|(x, y)| x.dot(*y)).sum::<f64>();
+    let mut rr = dot(&ws.r, &ws.r);
+    let tol = rr * 1e-16;
+    ws.cg_iterations = 0;
+    while rr > tol && rr > 0.0 && ws.cg_iterations < 200 {
+        ws.cg_iterations += 1;
+        apply(mesh, &ws.p, &mut ws.ap);
+        let pap = dot(&ws.p, &ws.ap);
+        if pap <= 0.0 {
+            break;
+        }
+        let alpha = rr / pap;
+        for i in 0..n {
+            ws.dv[i] += ws.p[i] * alpha;
+            ws.r[i] -= ws.ap[i] * alpha;
+        }
+        let rr_new = dot(&ws.r, &ws.r);
+        let beta = rr_new / rr;
+        rr = rr_new;
+        for i in 0..n {
+            ws.p[i] = ws.r[i] + ws.p[i] * beta;
+        }
+    }
+    for i in 0..n {
+        mesh.velocities[i] += ws.dv[i];
+        mesh.positions[i] += mesh.velocities[i] * h;
+    }
+}

@@ -1,0 +1,16 @@
+//! Soft tissue: damped mass-spring meshes attached to the bones (paper §3), their
+//! integrators and incompressibility. Plain Rust, no ECS.
+
+mod integrate;
+mod mesh;
+mod springs;
+mod system;
+mod volume;
+
+pub use integrate::{Integrator, IntegratorWorkspace, substep};
+pub use mesh::{
+    EllipsoidSpec, INNER_SHELL_SCALE, Spring, TissueMaterial, TissueMesh, enclosed_volume,
+};
+pub use springs::{spring_forces, stiffest_mode};
+pub use system::{TissueConfig, TissuePart, TissueStepOptions, TissueStepStats, TissueSystem};
+pub use volume::{VolumeWorkspace, restore_volume};

@@ -1,0 +1,56 @@
+//! Incompressibility (paper §3.4): translate the free surface nodes along their normals, all
+//! by the same amount, back to the rest volume V₀.
+
+use glam::DVec3;
+
+use super::mesh::TissueMesh;
+
+/// Scratch for [`restore_volume`].
+#[derive(Clone, Debug, Default)]
+pub struct VolumeWorkspace {
+    normals: Vec<DVec3>,
+    gradient: Vec<DVec3>,
+}
+
+/// Newton projections of the volume onto V₀ (always the rest volume, so error never
+/// accumulates). Only surface nodes with `movable[i]` move. Stops when |V − V₀|/V₀ < `tolerance`
+/// or after `max_passes`. Returns the final relative error.
+pub fn restore_volume(
+    mesh: &mut TissueMesh,
+    movable: &[bool],
+    tolerance: f64,
+    max_passes: u32,
+    ws: &mut VolumeWorkspace,
+) -> f64 {
+    let v0 = mesh.rest_volume;
+    for _ in 0..max_passes {
+        let v = mesh.volume();
+        if ((v - v0) / v0).abs() < tolerance {
+            break;
+        }
+        mesh.surface_normals(&mut ws.normals);
+        // ∂V/∂xᵢ = (1/6) Σ over triangles (i, j, k) of xⱼ × xₖ.
+        ws.gradient.clear();
+        ws.gradient.resize(mesh.surface_count, DVec3::ZERO);
+        for t in &mesh.triangles {
+            let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+            ws.gradient[t[0] as usize] += b.cross(c) / 6.0;
+            ws.gradient[t[1] as usize] += c.cross(a) / 6.0;
+            ws.gradient[t[2] as usize] += a.cross(b) / 6.0;
+        }
+        let slope: f64 = (0..mesh.surface_count)
+            .filter(|&i| movable[i])
+            .map(|i| ws.gradient[i].dot(ws.normals[i]))
+            .sum();
+        if slope.abs() < 1e-18 {
+            break;
+        }
+        let delta = (v0 - v) / slope;
+        for i in 0..mesh.surface_count {
+            if movable[i] {
+                mesh.positions[i] += ws.normals[i] * delta;
+            }
+        }
+    }
+    mesh.volume_error()
+}

@@ -1,0 +1,266 @@
+//! Soft tissue: generation, rigid follow, prisms, contact in a fist, volume, convergence.
+
+use bevy_hand::anatomy::{Digit, HandModel};
+use bevy_hand::collision::Prism;
+use bevy_hand::skeleton::{
+    AngleTable, BonePose, ForceTransition, Preset, SolverOptions, bone_layout, pose_hand,
+    solve_hand,
+};
+use bevy_hand::tissue::{
+    EllipsoidSpec, Integrator, IntegratorWorkspace, TissueConfig, TissueMaterial, TissueMesh,
+    TissueStepOptions, TissueStepStats, TissueSystem, substep,
+};
+use glam::DVec3;
+
+struct Rig {
+    model: HandModel,
+    tissue: TissueSystem,
+    angles: AngleTable,
+    poses: Vec<BonePose>,
+    previous: Vec<BonePose>,
+    drive: ForceTransition,
+}
+
+impl Rig {
+    fn new(config: &TissueConfig) -> Self {
+        let model = HandModel::generic();
+        let layout = bone_layout(&model);
+        let tissue = TissueSystem::for_hand(&model, &layout, config);
+        let mut poses = vec![BonePose::default(); layout.len()];
+        pose_hand(&model, &AngleTable::default(), &mut poses);
+        Self {
+            model,
+            tissue,
+            angles: AngleTable::default(),
+            previous: poses.clone(),
+            poses,
+            drive: ForceTransition::default(),
+        }
+    }
+
+    fn step(&mut self, options: &TissueStepOptions) -> TissueStepStats {
+        let forces = *self.drive.advance(0.01);
+        self.angles = solve_hand(
+            &self.model,
+            &forces,
+            &self.angles,
+            &SolverOptions::default(),
+        )
+        .angles;
+        self.previous.clone_from(&self.poses);
+        pose_hand(&self.model, &self.angles, &mut self.poses);
+        self.tissue.step(&self.previous, &self.poses, 0.01, options)
+    }
+}
+
+#[test]
+fn the_default_hand_has_about_700_nodes() {
+    let rig = Rig::new(&TissueConfig::default());
+    let nodes = rig.tissue.node_count();
+    assert!((650..=750).contains(&nodes), "{nodes} nodes");
+    assert_eq!(rig.tissue.parts.len(), 15, "14 pulps and the palm");
+    for part in &rig.tissue.parts {
+        let m = &part.mesh;
+        assert!(m.rest_volume > 0.0);
+        assert!(
+            m.attached.iter().any(|&a| a),
+            "every mesh is attached to its bone"
+        );
+        assert!(m.attached.iter().any(|&a| !a));
+    }
+    println!("{nodes} nodes, {} springs", rig.tissue.spring_count());
+}
+
+#[test]
+fn resolution_scales_past_50k_nodes() {
+    let config = TissueConfig {
+        resolution: 9,
+        ..Default::default()
+    };
+    let model = HandModel::generic();
+    let tissue = TissueSystem::for_hand(&model, &bone_layout(&model), &config);
+    assert!(tissue.node_count() >= 50_000, "{}", tissue.node_count());
+}
+
+#[test]
+fn rigid_follow_keeps_the_shape_exactly_when_nothing_collides() {
+    // Index tissue only: nothing to collide with, flexion within range.
+    let mut config = TissueConfig {
+        palm: false,
+        ..Default::default()
+    };
+    config.digits = [false, true, false, false, false];
+    let mut rig = Rig::new(&config);
+    // Only the proximal pulp: the middle one would touch it as the PIP flexes.
+    rig.tissue.parts.truncate(1);
+    let before: Vec<Vec<DVec3>> = rig
+        .tissue
+        .parts
+        .iter()
+        .map(|p| p.mesh.positions.clone())
+        .collect();
+    let mut target = Preset::Rest.forces();
+    target[Digit::Index.index()] = [0.0; 7];
+    target[Digit::Index.index()][3] = 0.6;
+    rig.drive.retarget(&target, 0.1).unwrap();
+    for _ in 0..20 {
+        let stats = rig.step(&TissueStepOptions::default());
+        assert_eq!(stats.contacts, 0);
+    }
+    for (part, old) in rig.tissue.parts.iter().zip(&before) {
+        assert_eq!(
+            &part.mesh.positions, old,
+            "shape in the bone frame is unchanged"
+        );
+        assert!(part.sleeping);
+    }
+}
+
+#[test]
+fn prism_contains_inside_points_and_rejects_outside_degenerate_and_inverted_cases() {
+    let top = [
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(1.0, 0.0, 0.0),
+        DVec3::new(0.0, 1.0, 0.0),
+    ];
+    let bottom = top.map(|p| p - DVec3::Z * 0.5);
+    let prism = Prism { top, bottom };
+    assert!(prism.normal().z > 0.99);
+    assert!(prism.contains(DVec3::new(0.2, 0.2, -0.25)));
+    assert!((prism.depth(DVec3::new(0.2, 0.2, -0.25)) - 0.25).abs() < 1e-12);
+    assert!(!prism.contains(DVec3::new(0.2, 0.2, 0.1)), "above the top");
+    assert!(
+        !prism.contains(DVec3::new(0.2, 0.2, -0.6)),
+        "below the bottom"
+    );
+    assert!(
+        !prism.contains(DVec3::new(0.8, 0.8, -0.25)),
+        "outside the side faces"
+    );
+    // Degenerate: a zero-area triangle, and a zero-thickness layer.
+    let flat = Prism {
+        top: [top[0], top[1], top[1] * 0.5],
+        bottom: [bottom[0], bottom[1], bottom[1] * 0.5],
+    };
+    assert!(!flat.contains(DVec3::new(0.25, 0.0, -0.25)));
+    let thin = Prism { top, bottom: top };
+    assert!(!thin.contains(DVec3::new(0.2, 0.2, 0.0)));
+    // Inverted: the inner layer crossed above the outer one still bounds the same slab.
+    let inverted = Prism {
+        top,
+        bottom: top.map(|p| p + DVec3::Z * 0.5),
+    };
+    assert!(inverted.contains(DVec3::new(0.2, 0.2, 0.25)));
+    assert!(!inverted.contains(DVec3::new(0.2, 0.2, -0.25)));
+}
+
+#[test]
+fn in_a_fist_penetration_stays_below_0_05_mm_and_volume_within_1e_3() {
+    let mut rig = Rig::new(&TissueConfig::default());
+    rig.drive.retarget(&Preset::Fist.forces(), 0.4).unwrap();
+    let options = TissueStepOptions::default();
+    let mut max_before: f64 = 0.0;
+    let mut contacts = 0;
+    for step in 0..60 {
+        let s = rig.step(&options);
+        max_before = max_before.max(s.max_penetration_before);
+        contacts = contacts.max(s.contacts);
+        if step % 10 == 0 {
+            println!(
+                "step {step}: contacts {} before {:.4} mm after {:.4} mm vol {:.2e} sub {}x{}",
+                s.contacts,
+                s.max_penetration_before * 1e3,
+                s.max_penetration_after * 1e3,
+                s.max_volume_error,
+                s.collision_substeps,
+                s.integration_substeps
+            );
+        }
+        assert!(
+            s.max_penetration_after <= 0.05e-3,
+            "step {step}: {} m after resolution",
+            s.max_penetration_after
+        );
+        assert!(
+            s.max_volume_error <= 1e-3,
+            "step {step}: volume error {}",
+            s.max_volume_error
+        );
+    }
+    assert!(
+        contacts > 10,
+        "a fist presses tissue together: {contacts} contacts"
+    );
+    assert!(
+        max_before > 0.1e-3,
+        "there was real penetration to resolve: {max_before}"
+    );
+    println!(
+        "fist: up to {contacts} contact nodes, {:.3} mm deepest before resolution",
+        max_before * 1e3
+    );
+}
+
+fn test_mesh() -> TissueMesh {
+    let spec = EllipsoidSpec {
+        centre: DVec3::ZERO,
+        radii: DVec3::new(0.01, 0.006, 0.007),
+        rings: 3,
+        segments: 6,
+        attach_above_y: 0.003,
+    };
+    let mut mesh = TissueMesh::ellipsoid(&spec, &TissueMaterial::default());
+    // A smooth initial deformation: squash along y.
+    for p in mesh.positions.iter_mut() {
+        p.y *= 0.9;
+    }
+    for (i, a) in mesh.attached.iter().enumerate() {
+        if *a {
+            mesh.positions[i] = mesh.rest[i];
+        }
+    }
+    mesh
+}
+
+fn run(integrator: Integrator, h: f64, t_end: f64) -> Vec<DVec3> {
+    let mut mesh = test_mesh();
+    let pinned = mesh.attached.clone();
+    let mut ws = IntegratorWorkspace::default();
+    let steps = (t_end / h).round() as usize;
+    for _ in 0..steps {
+        substep(&mut mesh, &pinned, integrator, h, &mut ws);
+    }
+    mesh.positions
+}
+
+fn rms(a: &[DVec3], b: &[DVec3]) -> f64 {
+    (a.iter()
+        .zip(b)
+        .map(|(x, y)| x.distance_squared(*y))
+        .sum::<f64>()
+        / a.len() as f64)
+        .sqrt()
+}
+
+#[test]
+fn every_integrator_converges_at_its_order_as_dt_halves() {
+    let t_end = 2e-3;
+    let reference = run(Integrator::Rk4, 2.5e-7, t_end);
+    for integrator in Integrator::ALL {
+        let p = integrator.order() as f64;
+        // Steps inside the stable range of every explicit scheme, small enough for the
+        // asymptotic regime.
+        let h0 = if p > 1.0 { 2e-5 } else { 1e-5 };
+        let errors: Vec<f64> = (0..3)
+            .map(|k| rms(&run(integrator, h0 / 2f64.powi(k), t_end), &reference))
+            .collect();
+        for w in errors.windows(2) {
+            let observed = (w[0] / w[1]).log2();
+            assert!(
+                (observed - p).abs() < 0.35,
+                "{}: observed order {observed:.2}, expected {p} (errors {errors:?})",
+                integrator.name()
+            );
+        }
+    }
+}
