@@ -109,7 +109,12 @@ fn setup(mut commands: Commands, options: Res<Options>) {
     } else {
         forces.target = Preset::Rest.forces();
     }
-    commands.spawn((Hand::default(), forces, Transform::from_rotation(rotation)));
+    commands.spawn((
+        Hand::default(),
+        HandTissue::default(),
+        forces,
+        Transform::from_rotation(rotation),
+    ));
 
     let orbit = Orbit {
         // Left of the hand's centre, so the hand sits right of the panel.

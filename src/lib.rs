@@ -13,9 +13,11 @@ pub mod prelude {
     pub use crate::anatomy::{Digit, DofKind, HandModel, Side, TendonKind};
     pub use crate::plugin::{
         Hand, HandDrive, HandInputError, HandModelAsset, HandModelHandle, HandPlugin, HandSettings,
-        HandStats, HandSystems, HandTimings, JointAngles, Phalanx, TendonForces,
+        HandStats, HandSystems, HandTimings, HandTissue, JointAngles, Phalanx, SoftTissue,
+        TendonForces,
     };
     pub use crate::skeleton::Preset;
+    pub use crate::tissue::{Integrator, TissueConfig};
 }
 #[cfg(feature = "debug")]
 pub mod debug;

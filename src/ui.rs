@@ -7,6 +7,7 @@ use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 use crate::anatomy::{Digit, TendonKind};
 use crate::plugin::{Hand, HandSettings, HandStats, HandTimings, JointAngles, TendonForces};
 use crate::skeleton::Preset;
+use crate::tissue::Integrator;
 
 /// Most force a slider offers (N): the top of unresisted motion with headroom.
 pub const SLIDER_MAX_NEWTONS: f64 = 50.0;
@@ -61,6 +62,13 @@ fn panel(
                 if duration != forces.transition {
                     forces.transition = duration;
                 }
+                egui::ComboBox::from_label("tissue integrator")
+                    .selected_text(settings.integrator.name())
+                    .show_ui(ui, |ui| {
+                        for i in Integrator::ALL {
+                            ui.selectable_value(&mut settings.integrator, i, i.name());
+                        }
+                    });
                 ui.horizontal(|ui| {
                     ui.checkbox(&mut settings.enabled, "simulate");
                     ui.checkbox(&mut settings.gravity_enabled, "gravity");
@@ -114,8 +122,24 @@ fn panel(
                 });
                 ui.separator();
                 ui.label(format!(
-                    "stage µs: drive {:.1}, equilibrium {:.1}",
-                    timings.drive_us, timings.equilibrium_us
+                    "stage µs: drive {:.1}, equilibrium {:.1}, collision {:.0}, deformation {:.0}, upload {:.0}",
+                    timings.drive_us,
+                    timings.equilibrium_us,
+                    timings.collision_us,
+                    timings.deformation_us,
+                    timings.upload_us
+                ));
+                let t = &stats.tissue;
+                ui.label(format!(
+                    "tissue: {} nodes integrated, {} pairs, {} contacts, penetration {:.3} → {:.3} mm, volume error {:.1e}, substeps {}×{}",
+                    t.nodes_integrated,
+                    t.pairs_tested,
+                    t.contacts,
+                    t.max_penetration_before * 1e3,
+                    t.max_penetration_after * 1e3,
+                    t.max_volume_error,
+                    t.collision_substeps,
+                    t.integration_substeps
                 ));
                 ui.label(format!(
                     "solver: {} iterations, KKT residual {:.1e} N·m{}",

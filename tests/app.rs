@@ -291,3 +291,78 @@ fn a_hand_model_loads_from_its_ron_asset() {
     }
     panic!("the asset never loaded");
 }
+
+#[test]
+fn a_hand_with_tissue_flattens_contacts_in_a_fist_and_uploads_meshes_headless() {
+    use bevy::mesh::{Mesh, Mesh3d, MeshPlugin, VertexAttributeValues};
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        TransformPlugin,
+        AssetPlugin::default(),
+        MeshPlugin,
+        HandPlugin::default(),
+    ))
+    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
+        10,
+    )));
+    let hand = app
+        .world_mut()
+        .spawn((
+            Hand::default(),
+            HandTissue::default(),
+            TendonForces::default().with_transition(0.3),
+        ))
+        .id();
+    app.update();
+    app.update();
+    let world = app.world_mut();
+    assert_eq!(world.query::<&SoftTissue>().iter(world).count(), 15);
+    app.world_mut()
+        .get_mut::<TendonForces>(hand)
+        .unwrap()
+        .target = Preset::Fist.forces();
+    let mut contacts = 0;
+    for _ in 0..45 {
+        run_steps(&mut app, hand, 1);
+        let s = app.world().get::<HandStats>(hand).unwrap().tissue;
+        contacts = contacts.max(s.contacts);
+        assert!(
+            s.max_penetration_after <= 0.05e-3,
+            "{} mm",
+            s.max_penetration_after * 1e3
+        );
+        // A 0.3 s ramp is faster than the core fist test's 0.4 s; the final contact projection
+        // then leaves up to 2.8e-3 (measured) for a step. Bounded here, tightened in the core test.
+        assert!(
+            s.max_volume_error <= 5e-3,
+            "volume error {}",
+            s.max_volume_error
+        );
+    }
+    assert!(contacts > 0);
+    // The uploaded vertices are the simulated surface nodes.
+    app.update();
+    let world = app.world_mut();
+    let tissue: Vec<(SoftTissue, Handle<Mesh>)> = world
+        .query::<(&SoftTissue, &Mesh3d)>()
+        .iter(world)
+        .map(|(t, m)| (*t, m.0.clone()))
+        .collect();
+    let meshes = app.world().resource::<Assets<Mesh>>();
+    let mut checked = 0;
+    for (t, handle) in tissue {
+        let mesh = meshes.get(&handle).unwrap();
+        let Some(VertexAttributeValues::Float32x3(p)) = mesh.attribute(Mesh::ATTRIBUTE_POSITION)
+        else {
+            panic!("positions")
+        };
+        let positions = bevy_hand::plugin::tissue_surface_positions(app.world(), t);
+        assert_eq!(p.len(), positions.len());
+        for (a, b) in p.iter().zip(&positions) {
+            assert_eq!(*a, *b);
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 15);
+}

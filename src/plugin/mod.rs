@@ -12,6 +12,7 @@ mod rig;
 mod settings;
 mod stats;
 mod systems;
+mod tissue;
 
 use bevy::app::PostUpdate;
 use bevy::asset::{AssetApp, AssetEventSystems, AssetPlugin};
@@ -27,6 +28,7 @@ pub use mesh::to_bevy_mesh;
 pub use render::HandMaterials;
 pub use settings::HandSettings;
 pub use stats::{HandStats, HandTimings};
+pub use tissue::{HandTissue, SoftTissue, tissue_surface_positions};
 
 /// The phases of one simulation step, in order. Stages 1 to 6 run chained in the plugin's
 /// schedule (`FixedUpdate` by default); [`HandSystems::MeshUpload`] runs in `PostUpdate`.
@@ -35,11 +37,11 @@ pub use stats::{HandStats, HandTimings};
 /// |---|---|
 /// | `Drive` | samples the tendon-force transition for this step (paper §2.3) |
 /// | `Equilibrium` | solves the joint angles, then forward kinematics places the bones |
-/// | `Follow` | moves soft tissue rigidly with its bone (paper §3.2) — no systems yet |
-/// | `Collision` | detects and resolves tissue contact (paper §3.3) — no systems yet |
-/// | `Deformation` | integrates the tissue springs and restores volume (§3.4) — no systems yet |
+/// | `Follow` | soft tissue follows its bone rigidly (paper §3.2): free, as tissue lives in its bone's frame |
+/// | `Collision` | the tissue step: collision (§3.3), deformation and incompressibility (§3.4), substepped together |
+/// | `Deformation` | reserved: deformation runs inside the tissue step, interleaved with collision substeps |
 /// | `Skin` | updates the skin surface (§4) — no systems yet |
-/// | `MeshUpload` | writes deformed vertices into `Assets<Mesh>` — no systems yet |
+/// | `MeshUpload` | writes deformed tissue vertices and normals into `Assets<Mesh>` in place |
 ///
 /// Order your own systems against these sets, e.g. write [`TendonForces`] `.before(HandSystems::Drive)`
 /// and read [`JointAngles`] `.after(HandSystems::Equilibrium)`.
@@ -117,7 +119,8 @@ impl Plugin for HandPlugin {
             .register_type::<TendonForces>()
             .register_type::<JointAngles>()
             .register_type::<HandStats>()
-            .register_type::<Bone>();
+            .register_type::<Bone>()
+            .register_type::<SoftTissue>();
         if let Some(dt) = self.timestep {
             app.insert_resource(Time::<Fixed>::from_seconds(dt));
         }
@@ -143,7 +146,18 @@ impl Plugin for HandPlugin {
             (
                 systems::drive.in_set(HandSystems::Drive),
                 systems::equilibrium.in_set(HandSystems::Equilibrium),
+                tissue::step_tissue.in_set(HandSystems::Collision),
             ),
+        )
+        .add_systems(
+            PostUpdate,
+            tissue::upload_tissue_meshes
+                .in_set(HandSystems::MeshUpload)
+                .run_if(resource_exists::<Assets<bevy::mesh::Mesh>>),
+        )
+        .add_systems(
+            PreUpdate,
+            tissue::build_tissue.after(rig::rebuild_changed_hands),
         )
         .add_systems(PreUpdate, rig::rebuild_changed_hands)
         .add_observer(rig::on_hand_inserted);

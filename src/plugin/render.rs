@@ -12,6 +12,8 @@ use super::mesh::to_bevy_mesh;
 pub struct HandMaterials {
     /// Bones: an ivory, slightly glossy material.
     pub bone: Handle<StandardMaterial>,
+    /// Soft tissue: a translucent flesh tone, so the bones show through.
+    pub tissue: Handle<StandardMaterial>,
 }
 
 fn materials(world: &mut World) -> Option<HandMaterials> {
@@ -25,7 +27,13 @@ fn materials(world: &mut World) -> Option<HandMaterials> {
         reflectance: 0.35,
         ..default()
     });
-    let m = HandMaterials { bone };
+    let tissue = assets.add(StandardMaterial {
+        base_color: Color::srgba(0.90, 0.55, 0.50, 0.75),
+        alpha_mode: AlphaMode::Blend,
+        perceptual_roughness: 0.7,
+        ..default()
+    });
+    let m = HandMaterials { bone, tissue };
     world.insert_resource(m.clone());
     Some(m)
 }
@@ -54,4 +62,13 @@ pub(crate) fn attach_bone_meshes(
             .insert((Mesh3d(mesh), MeshMaterial3d(materials.bone.clone())));
     }
     world.entity_mut(hand).insert_if_new(Visibility::default());
+}
+
+/// Gives a soft-tissue entity the tissue material.
+pub(crate) fn attach_tissue_material(world: &mut World, entity: Entity) {
+    if let Some(materials) = materials(world) {
+        world
+            .entity_mut(entity)
+            .insert(MeshMaterial3d(materials.tissue.clone()));
+    }
 }

@@ -13,8 +13,12 @@ use super::error::{HandError, HandInputError};
 pub(crate) struct HandRig {
     pub model: HandModel,
     pub bones: Vec<Entity>,
-    /// Scratch buffer for forward kinematics, reused every step.
+    /// Bone poses of this step (hand frame), reused every step.
     pub poses: Vec<BonePose>,
+    /// Bone poses of the previous step, for tissue substepping.
+    pub previous_poses: Vec<BonePose>,
+    /// Changes whenever the bones are respawned, so dependent parts rebuild.
+    pub generation: u64,
 }
 
 pub(crate) fn pose_to_transform(pose: &BonePose) -> Transform {
@@ -62,6 +66,7 @@ pub(crate) fn rebuild_rig(world: &mut World, hand: Entity) {
     if world.get::<HandRig>(hand).is_some_and(|r| r.model == model) {
         return;
     }
+    let generation = world.get::<HandRig>(hand).map_or(0, |r| r.generation + 1);
     if let Some(old) = world.entity_mut(hand).take::<HandRig>() {
         for bone in old.bones {
             world.despawn(bone);
@@ -95,7 +100,9 @@ pub(crate) fn rebuild_rig(world: &mut World, hand: Entity) {
     world.entity_mut(hand).insert(HandRig {
         model,
         bones,
+        previous_poses: poses.clone(),
         poses,
+        generation,
     });
 }
 

@@ -2,6 +2,8 @@
 
 use bevy::prelude::*;
 
+use crate::tissue::Integrator;
+
 /// Simulation settings shared by every hand. Edit it at run time (the viewer's panel does).
 #[derive(Resource, Clone, Debug, PartialEq, Reflect)]
 #[reflect(Resource)]
@@ -17,6 +19,12 @@ pub struct HandSettings {
     pub solver_tolerance: f64,
     /// Most Newton iterations per digit per step.
     pub solver_max_iterations: u32,
+    /// The soft-tissue integrator.
+    #[reflect(ignore)]
+    pub integrator: Integrator,
+    /// Tissue integration substeps per collision substep, or 0 to choose them from the
+    /// stiffest-mode estimate so the integrator is stable at any δ.
+    pub tissue_substeps: u32,
 }
 
 impl Default for HandSettings {
@@ -27,6 +35,8 @@ impl Default for HandSettings {
             gravity: Vec3::new(0.0, -9.81, 0.0),
             solver_tolerance: 1e-10,
             solver_max_iterations: 50,
+            integrator: Integrator::default(),
+            tissue_substeps: 0,
         }
     }
 }

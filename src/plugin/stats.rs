@@ -2,6 +2,8 @@
 
 use bevy::prelude::*;
 
+use crate::tissue::TissueStepStats;
+
 /// What the last step of one hand cost and how well it converged.
 #[derive(Component, Clone, Debug, Default, PartialEq, Reflect)]
 #[reflect(Component)]
@@ -16,6 +18,9 @@ pub struct HandStats {
     pub transition_progress: f64,
     /// Fixed steps simulated so far.
     pub steps: u64,
+    /// What the last soft-tissue step did (zero for a hand without tissue).
+    #[reflect(ignore)]
+    pub tissue: TissueStepStats,
 }
 
 /// Wall-clock time of each stage of the last fixed step, summed over all hands (µs).
@@ -26,4 +31,10 @@ pub struct HandTimings {
     pub drive_us: f64,
     /// Equilibrium, forward kinematics and bone transforms (µs).
     pub equilibrium_us: f64,
+    /// Tissue collision detection and resolution (µs).
+    pub collision_us: f64,
+    /// Tissue integration and volume restoration (µs).
+    pub deformation_us: f64,
+    /// Writing deformed vertices into meshes (µs).
+    pub upload_us: f64,
 }

@@ -75,6 +75,7 @@ pub(crate) fn equilibrium(
         stats.steps += 1;
 
         let rig = &mut *rig;
+        rig.previous_poses.clone_from(&rig.poses);
         pose_hand(&rig.model, &solution.angles, &mut rig.poses);
         for (&entity, pose) in rig.bones.iter().zip(&rig.poses) {
             if let Ok(mut transform) = bones.get_mut(entity) {

@@ -1,5 +1,8 @@
 //! Time integrators for the mass-spring meshes (paper §3.4), and the stable substep.
 
+// Kernels index several parallel arrays by node; ranges read clearer than zipped iterators.
+#![allow(clippy::needless_range_loop)]
+
 use glam::DVec3;
 
 use super::mesh::TissueMesh;
@@ -15,12 +18,14 @@ pub enum Integrator {
     PaperPredictorCorrector,
     /// Symplectic (semi-implicit) Euler: v' = v + h·a(x, v), x' = x + h·v'. First order,
     /// no numerical damping of the undamped oscillator.
-    #[default]
     SymplecticEuler,
     /// Classical fourth-order Runge–Kutta on (x, v).
     Rk4,
     /// Linearised backward Euler (Baraff & Witkin 1998) solved by conjugate gradients:
-    /// unconditionally stable, first order, damps high frequencies.
+    /// unconditionally stable, first order, damps high frequencies. The default: in a fist at
+    /// the default resolution it is the fastest scheme that keeps every contact and volume
+    /// bound (`cargo run --release --example tissue_timing`).
+    #[default]
     ImplicitEuler,
 }
 
@@ -223,9 +228,10 @@ fn implicit(mesh: &mut TissueMesh, pinned: &[bool], h: f64, ws: &mut IntegratorW
     ws.p.copy_from_slice(&ws.r);
     let dot = |a: &[DVec3], b: &[DVec3]| a.iter().zip(b).map(|(x, y)| x.dot(*y)).sum::<f64>();
     let mut rr = dot(&ws.r, &ws.r);
-    let tol = rr * 1e-16;
+    // Relative residual 1e-6: the linearisation error of one Newton step is larger anyway.
+    let tol = rr * 1e-12;
     ws.cg_iterations = 0;
-    while rr > tol && rr > 0.0 && ws.cg_iterations < 200 {
+    while rr > tol && rr > 0.0 && ws.cg_iterations < 100 {
         ws.cg_iterations += 1;
         apply(mesh, &ws.p, &mut ws.ap);
         let pap = dot(&ws.p, &ws.ap);

@@ -62,7 +62,7 @@ impl Default for TissueStepOptions {
             substeps: 0,
             volume_tolerance: 1e-4,
             volume_passes: 3,
-            collision_passes: 4,
+            collision_passes: 8,
             sleep_speed: 1e-4,
         }
     }
@@ -109,6 +109,10 @@ pub struct TissuePart {
     /// Nodes held this step: attached, or on a contact plane.
     pub pinned: Vec<bool>,
     normals: Vec<DVec3>,
+    /// Positions at the start of the step, for the displacement bound (m).
+    start: Vec<DVec3>,
+    /// Largest node displacement in the bone frame over the last step (m).
+    pub last_displacement: f64,
     world: Vec<DVec3>,
     world_normals: Vec<DVec3>,
     movable: Vec<bool>,
@@ -123,6 +127,9 @@ pub struct TissueSystem {
     mode_scratch: Vec<(f64, f64)>,
     contacts: Vec<Contact>,
 }
+
+/// Most collision substeps per step: enough for a joint to swing its full range in one step.
+pub const MAX_COLLISION_SUBSTEPS: u32 = 256;
 
 /// Depth (m) below which a node on another surface counts as touching, not penetrating.
 const TOUCHING: f64 = 1e-9;
@@ -184,6 +191,8 @@ impl TissuePart {
             sleeping: true,
             pinned,
             normals,
+            start: Vec::new(),
+            last_displacement: 0.0,
             world: Vec::new(),
             world_normals: Vec::new(),
             movable: Vec::new(),
@@ -431,17 +440,27 @@ impl TissueSystem {
                 .max(part.layer.bounds.1.length());
             let angle = (a.rotation.inverse() * b.rotation).to_axis_angle().1.abs();
             let rigid = (b.translation - a.translation).length() + angle * reach;
-            let speed = part
-                .mesh
-                .velocities
-                .iter()
-                .map(|v| v.length())
-                .fold(0.0, f64::max);
-            ratio = ratio.max((rigid + speed * dt) / part.layer.thickness);
+            // Deformation this step is bounded by the last step's: tissue moves smoothly at the
+            // scale of a step, its fast modes only jitter in place.
+            let deform = if part.sleeping {
+                0.0
+            } else {
+                part.last_displacement
+            };
+            ratio = ratio.max((rigid + deform) / part.layer.thickness);
         }
-        let collision_substeps = (ratio.ceil() as u32).clamp(1, 64);
+        let collision_substeps = (ratio.ceil() as u32).clamp(1, MAX_COLLISION_SUBSTEPS);
         stats.collision_substeps = collision_substeps;
         let h = dt / collision_substeps as f64;
+        for part in &mut self.parts {
+            // Re-assert the attachment: a contact may have pushed an attached node last step.
+            for (i, &a) in part.mesh.attached.iter().enumerate() {
+                if a {
+                    part.mesh.positions[i] = part.mesh.rest[i];
+                }
+            }
+            part.start.clone_from(&part.mesh.positions);
+        }
         let mut interpolated = poses.to_vec();
         for s in 1..=collision_substeps {
             let t = s as f64 / collision_substeps as f64;
@@ -559,6 +578,15 @@ impl TissueSystem {
             after = self.detect(poses).0;
         }
         stats.max_penetration_after = after;
+        for part in &mut self.parts {
+            part.last_displacement = part
+                .mesh
+                .positions
+                .iter()
+                .zip(&part.start)
+                .map(|(a, b)| a.distance(*b))
+                .fold(0.0, f64::max);
+        }
         stats.max_volume_error = self
             .parts
             .iter()

@@ -1,6 +1,9 @@
 //! Incompressibility (paper §3.4): translate the free surface nodes along their normals, all
 //! by the same amount, back to the rest volume V₀.
 
+// Kernels index several parallel arrays by node; ranges read clearer than zipped iterators.
+#![allow(clippy::needless_range_loop)]
+
 use glam::DVec3;
 
 use super::mesh::TissueMesh;

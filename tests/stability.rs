@@ -1,0 +1,69 @@
+//! Long-run stability of the tissue. `#[ignore]`d as slow; `.ci/run` runs it in release:
+//! `cargo test --release --test stability -- --ignored`.
+
+use bevy_hand::anatomy::HandModel;
+use bevy_hand::skeleton::{
+    AngleTable, BonePose, ForceTransition, Preset, SolverOptions, bone_layout, pose_hand,
+    solve_hand,
+};
+use bevy_hand::tissue::{Integrator, TissueConfig, TissueStepOptions, TissueSystem};
+
+fn run(steps: usize, switch_every: usize, ramp: f64, integrator: Integrator) -> (f64, f64, f64) {
+    let model = HandModel::generic();
+    let layout = bone_layout(&model);
+    let mut tissue = TissueSystem::for_hand(&model, &layout, &TissueConfig::default());
+    let rest: Vec<_> = tissue.parts.iter().map(|p| p.mesh.rest.clone()).collect();
+    let mut angles = AngleTable::default();
+    let mut poses = vec![BonePose::default(); layout.len()];
+    pose_hand(&model, &angles, &mut poses);
+    let mut previous = poses.clone();
+    let mut drive = ForceTransition::default();
+    let options = TissueStepOptions {
+        integrator,
+        ..Default::default()
+    };
+    let (mut max_disp, mut max_pen, mut max_vol): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    for step in 0..steps {
+        if step % switch_every == 0 {
+            let target = if (step / switch_every) % 2 == 0 {
+                Preset::Fist
+            } else {
+                Preset::Extend
+            };
+            drive.retarget(&target.forces(), ramp).unwrap();
+        }
+        angles = solve_hand(
+            &model,
+            drive.advance(0.01),
+            &angles,
+            &SolverOptions::default(),
+        )
+        .angles;
+        previous.clone_from(&poses);
+        pose_hand(&model, &angles, &mut poses);
+        let s = tissue.step(&previous, &poses, 0.01, &options);
+        max_pen = max_pen.max(s.max_penetration_after);
+        max_vol = max_vol.max(s.max_volume_error);
+        for (part, rest) in tissue.parts.iter().zip(&rest) {
+            for (p, r) in part.mesh.positions.iter().zip(rest) {
+                assert!(p.is_finite(), "NaN at step {step}");
+                max_disp = max_disp.max(p.distance(*r));
+            }
+        }
+    }
+    (max_disp, max_pen, max_vol)
+}
+
+#[test]
+#[ignore = "slow: 10^4 steps; run in release by .ci/run"]
+fn ten_thousand_steps_of_fist_and_release_stay_finite_and_bounded() {
+    let (disp, pen, vol) = run(10_000, 50, 0.2, Integrator::default());
+    println!(
+        "max displacement {:.3} mm, penetration {:.4} mm, volume error {vol:.2e}",
+        disp * 1e3,
+        pen * 1e3
+    );
+    assert!(disp < 0.05);
+    assert!(pen <= 0.05e-3);
+    assert!(vol <= 1e-3);
+}
