@@ -18,6 +18,6 @@ sleep 1
 mkdir -p docs/images
 for preset in rest fist point pinch extend; do
     DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset "$preset" \
-        --screenshot "docs/images/skeleton_$preset.png"
+        --screenshot "docs/images/hand_$preset.png"
 done
 ls -l docs/images

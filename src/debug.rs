@@ -2,7 +2,7 @@
 
 use bevy::prelude::*;
 
-use crate::plugin::{Bone, Hand, JointAngles, Phalanx};
+use crate::plugin::{Bone, Hand, HandRig, JointAngles, Phalanx, TissueState};
 use crate::skeleton::local_axis;
 
 /// What [`HandDebugPlugin`] draws.
@@ -15,6 +15,14 @@ pub struct HandGizmos {
     pub torques: bool,
     /// Axis length per N·m of torque (m/(N·m)).
     pub torque_scale: f32,
+    /// Edges of every soft-tissue surface.
+    pub tissue_wireframe: bool,
+    /// Every soft-tissue spring.
+    pub tissue_springs: bool,
+    /// The inner edges of the collision prisms (the outer ones are the wireframe).
+    pub tissue_prisms: bool,
+    /// Nodes held on a contact plane this step.
+    pub tissue_contacts: bool,
 }
 
 impl Default for HandGizmos {
@@ -23,6 +31,10 @@ impl Default for HandGizmos {
             joints: true,
             torques: false,
             torque_scale: 0.2,
+            tissue_wireframe: false,
+            tissue_springs: false,
+            tissue_prisms: false,
+            tissue_contacts: true,
         }
     }
 }
@@ -34,7 +46,10 @@ impl Plugin for HandDebugPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<HandGizmos>()
             .register_type::<HandGizmos>()
-            .add_systems(PostUpdate, draw_joints.after(TransformSystems::Propagate));
+            .add_systems(
+                PostUpdate,
+                (draw_joints, draw_tissue).after(TransformSystems::Propagate),
+            );
     }
 }
 
@@ -76,6 +91,68 @@ fn draw_joints(
                 let torque = angles.drive_torque[row][k] as f32;
                 let tip = global.translation() + axis * torque * settings.torque_scale;
                 gizmos.arrow(global.translation(), tip, Color::srgb(0.2, 0.4, 1.0));
+            }
+        }
+    }
+}
+
+fn draw_tissue(
+    settings: Res<HandGizmos>,
+    hands: Query<(&TissueState, &HandRig, &GlobalTransform)>,
+    mut gizmos: Gizmos,
+) {
+    if !(settings.tissue_wireframe
+        || settings.tissue_springs
+        || settings.tissue_prisms
+        || settings.tissue_contacts)
+    {
+        return;
+    }
+    for (state, rig, hand) in &hands {
+        for part in &state.system.parts {
+            let pose = part
+                .bone
+                .and_then(|b| rig.poses.get(b).copied())
+                .unwrap_or_default();
+            let to_world = |p: glam::DVec3| hand.transform_point(pose.transform_point(p).as_vec3());
+            let m = &part.mesh;
+            if settings.tissue_wireframe {
+                for t in &m.triangles {
+                    let [a, b, c] = t.map(|i| to_world(m.positions[i as usize]));
+                    gizmos.linestrip([a, b, c, a], Color::srgb(0.95, 0.7, 0.6));
+                }
+            }
+            if settings.tissue_springs {
+                for s in &m.springs {
+                    let (a, b) = (
+                        to_world(m.positions[s.a as usize]),
+                        to_world(m.positions[s.b as usize]),
+                    );
+                    gizmos.line(a, b, Color::srgba(1.0, 0.9, 0.3, 0.5));
+                }
+            }
+            if settings.tissue_prisms {
+                let mut normals = Vec::new();
+                m.surface_normals(&mut normals);
+                for (i, n) in normals.iter().enumerate() {
+                    let p = m.positions[i];
+                    gizmos.line(
+                        to_world(p),
+                        to_world(p - *n * part.layer.thickness),
+                        Color::srgb(0.4, 0.6, 1.0),
+                    );
+                }
+            }
+            if settings.tissue_contacts {
+                for (i, (&pinned, &attached)) in part.pinned.iter().zip(&m.attached).enumerate() {
+                    if pinned && !attached && i < m.surface_count {
+                        gizmos.sphere(
+                            Isometry3d::from_translation(to_world(m.positions[i])),
+                            0.0008,
+                            Color::srgb(1.0, 0.1, 0.1),
+                        );
+                    }
+                }
             }
         }
     }

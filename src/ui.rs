@@ -78,6 +78,14 @@ fn panel(
                     ui.checkbox(&mut gizmos.joints, "joint gizmos");
                     ui.checkbox(&mut gizmos.torques, "torque gizmos");
                 });
+                #[cfg(feature = "debug")]
+                ui.horizontal_wrapped(|ui| {
+                    ui.label("tissue:");
+                    ui.checkbox(&mut gizmos.tissue_wireframe, "wireframe");
+                    ui.checkbox(&mut gizmos.tissue_springs, "springs");
+                    ui.checkbox(&mut gizmos.tissue_prisms, "prisms");
+                    ui.checkbox(&mut gizmos.tissue_contacts, "contacts");
+                });
                 ui.separator();
                 for digit in Digit::ALL {
                     let model = hand.model.digit(digit);
@@ -131,7 +139,7 @@ fn panel(
                 ));
                 let t = &stats.tissue;
                 ui.label(format!(
-                    "tissue: {} nodes integrated, {} pairs, {} contacts, penetration {:.3} → {:.3} mm, volume error {:.1e}, substeps {}×{}",
+                    "tissue: {} nodes integrated, {} pairs, {} contacts, penetration {:.3} -> {:.3} mm, volume error {:.1e}, substeps {}×{}",
                     t.nodes_integrated,
                     t.pairs_tested,
                     t.contacts,

@@ -366,3 +366,35 @@ fn a_hand_with_tissue_flattens_contacts_in_a_fist_and_uploads_meshes_headless() 
     }
     assert_eq!(checked, 15);
 }
+
+#[test]
+fn stage_times_and_tissue_statistics_are_published_as_diagnostics() {
+    use bevy::diagnostic::DiagnosticsStore;
+    use bevy_hand::plugin::HandDiagnostics;
+    let mut app = app();
+    let hand = app
+        .world_mut()
+        .spawn((Hand::default(), HandTissue::default()))
+        .id();
+    app.update();
+    app.world_mut()
+        .get_mut::<TendonForces>(hand)
+        .unwrap()
+        .target = Preset::Fist.forces();
+    run_steps(&mut app, hand, 40);
+    let store = app.world().resource::<DiagnosticsStore>();
+    let eq = store
+        .get(&HandDiagnostics::EQUILIBRIUM_US)
+        .and_then(|d| d.value())
+        .unwrap();
+    assert!(eq > 0.0);
+    let contacts = store
+        .get(&HandDiagnostics::CONTACTS)
+        .and_then(|d| d.value())
+        .unwrap();
+    assert_eq!(
+        contacts,
+        app.world().get::<HandStats>(hand).unwrap().tissue.contacts as f64
+    );
+    assert!(contacts > 0.0, "a fist has tissue contacts");
+}

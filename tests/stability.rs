@@ -24,8 +24,8 @@ fn run(steps: usize, switch_every: usize, ramp: f64, integrator: Integrator) -> 
     };
     let (mut max_disp, mut max_pen, mut max_vol): (f64, f64, f64) = (0.0, 0.0, 0.0);
     for step in 0..steps {
-        if step % switch_every == 0 {
-            let target = if (step / switch_every) % 2 == 0 {
+        if step.is_multiple_of(switch_every) {
+            let target = if (step / switch_every).is_multiple_of(2) {
                 Preset::Fist
             } else {
                 Preset::Extend
@@ -59,11 +59,14 @@ fn run(steps: usize, switch_every: usize, ramp: f64, integrator: Integrator) -> 
 fn ten_thousand_steps_of_fist_and_release_stay_finite_and_bounded() {
     let (disp, pen, vol) = run(10_000, 50, 0.2, Integrator::default());
     println!(
-        "max displacement {:.3} mm, penetration {:.4} mm, volume error {vol:.2e}",
+        "max displacement {:.3} mm, max penetration after {:.4} mm, max volume error {vol:.2e}",
         disp * 1e3,
         pen * 1e3
     );
-    assert!(disp < 0.05);
-    assert!(pen <= 0.05e-3);
-    assert!(vol <= 1e-3);
+    assert!(
+        disp < 0.05,
+        "a node moved {disp} m from rest in its bone frame"
+    );
+    assert!(pen <= 0.05e-3, "penetration after resolution {pen} m");
+    assert!(vol <= 1e-3, "volume error {vol}");
 }

@@ -4,6 +4,7 @@
 
 mod asset;
 mod components;
+mod diagnostics;
 mod error;
 mod mesh;
 #[cfg(feature = "render")]
@@ -22,6 +23,7 @@ use bevy::prelude::*;
 
 pub use asset::{HandModelAsset, HandModelHandle, HandModelLoader, HandModelLoaderError};
 pub use components::{Bone, Hand, HandDrive, JointAngles, Phalanx, TendonForces};
+pub use diagnostics::HandDiagnostics;
 pub use error::{HandError, HandInputError};
 pub use mesh::to_bevy_mesh;
 #[cfg(feature = "render")]
@@ -29,6 +31,8 @@ pub use render::HandMaterials;
 pub use settings::HandSettings;
 pub use stats::{HandStats, HandTimings};
 pub use tissue::{HandTissue, SoftTissue, tissue_surface_positions};
+#[cfg(feature = "debug")]
+pub(crate) use {rig::HandRig, tissue::TissueState};
 
 /// The phases of one simulation step, in order. Stages 1 to 6 run chained in the plugin's
 /// schedule (`FixedUpdate` by default); [`HandSystems::MeshUpload`] runs in `PostUpdate`.
@@ -121,6 +125,7 @@ impl Plugin for HandPlugin {
             .register_type::<HandStats>()
             .register_type::<Bone>()
             .register_type::<SoftTissue>();
+        diagnostics::register(app);
         if let Some(dt) = self.timestep {
             app.insert_resource(Time::<Fixed>::from_seconds(dt));
         }
@@ -160,6 +165,7 @@ impl Plugin for HandPlugin {
             tissue::build_tissue.after(rig::rebuild_changed_hands),
         )
         .add_systems(PreUpdate, rig::rebuild_changed_hands)
+        .add_systems(self.schedule, diagnostics::publish.after(HandSystems::Skin))
         .add_observer(rig::on_hand_inserted);
 
         if app.is_plugin_added::<AssetPlugin>() {
