@@ -332,8 +332,10 @@ fn a_hand_with_tissue_flattens_contacts_in_a_fist_and_uploads_meshes_headless() 
             "{} mm",
             s.max_penetration_after * 1e3
         );
-        // A 0.3 s ramp is faster than the core fist test's 0.4 s; the final contact projection
-        // then leaves up to 2.8e-3 (measured) for a step. Bounded here, tightened in the core test.
+        // This 0.3 s ramp is faster than the core fist test's 0.4 s: on one early step a small
+        // distal pulp has most surface nodes attached or held in contact, so the volume
+        // projection, which moves only the free ones, leaves 2.8e-3 (measured). Bounded here;
+        // the 1e-3 bound is asserted in tests/tissue.rs.
         assert!(
             s.max_volume_error <= 5e-3,
             "volume error {}",
