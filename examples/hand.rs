@@ -6,7 +6,8 @@
 //! cargo run --release --features viewer --example hand -- --preset fist --screenshot fist.png
 //! ```
 //!
-//! Drag with the left mouse button to orbit, scroll to zoom.
+//! Drag with the left mouse button to orbit, scroll to zoom. Options: `--preset NAME`,
+//! `--screenshot FILE`, `--frames N`, `--yaw RAD`, `--pitch RAD`, `--wireframe`.
 
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
@@ -25,11 +26,18 @@ struct Options {
     screenshot: Option<String>,
     /// Frames to wait before the screenshot, so the pipelines have compiled.
     frames: u32,
+    /// Camera yaw and pitch about the hand (rad).
+    yaw: f32,
+    pitch: f32,
+    /// Start with the tissue wireframe gizmo on.
+    wireframe: bool,
 }
 
 fn options() -> Options {
     let mut o = Options {
         frames: 150,
+        yaw: 0.5,
+        pitch: 0.2,
         ..default()
     };
     let mut args = std::env::args().skip(1);
@@ -45,6 +53,9 @@ fn options() -> Options {
             }
             "--screenshot" => o.screenshot = args.next(),
             "--frames" => o.frames = args.next().and_then(|s| s.parse().ok()).unwrap_or(150),
+            "--yaw" => o.yaw = args.next().and_then(|s| s.parse().ok()).unwrap_or(o.yaw),
+            "--pitch" => o.pitch = args.next().and_then(|s| s.parse().ok()).unwrap_or(o.pitch),
+            "--wireframe" => o.wireframe = true,
             other => {
                 eprintln!("unknown argument {other:?}");
                 std::process::exit(2);
@@ -98,7 +109,12 @@ impl Orbit {
     }
 }
 
-fn setup(mut commands: Commands, options: Res<Options>) {
+fn setup(
+    mut commands: Commands,
+    options: Res<Options>,
+    mut gizmos: ResMut<bevy_hand::debug::HandGizmos>,
+) {
+    gizmos.tissue_wireframe = options.wireframe;
     // Hand upright, palm towards the camera: hand +X (fingers) → world +Y, hand +Y (dorsal) →
     // world −Z. For a right hand the thumb is then on the viewer's right.
     let rotation = Quat::from_mat3(&Mat3::from_cols(Vec3::Y, Vec3::NEG_Z, Vec3::NEG_X));
@@ -120,8 +136,8 @@ fn setup(mut commands: Commands, options: Res<Options>) {
         // Left of the hand's centre, so the hand sits right of the panel.
         focus: Vec3::new(0.035, 0.09, 0.0),
         distance: 0.34,
-        yaw: 0.5,
-        pitch: 0.2,
+        yaw: options.yaw,
+        pitch: options.pitch,
     };
     commands.spawn((Camera3d::default(), orbit.transform(), orbit));
     commands.spawn((

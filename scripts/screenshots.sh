@@ -20,4 +20,7 @@ for preset in rest fist point pinch extend; do
     DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset "$preset" \
         --screenshot "docs/images/hand_$preset.png"
 done
+# The fist seen from the thumb side, with the tissue wireframe: the contacts flatten.
+DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset fist --yaw 1.75 --pitch 0.1 \
+    --wireframe --screenshot docs/images/hand_fist_contacts.png
 ls -l docs/images
