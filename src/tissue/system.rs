@@ -126,6 +126,8 @@ pub struct TissueSystem {
     volume_ws: VolumeWorkspace,
     mode_scratch: Vec<(f64, f64)>,
     contacts: Vec<Contact>,
+    /// Bone poses of the current collision substep, reused.
+    interpolated: Vec<BonePose>,
 }
 
 /// Most collision substeps per step: enough for a joint to swing its full range in one step.
@@ -201,6 +203,23 @@ impl TissuePart {
     }
 }
 
+impl TissuePart {
+    /// Projects the volume back to V₀ moving only the free surface nodes (not attached, not
+    /// held on a contact plane), as the paper prescribes.
+    fn restore_free_volume(&mut self, options: &TissueStepOptions, ws: &mut VolumeWorkspace) {
+        self.movable.clear();
+        self.movable
+            .extend((0..self.mesh.surface_count).map(|i| !self.pinned[i]));
+        restore_volume(
+            &mut self.mesh,
+            &self.movable,
+            options.volume_tolerance,
+            options.volume_passes,
+            ws,
+        );
+    }
+}
+
 /// Smallest distance from a surface node to its inner-shell node (m).
 fn mesh_half_thickness(mesh: &TissueMesh) -> f64 {
     (0..mesh.surface_count)
@@ -254,6 +273,7 @@ impl TissueSystem {
             volume_ws: VolumeWorkspace::default(),
             mode_scratch: Vec::new(),
             contacts: Vec::new(),
+            interpolated: Vec::new(),
         }
     }
 
@@ -461,7 +481,9 @@ impl TissueSystem {
             }
             part.start.clone_from(&part.mesh.positions);
         }
-        let mut interpolated = poses.to_vec();
+        let mut interpolated = std::mem::take(&mut self.interpolated);
+        interpolated.clear();
+        interpolated.extend_from_slice(poses);
         for s in 1..=collision_substeps {
             let t = s as f64 / collision_substeps as f64;
             for (k, p) in interpolated.iter_mut().enumerate() {
@@ -512,16 +534,7 @@ impl TissueSystem {
                         &mut self.integrator_ws,
                     );
                 }
-                part.movable.clear();
-                part.movable
-                    .extend((0..part.mesh.surface_count).map(|i| !part.pinned[i]));
-                restore_volume(
-                    &mut part.mesh,
-                    &part.movable,
-                    options.volume_tolerance,
-                    options.volume_passes,
-                    &mut self.volume_ws,
-                );
+                part.restore_free_volume(options, &mut self.volume_ws);
                 stats.nodes_integrated += part.mesh.node_count();
                 let touching = part
                     .pinned
@@ -539,6 +552,7 @@ impl TissueSystem {
             }
             stats.deformation_us += start.elapsed().as_secs_f64() * 1e6;
         }
+        self.interpolated = interpolated;
         // Deformation and the volume projection move free nodes near a contact; project once
         // more so the step ends without interpenetration.
         self.update_world(poses);
@@ -550,20 +564,8 @@ impl TissueSystem {
                 break;
             }
             self.resolve(poses);
-            for part in &mut self.parts {
-                if part.sleeping {
-                    continue;
-                }
-                part.movable.clear();
-                part.movable
-                    .extend((0..part.mesh.surface_count).map(|i| !part.pinned[i]));
-                restore_volume(
-                    &mut part.mesh,
-                    &part.movable,
-                    options.volume_tolerance,
-                    options.volume_passes,
-                    &mut self.volume_ws,
-                );
+            for part in self.parts.iter_mut().filter(|p| !p.sleeping) {
+                part.restore_free_volume(options, &mut self.volume_ws);
             }
             self.update_world(poses);
             after = self.detect(poses).0;
