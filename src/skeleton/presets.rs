@@ -6,7 +6,7 @@ use super::tables::ForceTable;
 
 /// A named pose, given as the tendon forces that produce it. The forces were worked out from
 /// the generic model's moment arms and stiffness by solving τ = k·a for the wanted angles.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Preset {
     /// Relaxed: a little tone in the flexors gives the natural resting curl (about 15–25°).
     Rest,

@@ -9,7 +9,9 @@ use super::mesh::TissueMesh;
 use super::springs::{spring_forces, stiffness_damping_product};
 
 /// How the tissue springs are integrated.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
 pub enum Integrator {
     /// The paper's predictor-corrector, read plainly: predict with an explicit Euler step,
     /// evaluate the spring forces at the prediction, then take a second Euler step from the
