@@ -9,7 +9,7 @@ use bevy::prelude::*;
 use glam::DVec3;
 
 use crate::skeleton::bone_layout;
-use crate::tissue::{TissueConfig, TissueStepOptions, TissueStepStats, TissueSystem};
+use crate::tissue::{TissueConfig, TissueStepOptions, TissueSystem};
 
 use super::rig::HandRig;
 use super::settings::HandSettings;
@@ -41,7 +41,6 @@ pub(crate) struct TissueState {
     pub config: TissueConfig,
     /// The [`HandRig::generation`] it was built for.
     pub generation: u64,
-    pub last: TissueStepStats,
 }
 
 fn surface_mesh(part: &crate::tissue::TissuePart) -> Mesh {
@@ -129,7 +128,6 @@ pub(crate) fn build_tissue(world: &mut World) {
             system,
             config,
             generation,
-            last: TissueStepStats::default(),
         });
     }
 }
@@ -160,7 +158,6 @@ pub(crate) fn step_tissue(
         collision += s.collision_us;
         deformation += s.deformation_us;
         stats.tissue = s;
-        state.last = s;
     }
     timings.collision_us = collision;
     timings.deformation_us = deformation;
