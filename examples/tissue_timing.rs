@@ -6,11 +6,9 @@
 //! ```
 
 use bevy_hand::anatomy::HandModel;
-use bevy_hand::skeleton::{
-    AngleTable, BonePose, ForceTransition, Preset, SolverOptions, bone_layout, pose_hand,
-    solve_hand,
-};
-use bevy_hand::tissue::{Integrator, TissueConfig, TissueStepOptions, TissueSystem};
+use bevy_hand::simulation::HandSimulation;
+use bevy_hand::skeleton::Preset;
+use bevy_hand::tissue::{Integrator, TissueConfig, TissueStepOptions};
 
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -19,13 +17,13 @@ fn median(v: &mut [f64]) -> f64 {
 
 fn main() {
     let model = HandModel::generic();
-    let layout = bone_layout(&model);
     println!(
         "integrator                  phase  collision µs  deformation µs  substeps (collision × integration)  contacts  max penetration after (mm)  max volume error"
     );
     for integrator in Integrator::ALL {
-        let mut tissue = TissueSystem::for_hand(&model, &layout, &TissueConfig::default());
+        let mut sim = HandSimulation::new(model.clone(), Some(&TissueConfig::default()));
         if integrator == Integrator::ALL[0] {
+            let tissue = sim.tissue.as_ref().expect("tissue");
             println!(
                 "# {} nodes, {} springs, {} meshes",
                 tissue.node_count(),
@@ -37,27 +35,13 @@ fn main() {
             integrator,
             ..Default::default()
         };
-        let mut angles = AngleTable::default();
-        let mut poses = vec![BonePose::default(); layout.len()];
-        pose_hand(&model, &angles, &mut poses);
-        let mut previous = poses.clone();
-        let mut drive = ForceTransition::default();
-        drive.retarget(&Preset::Fist.forces(), 0.3).unwrap();
+        sim.drive.retarget(&Preset::Fist.forces(), 0.3).unwrap();
         for (phase, steps) in [("ramp", 30), ("hold", 50)] {
             let (mut col, mut def) = (Vec::new(), Vec::new());
             let (mut sub_c, mut sub_i, mut contacts) = (0, 0, 0);
             let (mut pen, mut vol): (f64, f64) = (0.0, 0.0);
             for _ in 0..steps {
-                angles = solve_hand(
-                    &model,
-                    drive.advance(0.01),
-                    &angles,
-                    &SolverOptions::default(),
-                )
-                .angles;
-                previous.clone_from(&poses);
-                pose_hand(&model, &angles, &mut poses);
-                let s = tissue.step(&previous, &poses, 0.01, &options);
+                let (_, s) = sim.step(0.01, &options);
                 col.push(s.collision_us);
                 def.push(s.deformation_us);
                 sub_c = sub_c.max(s.collision_substeps);

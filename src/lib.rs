@@ -5,6 +5,7 @@ pub mod anatomy;
 pub mod collision;
 pub mod geometry;
 pub mod plugin;
+pub mod simulation;
 pub mod skeleton;
 pub mod tissue;
 

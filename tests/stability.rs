@@ -2,22 +2,20 @@
 //! `cargo test --release --test stability -- --ignored`.
 
 use bevy_hand::anatomy::HandModel;
-use bevy_hand::skeleton::{
-    AngleTable, BonePose, ForceTransition, Preset, SolverOptions, bone_layout, pose_hand,
-    solve_hand,
-};
-use bevy_hand::tissue::{Integrator, TissueConfig, TissueStepOptions, TissueSystem};
+use bevy_hand::simulation::HandSimulation;
+use bevy_hand::skeleton::Preset;
+use bevy_hand::tissue::{Integrator, TissueConfig, TissueStepOptions};
 
 fn run(steps: usize, switch_every: usize, ramp: f64, integrator: Integrator) -> (f64, f64, f64) {
-    let model = HandModel::generic();
-    let layout = bone_layout(&model);
-    let mut tissue = TissueSystem::for_hand(&model, &layout, &TissueConfig::default());
-    let rest: Vec<_> = tissue.parts.iter().map(|p| p.mesh.rest.clone()).collect();
-    let mut angles = AngleTable::default();
-    let mut poses = vec![BonePose::default(); layout.len()];
-    pose_hand(&model, &angles, &mut poses);
-    let mut previous = poses.clone();
-    let mut drive = ForceTransition::default();
+    let mut sim = HandSimulation::new(HandModel::generic(), Some(&TissueConfig::default()));
+    let rest: Vec<_> = sim
+        .tissue
+        .as_ref()
+        .unwrap()
+        .parts
+        .iter()
+        .map(|p| p.mesh.rest.clone())
+        .collect();
     let options = TissueStepOptions {
         integrator,
         ..Default::default()
@@ -30,21 +28,12 @@ fn run(steps: usize, switch_every: usize, ramp: f64, integrator: Integrator) -> 
             } else {
                 Preset::Extend
             };
-            drive.retarget(&target.forces(), ramp).unwrap();
+            sim.drive.retarget(&target.forces(), ramp).unwrap();
         }
-        angles = solve_hand(
-            &model,
-            drive.advance(0.01),
-            &angles,
-            &SolverOptions::default(),
-        )
-        .angles;
-        previous.clone_from(&poses);
-        pose_hand(&model, &angles, &mut poses);
-        let s = tissue.step(&previous, &poses, 0.01, &options);
+        let (_, s) = sim.step(0.01, &options);
         max_pen = max_pen.max(s.max_penetration_after);
         max_vol = max_vol.max(s.max_volume_error);
-        for (part, rest) in tissue.parts.iter().zip(&rest) {
+        for (part, rest) in sim.tissue.as_ref().unwrap().parts.iter().zip(&rest) {
             for (p, r) in part.mesh.positions.iter().zip(rest) {
                 assert!(p.is_finite(), "NaN at step {step}");
                 max_disp = max_disp.max(p.distance(*r));

@@ -2,64 +2,30 @@
 
 use bevy_hand::anatomy::{Digit, HandModel};
 use bevy_hand::collision::Prism;
-use bevy_hand::skeleton::{
-    AngleTable, BonePose, ForceTransition, Preset, SolverOptions, bone_layout, pose_hand,
-    solve_hand,
-};
+use bevy_hand::simulation::HandSimulation;
+use bevy_hand::skeleton::{Preset, bone_layout};
 use bevy_hand::tissue::{
     EllipsoidSpec, Integrator, IntegratorWorkspace, TissueConfig, TissueMaterial, TissueMesh,
-    TissueStepOptions, TissueStepStats, TissueSystem, substep,
+    TissueStepOptions, TissueSystem, substep,
 };
 use glam::DVec3;
 
-struct Rig {
-    model: HandModel,
-    tissue: TissueSystem,
-    angles: AngleTable,
-    poses: Vec<BonePose>,
-    previous: Vec<BonePose>,
-    drive: ForceTransition,
+/// A hand with tissue, driven through the core's [`HandSimulation`].
+fn rig(config: &TissueConfig) -> HandSimulation {
+    HandSimulation::new(HandModel::generic(), Some(config))
 }
 
-impl Rig {
-    fn new(config: &TissueConfig) -> Self {
-        let model = HandModel::generic();
-        let layout = bone_layout(&model);
-        let tissue = TissueSystem::for_hand(&model, &layout, config);
-        let mut poses = vec![BonePose::default(); layout.len()];
-        pose_hand(&model, &AngleTable::default(), &mut poses);
-        Self {
-            model,
-            tissue,
-            angles: AngleTable::default(),
-            previous: poses.clone(),
-            poses,
-            drive: ForceTransition::default(),
-        }
-    }
-
-    fn step(&mut self, options: &TissueStepOptions) -> TissueStepStats {
-        let forces = *self.drive.advance(0.01);
-        self.angles = solve_hand(
-            &self.model,
-            &forces,
-            &self.angles,
-            &SolverOptions::default(),
-        )
-        .angles;
-        self.previous.clone_from(&self.poses);
-        pose_hand(&self.model, &self.angles, &mut self.poses);
-        self.tissue.step(&self.previous, &self.poses, 0.01, options)
-    }
+fn tissue(sim: &HandSimulation) -> &TissueSystem {
+    sim.tissue.as_ref().expect("the rig has tissue")
 }
 
 #[test]
 fn the_default_hand_has_about_700_nodes() {
-    let rig = Rig::new(&TissueConfig::default());
-    let nodes = rig.tissue.node_count();
+    let rig = rig(&TissueConfig::default());
+    let nodes = tissue(&rig).node_count();
     assert!((650..=750).contains(&nodes), "{nodes} nodes");
-    assert_eq!(rig.tissue.parts.len(), 15, "14 pulps and the palm");
-    for part in &rig.tissue.parts {
+    assert_eq!(tissue(&rig).parts.len(), 15, "14 pulps and the palm");
+    for part in &tissue(&rig).parts {
         let m = &part.mesh;
         assert!(m.rest_volume > 0.0);
         assert!(
@@ -68,7 +34,7 @@ fn the_default_hand_has_about_700_nodes() {
         );
         assert!(m.attached.iter().any(|&a| !a));
     }
-    println!("{nodes} nodes, {} springs", rig.tissue.spring_count());
+    println!("{nodes} nodes, {} springs", tissue(&rig).spring_count());
 }
 
 #[test]
@@ -90,11 +56,10 @@ fn rigid_follow_keeps_the_shape_exactly_when_nothing_collides() {
         ..Default::default()
     };
     config.digits = [false, true, false, false, false];
-    let mut rig = Rig::new(&config);
+    let mut rig = rig(&config);
     // Only the proximal pulp: the middle one would touch it as the PIP flexes.
-    rig.tissue.parts.truncate(1);
-    let before: Vec<Vec<DVec3>> = rig
-        .tissue
+    rig.tissue.as_mut().unwrap().parts.truncate(1);
+    let before: Vec<Vec<DVec3>> = tissue(&rig)
         .parts
         .iter()
         .map(|p| p.mesh.positions.clone())
@@ -104,10 +69,10 @@ fn rigid_follow_keeps_the_shape_exactly_when_nothing_collides() {
     target[Digit::Index.index()][3] = 0.6;
     rig.drive.retarget(&target, 0.1).unwrap();
     for _ in 0..20 {
-        let stats = rig.step(&TissueStepOptions::default());
+        let (_, stats) = rig.step(0.01, &TissueStepOptions::default());
         assert_eq!(stats.contacts, 0);
     }
-    for (part, old) in rig.tissue.parts.iter().zip(&before) {
+    for (part, old) in tissue(&rig).parts.iter().zip(&before) {
         assert_eq!(
             &part.mesh.positions, old,
             "shape in the bone frame is unchanged"
@@ -156,13 +121,13 @@ fn prism_contains_inside_points_and_rejects_outside_degenerate_and_inverted_case
 
 #[test]
 fn in_a_fist_penetration_stays_below_0_05_mm_and_volume_within_1e_3() {
-    let mut rig = Rig::new(&TissueConfig::default());
+    let mut rig = rig(&TissueConfig::default());
     rig.drive.retarget(&Preset::Fist.forces(), 0.4).unwrap();
     let options = TissueStepOptions::default();
     let mut max_before: f64 = 0.0;
     let mut contacts = 0;
     for step in 0..60 {
-        let s = rig.step(&options);
+        let (_, s) = rig.step(0.01, &options);
         max_before = max_before.max(s.max_penetration_before);
         contacts = contacts.max(s.contacts);
         if step % 10 == 0 {
