@@ -7,6 +7,7 @@ pub mod geometry;
 pub mod plugin;
 pub mod simulation;
 pub mod skeleton;
+pub mod skin;
 pub mod tissue;
 
 /// The types most users need.
@@ -14,10 +15,11 @@ pub mod prelude {
     pub use crate::anatomy::{Digit, DofKind, HandModel, Side, TendonKind};
     pub use crate::plugin::{
         Hand, HandDrive, HandInputError, HandModelAsset, HandModelHandle, HandPlugin, HandSettings,
-        HandStats, HandSystems, HandTimings, HandTissue, JointAngles, Phalanx, SoftTissue,
-        TendonForces,
+        HandSkin, HandStats, HandSystems, HandTimings, HandTissue, JointAngles, Phalanx, Skin,
+        SoftTissue, TendonForces,
     };
     pub use crate::skeleton::Preset;
+    pub use crate::skin::SkinConfig;
     pub use crate::tissue::{Integrator, TissueConfig};
 }
 #[cfg(feature = "debug")]

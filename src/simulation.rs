@@ -1,5 +1,5 @@
 //! A whole hand stepped without an ECS: force transition, equilibrium, forward kinematics and
-//! (optionally) soft tissue, in the plugin's order. For tools, benchmarks and tests that drive
+//! (optionally) soft tissue and skin, in the plugin's order. For tools, benchmarks and tests that drive
 //! the core directly.
 
 use crate::anatomy::HandModel;
@@ -7,6 +7,7 @@ use crate::skeleton::{
     AngleTable, BonePose, ForceTransition, HandSolution, SolverOptions, bone_layout, pose_hand,
     solve_hand,
 };
+use crate::skin::{SkinConfig, SkinError, SkinSurface, SkinTemplate};
 use crate::tissue::{TissueConfig, TissueStepOptions, TissueStepStats, TissueSystem};
 
 /// One hand's state between steps.
@@ -23,6 +24,10 @@ pub struct HandSimulation {
     pub previous: Vec<BonePose>,
     /// Soft tissue, if the hand has any.
     pub tissue: Option<TissueSystem>,
+    /// The skin, if the hand has one.
+    pub skin: Option<SkinSurface>,
+    /// Microseconds the last step spent placing the skin.
+    pub last_skin_us: f64,
     /// Equilibrium solver settings.
     pub solver: SolverOptions,
 }
@@ -41,12 +46,27 @@ impl HandSimulation {
             drive: ForceTransition::default(),
             angles: AngleTable::default(),
             tissue,
+            skin: None,
+            last_skin_us: 0.0,
             solver: SolverOptions::default(),
         }
     }
 
+    /// Gives the hand a skin built for `config`, anchored over its tissue if it has any.
+    pub fn with_skin(mut self, config: &SkinConfig) -> Result<Self, SkinError> {
+        let template = std::sync::Arc::new(SkinTemplate::build(&self.model, config)?);
+        let mut skin = template.instance();
+        if let Some(t) = &self.tissue {
+            skin.bind_tissue(t);
+        }
+        skin.update(&self.poses, self.tissue.as_ref());
+        self.skin = Some(skin);
+        Ok(self)
+    }
+
     /// Advances by `dt` (s): samples the forces, solves the equilibrium warm-started from the
-    /// last angles, places the bones, then steps the tissue (zero stats without tissue).
+    /// last angles, places the bones, steps the tissue (zero stats without tissue), then
+    /// places the skin.
     pub fn step(
         &mut self,
         dt: f64,
@@ -66,6 +86,11 @@ impl HandSimulation {
             .as_mut()
             .map(|t| t.step(&self.previous, &self.poses, dt, options))
             .unwrap_or_default();
+        if let Some(skin) = &mut self.skin {
+            let start = std::time::Instant::now();
+            skin.update(&self.poses, self.tissue.as_ref());
+            self.last_skin_us = start.elapsed().as_secs_f64() * 1e6;
+        }
         (solution, stats)
     }
 }

@@ -400,3 +400,89 @@ fn stage_times_and_tissue_statistics_are_published_as_diagnostics() {
     );
     assert!(contacts > 0.0, "a fist has tissue contacts");
 }
+
+#[test]
+fn the_skin_uploads_in_place_headless_and_keeps_its_buffers() {
+    use bevy::mesh::{Mesh, Mesh3d, MeshPlugin, VertexAttributeValues};
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        TransformPlugin,
+        AssetPlugin::default(),
+        MeshPlugin,
+        HandPlugin::default(),
+    ))
+    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
+        10,
+    )));
+    let hand = app
+        .world_mut()
+        .spawn((
+            Hand::default(),
+            HandTissue::default(),
+            HandSkin::default(),
+            TendonForces::default().with_transition(0.3),
+        ))
+        .id();
+    app.update();
+    app.update();
+    let world = app.world_mut();
+    let (skin, handle) = world
+        .query::<(&Skin, &Mesh3d)>()
+        .single(world)
+        .map(|(s, m)| (*s, m.0.clone()))
+        .expect("one skin entity");
+    assert_eq!(skin.hand, hand);
+    assert!((1800..=2200).contains(&skin.triangles));
+    let capacity = |app: &App| {
+        let mesh = app.world().resource::<Assets<Mesh>>().get(&handle).unwrap();
+        let Some(VertexAttributeValues::Float32x3(p)) = mesh.attribute(Mesh::ATTRIBUTE_POSITION)
+        else {
+            panic!("positions")
+        };
+        let Some(VertexAttributeValues::Float32x3(n)) = mesh.attribute(Mesh::ATTRIBUTE_NORMAL)
+        else {
+            panic!("normals")
+        };
+        (p.capacity(), n.capacity(), p.clone(), n.clone())
+    };
+    let (pc, nc, rest, _) = capacity(&app);
+    app.world_mut()
+        .get_mut::<TendonForces>(hand)
+        .unwrap()
+        .target = Preset::Fist.forces();
+    for _ in 0..30 {
+        run_steps(&mut app, hand, 1);
+        let (p2, n2, _, _) = capacity(&app);
+        assert_eq!((p2, n2), (pc, nc), "buffer capacity changed");
+    }
+    app.update();
+    let (_, _, positions, normals) = capacity(&app);
+    let (simulated, _) = bevy_hand::plugin::skin_surface(app.world(), hand).unwrap();
+    assert_eq!(positions.len(), simulated.len());
+    for (a, b) in positions.iter().zip(simulated) {
+        assert_eq!(a, b);
+    }
+    // The fist moved the skin and the normals are unit length.
+    let moved = positions
+        .iter()
+        .zip(&rest)
+        .map(|(a, b)| Vec3::from_array(*a).distance(Vec3::from_array(*b)))
+        .fold(0.0f32, f32::max);
+    assert!(moved > 0.03, "fingertips travel several cm: {moved} m");
+    for n in &normals {
+        assert!((Vec3::from_array(*n).length() - 1.0).abs() < 1e-4);
+    }
+    let stats = app.world().get::<HandStats>(hand).unwrap();
+    assert_eq!(stats.skin_triangles, skin.triangles);
+    assert!(app.world().resource::<HandTimings>().skin_us > 0.0);
+}
+
+#[test]
+fn a_hand_without_skin_has_no_skin_entity() {
+    let mut app = app();
+    spawn_hand(&mut app);
+    app.update();
+    let world = app.world_mut();
+    assert_eq!(world.query::<&Skin>().iter(world).count(), 0);
+}

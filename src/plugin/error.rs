@@ -5,6 +5,7 @@ use thiserror::Error;
 
 use crate::anatomy::ModelError;
 use crate::skeleton::ForceError;
+use crate::skin::SkinError;
 
 /// Something a user gave a hand was rejected; the hand kept its last good state.
 /// Read these with `MessageReader<HandInputError>`; each is also logged as a warning.
@@ -25,4 +26,7 @@ pub enum HandError {
     /// A hand model that does not validate.
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// A skin setting that cannot be built.
+    #[error(transparent)]
+    Skin(#[from] SkinError),
 }

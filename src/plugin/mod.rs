@@ -11,6 +11,7 @@ mod mesh;
 mod render;
 mod rig;
 mod settings;
+mod skin;
 mod stats;
 mod systems;
 mod tissue;
@@ -29,10 +30,11 @@ pub use mesh::to_bevy_mesh;
 #[cfg(feature = "render")]
 pub use render::HandMaterials;
 pub use settings::HandSettings;
+pub use skin::{HandSkin, Skin, skin_surface};
 pub use stats::{HandStats, HandTimings};
 pub use tissue::{HandTissue, SoftTissue, tissue_surface_positions};
 #[cfg(feature = "debug")]
-pub(crate) use {rig::HandRig, tissue::TissueState};
+pub(crate) use {rig::HandRig, skin::SkinState, tissue::TissueState};
 
 /// The phases of one simulation step, in order. Stages 1 to 6 run chained in the plugin's
 /// schedule (`FixedUpdate` by default); [`HandSystems::MeshUpload`] runs in `PostUpdate`.
@@ -44,8 +46,8 @@ pub(crate) use {rig::HandRig, tissue::TissueState};
 /// | `Follow` | soft tissue follows its bone rigidly (paper §3.2): free, as tissue lives in its bone's frame |
 /// | `Collision` | the tissue step: collision (§3.3), deformation and incompressibility (§3.4), substepped together |
 /// | `Deformation` | reserved: deformation runs inside the tissue step, interleaved with collision substeps |
-/// | `Skin` | updates the skin surface (§4) — no systems yet |
-/// | `MeshUpload` | writes deformed tissue vertices and normals into `Assets<Mesh>` in place |
+/// | `Skin` | places the skin over the bones and the deformed tissue (§4) |
+/// | `MeshUpload` | writes deformed tissue and skin vertices and normals into `Assets<Mesh>` in place |
 ///
 /// Order your own systems against these sets, e.g. write [`TendonForces`] `.before(HandSystems::Drive)`
 /// and read [`JointAngles`] `.after(HandSystems::Equilibrium)`.
@@ -124,7 +126,8 @@ impl Plugin for HandPlugin {
             .register_type::<JointAngles>()
             .register_type::<HandStats>()
             .register_type::<Bone>()
-            .register_type::<SoftTissue>();
+            .register_type::<SoftTissue>()
+            .register_type::<Skin>();
         diagnostics::register(app);
         if let Some(dt) = self.timestep {
             app.insert_resource(Time::<Fixed>::from_seconds(dt));
@@ -152,17 +155,20 @@ impl Plugin for HandPlugin {
                 systems::drive.in_set(HandSystems::Drive),
                 systems::equilibrium.in_set(HandSystems::Equilibrium),
                 tissue::step_tissue.in_set(HandSystems::Collision),
+                skin::update_skin.in_set(HandSystems::Skin),
             ),
         )
         .add_systems(
             PostUpdate,
-            tissue::upload_tissue_meshes
+            (tissue::upload_tissue_meshes, skin::upload_skin_meshes)
                 .in_set(HandSystems::MeshUpload)
                 .run_if(resource_exists::<Assets<bevy::mesh::Mesh>>),
         )
         .add_systems(
             PreUpdate,
-            tissue::build_tissue.after(rig::rebuild_changed_hands),
+            (tissue::build_tissue, skin::build_skin)
+                .chain()
+                .after(rig::rebuild_changed_hands),
         )
         .add_systems(PreUpdate, rig::rebuild_changed_hands)
         .add_systems(self.schedule, diagnostics::publish.after(HandSystems::Skin))

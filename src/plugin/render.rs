@@ -14,6 +14,9 @@ pub struct HandMaterials {
     pub bone: Handle<StandardMaterial>,
     /// Soft tissue: a translucent flesh tone, so the bones show through.
     pub tissue: Handle<StandardMaterial>,
+    /// Skin: a warm, matte skin tone. Opaque by default; set its alpha (with
+    /// `AlphaMode::Blend`) to see the bones through it.
+    pub skin: Handle<StandardMaterial>,
 }
 
 fn materials(world: &mut World) -> Option<HandMaterials> {
@@ -33,7 +36,13 @@ fn materials(world: &mut World) -> Option<HandMaterials> {
         perceptual_roughness: 0.7,
         ..default()
     });
-    let m = HandMaterials { bone, tissue };
+    let skin = assets.add(StandardMaterial {
+        base_color: Color::srgb(0.87, 0.64, 0.52),
+        perceptual_roughness: 0.62,
+        reflectance: 0.4,
+        ..default()
+    });
+    let m = HandMaterials { bone, tissue, skin };
     world.insert_resource(m.clone());
     Some(m)
 }
@@ -70,5 +79,14 @@ pub(crate) fn attach_tissue_material(world: &mut World, entity: Entity) {
         world
             .entity_mut(entity)
             .insert(MeshMaterial3d(materials.tissue.clone()));
+    }
+}
+
+/// Gives the skin entity the skin material.
+pub(crate) fn attach_skin_material(world: &mut World, entity: Entity) {
+    if let Some(materials) = materials(world) {
+        world
+            .entity_mut(entity)
+            .insert(MeshMaterial3d(materials.skin.clone()));
     }
 }

@@ -21,6 +21,8 @@ pub struct HandStats {
     /// What the last soft-tissue step did (zero for a hand without tissue).
     #[reflect(ignore)]
     pub tissue: TissueStepStats,
+    /// Triangles of the skin (0 for a hand without skin).
+    pub skin_triangles: usize,
 }
 
 /// Wall-clock time of each stage of the last fixed step, summed over all hands (µs).
@@ -35,6 +37,10 @@ pub struct HandTimings {
     pub collision_us: f64,
     /// Tissue integration and volume restoration (µs).
     pub deformation_us: f64,
-    /// Writing deformed vertices into meshes (µs).
+    /// Skin update from bones and tissue (µs).
+    pub skin_us: f64,
+    /// Writing deformed tissue vertices into meshes (µs).
     pub upload_us: f64,
+    /// Writing deformed skin vertices into meshes (µs).
+    pub skin_upload_us: f64,
 }

@@ -4,13 +4,14 @@
 use std::time::Instant;
 
 use bevy::asset::RenderAssetUsages;
-use bevy::mesh::{Indices, Mesh, Mesh3d, PrimitiveTopology, VertexAttributeValues};
+use bevy::mesh::{Indices, Mesh, Mesh3d, PrimitiveTopology};
 use bevy::prelude::*;
 use glam::DVec3;
 
 use crate::skeleton::bone_layout;
 use crate::tissue::{TissueConfig, TissueStepOptions, TissueSystem};
 
+use super::mesh::write_vertices;
 use super::rig::HandRig;
 use super::settings::HandSettings;
 use super::stats::{HandStats, HandTimings};
@@ -183,21 +184,14 @@ pub(crate) fn upload_tissue_meshes(
             continue;
         };
         let m = &part.mesh;
-        if let Ok(VertexAttributeValues::Float32x3(p)) =
-            mesh.try_attribute_mut(Mesh::ATTRIBUTE_POSITION)
-        {
-            for (dst, src) in p.iter_mut().zip(&m.positions[..m.surface_count]) {
-                *dst = src.as_vec3().to_array();
-            }
-        }
         m.surface_normals(&mut normals);
-        if let Ok(VertexAttributeValues::Float32x3(n)) =
-            mesh.try_attribute_mut(Mesh::ATTRIBUTE_NORMAL)
-        {
-            for (dst, src) in n.iter_mut().zip(normals.iter()) {
-                *dst = src.as_vec3().to_array();
-            }
-        }
+        write_vertices(
+            &mut mesh,
+            m.positions[..m.surface_count]
+                .iter()
+                .map(|p| p.as_vec3().to_array()),
+            normals.iter().map(|n| n.as_vec3().to_array()),
+        );
     }
     timings.upload_us = start.elapsed().as_secs_f64() * 1e6;
 }

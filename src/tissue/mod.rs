@@ -12,5 +12,8 @@ pub use mesh::{
     EllipsoidSpec, INNER_SHELL_SCALE, Spring, TissueMaterial, TissueMesh, enclosed_volume,
 };
 pub use springs::{spring_forces, stiffest_mode};
-pub use system::{TissueConfig, TissuePart, TissueStepOptions, TissueStepStats, TissueSystem};
+pub use system::{
+    TissueConfig, TissuePart, TissueShape, TissueStepOptions, TissueStepStats, TissueSystem,
+    tissue_shapes,
+};
 pub use volume::{VolumeWorkspace, restore_volume};

@@ -240,33 +240,63 @@ fn interpolate(a: &BonePose, b: &BonePose, s: f64) -> BonePose {
     }
 }
 
+/// The rest shape of one tissue mesh, before any mirroring.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TissueShape {
+    /// The bone it rides on ([`crate::skeleton::bone_layout`] index), `None` for the palm.
+    pub bone: Option<usize>,
+    /// Which bone, for display.
+    pub id: Option<BoneId>,
+    /// Its ellipsoid in the bone frame of a right hand (m).
+    pub spec: EllipsoidSpec,
+}
+
+/// The tissue meshes `config` asks for, in the order [`TissueSystem::for_hand`] builds them:
+/// the phalanx pulps of the enabled digits, then the palm pad. Shapes are for a right hand; a
+/// left hand mirrors them through the bone frame's XY plane.
+pub fn tissue_shapes(
+    model: &HandModel,
+    layout: &[BoneId],
+    config: &TissueConfig,
+) -> Vec<TissueShape> {
+    let level = config.resolution.max(1);
+    let mut shapes = Vec::new();
+    for (index, &id) in layout.iter().enumerate() {
+        if let BoneId::Phalanx(digit, s) = id
+            && config.digits[digit.index()]
+        {
+            let d = model.digit(digit);
+            let seg = &d.phalanges[s];
+            shapes.push(TissueShape {
+                bone: Some(index),
+                id: Some(id),
+                spec: pulp_spec(seg.length, seg.radius, s + 1 == d.phalanges.len(), level),
+            });
+        }
+    }
+    if config.palm {
+        shapes.push(TissueShape {
+            bone: None,
+            id: None,
+            spec: palm_spec(level),
+        });
+    }
+    shapes
+}
+
 impl TissueSystem {
     /// Tissue for `model`, with bones indexed as in `layout` ([`crate::skeleton::bone_layout`]).
     pub fn for_hand(model: &HandModel, layout: &[BoneId], config: &TissueConfig) -> Self {
-        let level = config.resolution.max(1);
-        let mut parts = Vec::new();
-        for (index, &id) in layout.iter().enumerate() {
-            if let BoneId::Phalanx(digit, s) = id {
-                if !config.digits[digit.index()] {
-                    continue;
-                }
-                let d = model.digit(digit);
-                let seg = &d.phalanges[s];
-                let spec = pulp_spec(seg.length, seg.radius, s + 1 == d.phalanges.len(), level);
-                let mut mesh = TissueMesh::ellipsoid(&spec, &config.material);
+        let parts = tissue_shapes(model, layout, config)
+            .into_iter()
+            .map(|shape| {
+                let mut mesh = TissueMesh::ellipsoid(&shape.spec, &config.material);
                 if model.side == Side::Left {
                     mirror(&mut mesh);
                 }
-                parts.push(TissuePart::new(Some(index), Some(id), mesh));
-            }
-        }
-        if config.palm {
-            let mut mesh = TissueMesh::ellipsoid(&palm_spec(level), &config.material);
-            if model.side == Side::Left {
-                mirror(&mut mesh);
-            }
-            parts.push(TissuePart::new(None, None, mesh));
-        }
+                TissuePart::new(shape.bone, shape.id, mesh)
+            })
+            .collect();
         Self {
             parts,
             integrator_ws: IntegratorWorkspace::default(),
