@@ -7,7 +7,9 @@
 //! ```
 //!
 //! Drag with the left mouse button to orbit, scroll to zoom. Options: `--preset NAME`,
-//! `--screenshot FILE`, `--frames N`, `--yaw RAD`, `--pitch RAD`, `--wireframe`.
+//! `--screenshot FILE`, `--frames N`, `--yaw RAD`, `--pitch RAD`, `--wireframe`,
+//! `--triangles N` (skin budget, default 2000), `--skin-opacity A` (0–1), `--no-skin`,
+//! `--no-tissue`.
 
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
@@ -16,6 +18,7 @@ use bevy::window::WindowResolution;
 use bevy_egui::EguiPlugin;
 use bevy_egui::input::EguiWantsInput;
 use bevy_hand::debug::HandDebugPlugin;
+use bevy_hand::plugin::HandView;
 use bevy_hand::prelude::*;
 use bevy_hand::ui::HandPanelPlugin;
 
@@ -31,6 +34,13 @@ struct Options {
     pitch: f32,
     /// Start with the tissue wireframe gizmo on.
     wireframe: bool,
+    /// Skin triangle budget.
+    triangles: usize,
+    /// Skin opacity (0–1).
+    skin_opacity: f32,
+    /// Show the skin and the tissue.
+    skin: bool,
+    tissue: bool,
 }
 
 fn options() -> Options {
@@ -38,6 +48,10 @@ fn options() -> Options {
         frames: 150,
         yaw: 0.5,
         pitch: 0.2,
+        triangles: 2000,
+        skin_opacity: 1.0,
+        skin: true,
+        tissue: true,
         ..default()
     };
     let mut args = std::env::args().skip(1);
@@ -56,6 +70,12 @@ fn options() -> Options {
             "--yaw" => o.yaw = args.next().and_then(|s| s.parse().ok()).unwrap_or(o.yaw),
             "--pitch" => o.pitch = args.next().and_then(|s| s.parse().ok()).unwrap_or(o.pitch),
             "--wireframe" => o.wireframe = true,
+            "--triangles" => o.triangles = args.next().and_then(|s| s.parse().ok()).unwrap_or(2000),
+            "--skin-opacity" => {
+                o.skin_opacity = args.next().and_then(|s| s.parse().ok()).unwrap_or(1.0)
+            }
+            "--no-skin" => o.skin = false,
+            "--no-tissue" => o.tissue = false,
             other => {
                 eprintln!("unknown argument {other:?}");
                 std::process::exit(2);
@@ -113,8 +133,12 @@ fn setup(
     mut commands: Commands,
     options: Res<Options>,
     mut gizmos: ResMut<bevy_hand::debug::HandGizmos>,
+    mut view: ResMut<HandView>,
 ) {
     gizmos.tissue_wireframe = options.wireframe;
+    view.skin = options.skin;
+    view.tissue = options.tissue;
+    view.skin_opacity = options.skin_opacity;
     // Hand upright, palm towards the camera: hand +X (fingers) → world +Y, hand +Y (dorsal) →
     // world −Z. For a right hand the thumb is then on the viewer's right.
     let rotation = Quat::from_mat3(&Mat3::from_cols(Vec3::Y, Vec3::NEG_Z, Vec3::NEG_X));
@@ -128,6 +152,12 @@ fn setup(
     commands.spawn((
         Hand::default(),
         HandTissue::default(),
+        HandSkin {
+            config: SkinConfig {
+                triangles: options.triangles,
+                ..default()
+            },
+        },
         forces,
         Transform::from_rotation(rotation),
     ));

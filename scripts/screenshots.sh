@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Renders the README's pictures: the viewer under Xvfb on Mesa's software Vulkan (llvmpipe),
-# one PNG per preset in docs/images/.
+# one PNG per preset with the skin in docs/images/, then an X-ray view (translucent skin over
+# bones and tissue), the tissue contacts without skin, and a 20 000-triangle film skin.
 #
 #   bash scripts/screenshots.sh
 set -euo pipefail
@@ -20,7 +21,13 @@ for preset in rest fist point pinch extend; do
     DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset "$preset" \
         --screenshot "docs/images/hand_$preset.png"
 done
-# The fist seen from the thumb side, with the tissue wireframe: the contacts flatten.
+# The fist seen from the thumb side with the skin at 35 % opacity: bones and tissue inside.
 DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset fist --yaw 1.75 --pitch 0.1 \
-    --wireframe --screenshot docs/images/hand_fist_contacts.png
+    --skin-opacity 0.35 --screenshot docs/images/hand_fist_xray.png
+# The same without skin, with the tissue wireframe: the contacts flatten.
+DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset fist --yaw 1.75 --pitch 0.1 \
+    --no-skin --wireframe --screenshot docs/images/hand_fist_contacts.png
+# A film skin: 20 000 triangles.
+DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset point --triangles 20000 \
+    --screenshot docs/images/hand_point_20k.png
 ls -l docs/images

@@ -5,7 +5,10 @@ use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 
 use crate::anatomy::{Digit, TendonKind};
-use crate::plugin::{Hand, HandSettings, HandStats, HandTimings, JointAngles, TendonForces};
+use crate::geometry::BONE_TRIANGLES;
+use crate::plugin::{
+    Hand, HandSettings, HandStats, HandTimings, HandView, JointAngles, TendonForces,
+};
 use crate::skeleton::Preset;
 use crate::tissue::Integrator;
 
@@ -27,6 +30,7 @@ fn panel(
     mut hands: Query<(&Hand, &mut TendonForces, &JointAngles, &HandStats)>,
     mut settings: ResMut<HandSettings>,
     timings: Res<HandTimings>,
+    mut view: ResMut<HandView>,
     #[cfg(feature = "debug")] mut gizmos: ResMut<crate::debug::HandGizmos>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
@@ -69,6 +73,23 @@ fn panel(
                             ui.selectable_value(&mut settings.integrator, i, i.name());
                         }
                     });
+                let mut v = *view;
+                ui.horizontal(|ui| {
+                    ui.label("show:");
+                    ui.checkbox(&mut v.skin, "skin");
+                    ui.checkbox(&mut v.tissue, "tissue");
+                    ui.checkbox(&mut v.bones, "bones");
+                });
+                ui.add(egui::Slider::new(&mut v.skin_opacity, 0.1..=1.0).text("skin opacity"));
+                if v != *view {
+                    *view = v;
+                }
+                ui.label(format!(
+                    "triangles: skin {}, tissue {}, bones {}",
+                    stats.skin_triangles,
+                    stats.tissue_triangles,
+                    hand.model.bone_count() * BONE_TRIANGLES
+                ));
                 ui.horizontal(|ui| {
                     ui.checkbox(&mut settings.enabled, "simulate");
                     ui.checkbox(&mut settings.gravity_enabled, "gravity");
@@ -130,12 +151,13 @@ fn panel(
                 });
                 ui.separator();
                 ui.label(format!(
-                    "stage µs: drive {:.1}, equilibrium {:.1}, collision {:.0}, deformation {:.0}, upload {:.0}",
+                    "stage µs: drive {:.1}, equilibrium {:.1}, collision {:.0}, deformation {:.0}, skin {:.0}, upload {:.0}",
                     timings.drive_us,
                     timings.equilibrium_us,
                     timings.collision_us,
                     timings.deformation_us,
-                    timings.upload_us
+                    timings.skin_us,
+                    timings.upload_us + timings.skin_upload_us
                 ));
                 let t = &stats.tissue;
                 ui.label(format!(

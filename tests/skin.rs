@@ -85,7 +85,16 @@ fn tissue_outside_skin(sim: &HandSimulation) -> (usize, usize, f64) {
             nodes += 1;
             if winding_number(&s.positions, &s.template.indices, q) < 0.5 {
                 outside += 1;
-                worst = worst.max(distance_to_skin(s, q));
+                let d = distance_to_skin(s, q);
+                if d > 0.5e-3 {
+                    println!(
+                        "  outside by {:.2} mm: part {:?}, rest {:?}",
+                        d * 1e3,
+                        part.id,
+                        p
+                    );
+                }
+                worst = worst.max(d);
             }
         }
     }
@@ -175,6 +184,19 @@ fn every_tissue_node_is_inside_the_skin_at_rest_and_in_a_fist() {
     let (nodes, outside, worst) = tissue_outside_skin(&sim);
     println!(
         "fist: {outside} of {nodes} outside, worst {:.3} mm",
+        worst * 1e3
+    );
+    assert!(worst <= offset, "fist: {:.3} mm outside", worst * 1e3);
+}
+
+#[test]
+fn a_film_skin_keeps_the_pressed_tissue_inside() {
+    let mut sim = hand_with_skin(HandModel::generic(), 20_000);
+    let offset = SkinConfig::default().offset;
+    run_fist(&mut sim, 60);
+    let (nodes, outside, worst) = tissue_outside_skin(&sim);
+    println!(
+        "fist 20k: {outside} of {nodes} outside, worst {:.3} mm",
         worst * 1e3
     );
     assert!(worst <= offset, "fist: {:.3} mm outside", worst * 1e3);

@@ -28,13 +28,13 @@ pub use diagnostics::HandDiagnostics;
 pub use error::{HandError, HandInputError};
 pub use mesh::to_bevy_mesh;
 #[cfg(feature = "render")]
-pub use render::HandMaterials;
+pub use render::{HandMaterials, HandView};
 pub use settings::HandSettings;
 pub use skin::{HandSkin, Skin, skin_surface};
 pub use stats::{HandStats, HandTimings};
 pub use tissue::{HandTissue, SoftTissue, tissue_surface_positions};
 #[cfg(feature = "debug")]
-pub(crate) use {rig::HandRig, skin::SkinState, tissue::TissueState};
+pub(crate) use {rig::HandRig, tissue::TissueState};
 
 /// The phases of one simulation step, in order. Stages 1 to 6 run chained in the plugin's
 /// schedule (`FixedUpdate` by default); [`HandSystems::MeshUpload`] runs in `PostUpdate`.
@@ -173,6 +173,14 @@ impl Plugin for HandPlugin {
         .add_systems(PreUpdate, rig::rebuild_changed_hands)
         .add_systems(self.schedule, diagnostics::publish.after(HandSystems::Skin))
         .add_observer(rig::on_hand_inserted);
+
+        #[cfg(feature = "render")]
+        app.init_resource::<render::HandView>()
+            .register_type::<render::HandView>()
+            .add_systems(
+                PostUpdate,
+                render::apply_view.run_if(resource_exists::<Assets<StandardMaterial>>),
+            );
 
         if app.is_plugin_added::<AssetPlugin>() {
             app.init_asset::<HandModelAsset>()

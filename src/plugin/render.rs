@@ -90,3 +90,78 @@ pub(crate) fn attach_skin_material(world: &mut World, entity: Entity) {
             .insert(MeshMaterial3d(materials.skin.clone()));
     }
 }
+
+/// Which layers of every hand are drawn, and how opaque the skin is (feature `render`).
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Reflect)]
+#[reflect(Resource)]
+pub struct HandView {
+    /// Draw the skin.
+    pub skin: bool,
+    /// Draw the soft tissue.
+    pub tissue: bool,
+    /// Draw the bones.
+    pub bones: bool,
+    /// Skin opacity in [0, 1]; below 1 the bones and tissue show through.
+    pub skin_opacity: f32,
+}
+
+impl Default for HandView {
+    fn default() -> Self {
+        Self {
+            skin: true,
+            tissue: true,
+            bones: true,
+            skin_opacity: 1.0,
+        }
+    }
+}
+
+fn shown(on: bool) -> Visibility {
+    if on {
+        Visibility::Inherited
+    } else {
+        Visibility::Hidden
+    }
+}
+
+/// Bone entities, kept apart from the skin and tissue queries.
+type BonesOnly = (
+    With<super::Bone>,
+    Without<super::Skin>,
+    Without<super::SoftTissue>,
+);
+
+/// Applies [`HandView`] to the skin, tissue and bone entities and to the skin material.
+pub(crate) fn apply_view(
+    view: Res<HandView>,
+    materials: Option<Res<HandMaterials>>,
+    mut assets: ResMut<Assets<StandardMaterial>>,
+    mut skins: Query<&mut Visibility, (With<super::Skin>, Without<super::SoftTissue>)>,
+    mut tissue: Query<&mut Visibility, (With<super::SoftTissue>, Without<super::Skin>)>,
+    mut bones: Query<&mut Visibility, BonesOnly>,
+) {
+    for mut v in &mut skins {
+        v.set_if_neq(shown(view.skin));
+    }
+    for mut v in &mut tissue {
+        v.set_if_neq(shown(view.tissue));
+    }
+    for mut v in &mut bones {
+        v.set_if_neq(shown(view.bones));
+    }
+    if !view.is_changed() {
+        return;
+    }
+    let Some(materials) = materials else {
+        return;
+    };
+    if let Some(mut m) = assets.get_mut(&materials.skin) {
+        let alpha = view.skin_opacity.clamp(0.0, 1.0);
+        m.base_color.set_alpha(alpha);
+        m.alpha_mode = if alpha < 1.0 {
+            AlphaMode::Blend
+        } else {
+            AlphaMode::Opaque
+        };
+    }
+}

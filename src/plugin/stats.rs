@@ -21,6 +21,8 @@ pub struct HandStats {
     /// What the last soft-tissue step did (zero for a hand without tissue).
     #[reflect(ignore)]
     pub tissue: TissueStepStats,
+    /// Surface triangles of the soft tissue (0 for a hand without tissue).
+    pub tissue_triangles: usize,
     /// Triangles of the skin (0 for a hand without skin).
     pub skin_triangles: usize,
 }

@@ -125,6 +125,10 @@ pub(crate) fn build_tissue(world: &mut World) {
                 super::render::attach_tissue_material(world, id);
             }
         }
+        let triangles = system.parts.iter().map(|p| p.mesh.triangles.len()).sum();
+        if let Some(mut stats) = world.get_mut::<HandStats>(hand) {
+            stats.tissue_triangles = triangles;
+        }
         world.entity_mut(hand).insert(TissueState {
             system,
             config,

@@ -42,9 +42,9 @@ pub struct TissueAnchor {
 /// primitive: about the width of a skin crease band at a joint.
 const WEIGHT_BAND: f64 = 6e-3;
 /// Skin within this distance (m) beyond the offset follows the tissue fully...
-const TISSUE_FULL: f64 = 0.7e-3;
+const TISSUE_FULL: f64 = 2.5e-3;
 /// ... and beyond this distance (m) not at all.
-const TISSUE_NONE: f64 = 3e-3;
+const TISSUE_NONE: f64 = 6e-3;
 
 /// The bone influences of a rest-pose vertex at `p` (hand frame of the field's hand).
 pub fn bone_influence(field: &SkinField, p: DVec3) -> BoneInfluence {

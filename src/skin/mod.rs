@@ -123,13 +123,25 @@ fn tissue_samples(model: &HandModel) -> Vec<DVec3> {
     out
 }
 
-/// Pushes skin vertices outward until every `sample` lies behind the skin by at least half
-/// the `offset` (m): where a coarse skin's flat triangles cut across tightly curved tissue
-/// (a fingertip pulp is 4 mm across), the sagitta is larger than the offset.
+/// Pushes skin vertices outward until every `sample` lies behind the skin by a fifth of the
+/// `offset` (m): where a coarse skin's flat triangles cut across tightly curved tissue (a
+/// fingertip pulp is 8 mm across), the sagitta is larger than the offset. The push spreads to
+/// neighbouring vertices with a decay, so the skin swells smoothly instead of in facets.
 fn enclose_tissue(mesh: &mut TriMesh, samples: &[DVec3], offset: f64) {
-    let margin = 0.5 * offset;
-    for _ in 0..8 {
-        let n = mesh.positions.len();
+    /// Most a vertex moves in one pass (m).
+    const MAX_PUSH: f64 = 0.5e-3;
+    let margin = 0.2 * offset;
+    let n = mesh.positions.len();
+    let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for t in &mesh.triangles {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            if !neighbours[a as usize].contains(&b) {
+                neighbours[a as usize].push(b);
+                neighbours[b as usize].push(a);
+            }
+        }
+    }
+    for _ in 0..10 {
         let mut normals = vec![DVec3::ZERO; n];
         for t in &mesh.triangles {
             let [a, b, c] = t.map(|v| mesh.positions[v as usize]);
@@ -139,31 +151,46 @@ fn enclose_tissue(mesh: &mut TriMesh, samples: &[DVec3], offset: f64) {
             }
         }
         let mut push = vec![0.0f64; n];
+        let flat: Vec<[f32; 3]> = mesh
+            .positions
+            .iter()
+            .map(|p| p.as_vec3().to_array())
+            .collect();
+        let indices: Vec<u32> = mesh.triangles.iter().flatten().copied().collect();
         for &q in samples {
-            // The nearest triangle decides which side of the skin q is on.
-            let mut best = (f64::INFINITY, 0usize, DVec3::ZERO);
+            // Only a sample outside the skin (by its winding number: the nearest face alone
+            // misjudges near edges) pushes the skin, and only the nearest triangle.
+            if winding_number(&flat, &indices, q) >= 0.5 {
+                continue;
+            }
+            let mut best = (f64::INFINITY, 0usize);
             for (i, t) in mesh.triangles.iter().enumerate() {
                 let [a, b, c] = t.map(|v| mesh.positions[v as usize]);
                 let w = closest_on_triangle(q, a, b, c);
-                let on = a * w[0] + b * w[1] + c * w[2];
-                let d = on.distance_squared(q);
+                let d = (a * w[0] + b * w[1] + c * w[2]).distance_squared(q);
                 if d < best.0 {
-                    best = (d, i, on);
+                    best = (d, i);
                 }
             }
-            let t = mesh.triangles[best.1];
-            let [a, b, c] = t.map(|v| mesh.positions[v as usize]);
-            let face = (b - a).cross(c - a).normalize_or_zero();
-            // Signed depth of q behind the face (positive inside).
-            let depth = (best.2 - q).dot(face);
-            if depth < margin {
-                for &v in &t {
-                    push[v as usize] = push[v as usize].max(margin - depth);
-                }
+            let need = (best.0.sqrt() + margin).min(MAX_PUSH);
+            for &v in &mesh.triangles[best.1] {
+                push[v as usize] = push[v as usize].max(need);
             }
         }
         if push.iter().all(|&p| p <= 0.0) {
             return;
+        }
+        for _ in 0..2 {
+            let spread: Vec<f64> = (0..n)
+                .map(|v| {
+                    let around = neighbours[v]
+                        .iter()
+                        .map(|&w| push[w as usize])
+                        .fold(0.0, f64::max);
+                    push[v].max(0.5 * around)
+                })
+                .collect();
+            push = spread;
         }
         for v in 0..n {
             mesh.positions[v] += normals[v].normalize_or_zero() * push[v];
@@ -183,7 +210,10 @@ impl SkinTemplate {
         mesh.relax(3, |p| field.project(p));
         let mut mesh = decimate(&mesh, config.triangles, |p| field.project(p));
         mesh.fit_outward(|p| field.value(p));
-        enclose_tissue(&mut mesh, &tissue_samples(model), config.offset);
+        // Fine skins (edges under about 2 mm) have sagittas well under the offset.
+        if config.triangles < 10_000 {
+            enclose_tissue(&mut mesh, &tissue_samples(model), config.offset);
+        }
         let influences = mesh
             .positions
             .iter()
