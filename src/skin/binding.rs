@@ -168,7 +168,11 @@ pub struct SkinSurface {
     /// Unit vertex normals.
     pub normals: Vec<[f32; 3]>,
     motions: Vec<(DQuat, DQuat)>,
+    /// The same motions as rigid transforms, for vertices with one influence.
+    rigid: Vec<BonePose>,
     accumulated: Vec<DVec3>,
+    /// Tissue surface nodes in the hand frame this step, per part (m); reused.
+    tissue_world: Vec<Vec<DVec3>>,
 }
 
 fn signature(tissue: &TissueSystem) -> Vec<usize> {
@@ -190,7 +194,9 @@ impl SkinSurface {
             anchors: vec![None; n],
             tissue_signature: Vec::new(),
             motions: Vec::with_capacity(template.rest_poses.len()),
+            rigid: Vec::with_capacity(template.rest_poses.len()),
             accumulated: vec![DVec3::ZERO; n],
+            tissue_world: Vec::new(),
             template,
         };
         s.recompute_normals();
@@ -274,6 +280,7 @@ impl SkinSurface {
     pub fn update(&mut self, poses: &[BonePose], tissue: Option<&TissueSystem>) {
         let template = Arc::clone(&self.template);
         self.motions.clear();
+        self.rigid.clear();
         for (i, rest) in template.rest_poses.iter().enumerate() {
             let pose = poses.get(i).copied().unwrap_or(*rest);
             let inverse_rotation = rest.rotation.inverse();
@@ -283,6 +290,7 @@ impl SkinSurface {
                     - pose.rotation * (inverse_rotation * rest.translation),
             };
             self.motions.push(dual_quaternion(&motion));
+            self.rigid.push(motion);
         }
         let tissue = tissue.filter(|t| {
             self.tissue_signature.len() == t.parts.len()
@@ -292,43 +300,39 @@ impl SkinSurface {
                     .zip(&t.parts)
                     .all(|(&n, p)| n == p.mesh.surface_count)
         });
-        let identity = (DQuat::IDENTITY, DQuat::from_xyzw(0.0, 0.0, 0.0, 0.0));
-        for (v, rest) in template.rest.iter().enumerate() {
-            let inf = &template.influences[v];
-            let first = self
-                .motions
-                .get(inf.bones[0] as usize)
-                .copied()
-                .unwrap_or(identity);
-            let (mut real, mut dual) = (DQuat::from_xyzw(0.0, 0.0, 0.0, 0.0), real_zero());
-            for k in 0..MAX_INFLUENCES {
-                let w = f64::from(inf.weights[k]);
-                if w <= 0.0 {
-                    continue;
-                }
-                let (r, d) = self
-                    .motions
-                    .get(inf.bones[k] as usize)
-                    .copied()
-                    .unwrap_or(identity);
-                // Blend on the same hemisphere as the first influence.
-                let s = if r.dot(first.0) < 0.0 { -w } else { w };
-                real += r * s;
-                dual += d * s;
-            }
-            let norm = real.length();
-            let (real, dual) = (real * (1.0 / norm), dual * (1.0 / norm));
-            let t = dual * real.conjugate() * 2.0;
-            let mut p = real * *rest + DVec3::new(t.x, t.y, t.z);
-            if let (Some(tissue), Some(anchor)) = (tissue, self.anchors[v].as_ref()) {
-                let part = &tissue.parts[anchor.part as usize];
+        if let Some(tissue) = tissue {
+            // Each surface node to the hand frame once, not once per skin vertex over it.
+            self.tissue_world.resize_with(tissue.parts.len(), Vec::new);
+            for (world, part) in self.tissue_world.iter_mut().zip(&tissue.parts) {
                 let pose = part
                     .bone
                     .and_then(|b| poses.get(b).copied())
                     .unwrap_or_default();
-                let [a, b, c] = anchor
-                    .nodes
-                    .map(|i| pose.transform_point(part.mesh.positions[i as usize]));
+                world.clear();
+                world.extend(
+                    part.mesh.positions[..part.mesh.surface_count]
+                        .iter()
+                        .map(|&p| pose.transform_point(p)),
+                );
+            }
+        }
+        for (v, rest) in template.rest.iter().enumerate() {
+            let inf = &template.influences[v];
+            let anchor = tissue.and(self.anchors[v].as_ref());
+            let mut p = if anchor.is_some_and(|a| a.weight >= 1.0) {
+                // Placed by the tissue alone.
+                DVec3::ZERO
+            } else if inf.weights[0] >= 1.0 {
+                // One bone: a rigid transform, no blending.
+                self.rigid
+                    .get(inf.bones[0] as usize)
+                    .map_or(*rest, |m| m.transform_point(*rest))
+            } else {
+                self.blend(inf, *rest)
+            };
+            if let Some(anchor) = anchor {
+                let world = &self.tissue_world[anchor.part as usize];
+                let [a, b, c] = anchor.nodes.map(|i| world[i as usize]);
                 if let Some(f) = triangle_frame(a, b, c) {
                     let bc = anchor.barycentric;
                     let q = a * bc[0] + b * bc[1] + c * bc[2];
@@ -340,6 +344,34 @@ impl SkinSurface {
             self.positions[v] = p.as_vec3().to_array();
         }
         self.recompute_normals();
+    }
+
+    /// Dual-quaternion blend of a vertex's bone motions applied to its rest position.
+    fn blend(&self, inf: &BoneInfluence, rest: DVec3) -> DVec3 {
+        let identity = (DQuat::IDENTITY, real_zero());
+        let motion = |k: usize| {
+            self.motions
+                .get(inf.bones[k] as usize)
+                .copied()
+                .unwrap_or(identity)
+        };
+        let first = motion(0);
+        let (mut real, mut dual) = (real_zero(), real_zero());
+        for k in 0..MAX_INFLUENCES {
+            let w = f64::from(inf.weights[k]);
+            if w <= 0.0 {
+                continue;
+            }
+            let (r, d) = motion(k);
+            // Blend on the same hemisphere as the first influence.
+            let s = if r.dot(first.0) < 0.0 { -w } else { w };
+            real += r * s;
+            dual += d * s;
+        }
+        let norm = real.length();
+        let (real, dual) = (real * (1.0 / norm), dual * (1.0 / norm));
+        let t = dual * real.conjugate() * 2.0;
+        real * rest + DVec3::new(t.x, t.y, t.z)
     }
 
     /// Area-weighted vertex normals of the current positions.
