@@ -13,11 +13,10 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use bevy_hand::anatomy::{Digit, HandModel, Side};
-use bevy_hand::skeleton::{
-    AngleTable, BonePose, ForceTable, ForceTransition, Preset, SolverOptions, bone_layout,
-    pose_hand, solve_hand,
-};
-use bevy_hand::tissue::{Integrator, TissueConfig, TissueStepOptions, TissueSystem};
+use bevy_hand::simulation::HandSimulation;
+use bevy_hand::skeleton::{ForceTable, Preset};
+use bevy_hand::skin::SkinConfig;
+use bevy_hand::tissue::{Integrator, TissueConfig, TissueStepOptions};
 use serde::Deserialize;
 
 /// One timed change of the tendon forces.
@@ -51,6 +50,10 @@ struct Settings {
     palm: bool,
     /// Tissue per digit, thumb first.
     digits: [bool; 5],
+    /// The skin on or off.
+    skin: bool,
+    /// Skin triangle budget.
+    skin_triangles: usize,
 }
 
 impl Default for Settings {
@@ -62,6 +65,8 @@ impl Default for Settings {
             tissue: true,
             palm: true,
             digits: [true; 5],
+            skin: true,
+            skin_triangles: 2000,
         }
     }
 }
@@ -142,40 +147,40 @@ fn main() {
     let mut keyframes = scenario.keyframes;
     keyframes.sort_by(|a, b| a.time.total_cmp(&b.time));
     let s = &scenario.settings;
-    let layout = bone_layout(&model);
-    let mut tissue = s.tissue.then(|| {
-        TissueSystem::for_hand(
-            &model,
-            &layout,
-            &TissueConfig {
-                resolution: s.resolution,
-                digits: s.digits,
-                palm: s.palm,
-                ..Default::default()
-            },
-        )
+    let tissue = s.tissue.then(|| TissueConfig {
+        resolution: s.resolution,
+        digits: s.digits,
+        palm: s.palm,
+        ..Default::default()
     });
+    let mut sim = HandSimulation::new(model, tissue.as_ref());
+    if s.skin {
+        sim = sim
+            .with_skin(&SkinConfig {
+                triangles: s.skin_triangles,
+                ..Default::default()
+            })
+            .unwrap_or_else(|e| fail(format!("{path}: settings: {e}")));
+    }
     let options = TissueStepOptions {
         integrator: s.integrator,
         substeps: s.substeps,
         ..Default::default()
     };
-    let (nodes, springs) = tissue
+    let (nodes, springs) = sim
+        .tissue
         .as_ref()
         .map_or((0, 0), |t| (t.node_count(), t.spring_count()));
-
-    let mut drive = ForceTransition::default();
-    let mut angles = AngleTable::default();
-    let mut poses = vec![BonePose::default(); layout.len()];
-    pose_hand(&model, &angles, &mut poses);
-    let mut previous = poses.clone();
+    let skin_triangles = sim.skin.as_ref().map_or(0, |k| k.triangle_count());
+    let model = sim.model.clone();
     let steps = (scenario.duration / scenario.dt).round() as usize;
     let mut next_key = 0;
-    let (mut t_total, mut t_eq, mut t_col, mut t_def) = (vec![], vec![], vec![], vec![]);
+    let (mut t_total, mut t_eq, mut t_col, mut t_def, mut t_skin) =
+        (vec![], vec![], vec![], vec![], vec![]);
     let (mut max_pen, mut max_vol, mut max_violation): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let mut nan = false;
     let mut csv = String::new();
-    csv.push_str("step,time_s,total_us,equilibrium_us,collision_us,deformation_us,contacts,penetration_mm,volume_error");
+    csv.push_str("step,time_s,total_us,equilibrium_us,collision_us,deformation_us,skin_us,contacts,penetration_mm,volume_error");
     for d in &model.digits {
         for dof in &d.dofs {
             let _ = write!(
@@ -198,31 +203,22 @@ fn main() {
                     "{path}: keyframes[{next_key}]: give exactly one of preset or forces"
                 )),
             };
-            if let Err(e) = drive.retarget(&target, k.transition) {
+            if let Err(e) = sim.drive.retarget(&target, k.transition) {
                 fail(format!("{path}: keyframes[{next_key}]: {e}"));
             }
             next_key += 1;
         }
         let start = Instant::now();
-        let solution = solve_hand(
-            &model,
-            drive.advance(scenario.dt),
-            &angles,
-            &SolverOptions::default(),
-        );
-        angles = solution.angles;
-        previous.clone_from(&poses);
-        pose_hand(&model, &angles, &mut poses);
-        let eq_us = start.elapsed().as_secs_f64() * 1e6;
-        let stats = tissue
-            .as_mut()
-            .map(|t| t.step(&previous, &poses, scenario.dt, &options))
-            .unwrap_or_default();
+        let (_, stats) = sim.step(scenario.dt, &options);
+        let eq_us = sim.last_equilibrium_us;
+        let skin_us = sim.last_skin_us;
+        let angles = sim.angles;
         let total = start.elapsed().as_secs_f64() * 1e6;
         t_total.push(total);
         t_eq.push(eq_us);
         t_col.push(stats.collision_us);
         t_def.push(stats.deformation_us);
+        t_skin.push(skin_us);
         max_pen = max_pen.max(stats.max_penetration_after);
         max_vol = max_vol.max(stats.max_volume_error);
         for d in &model.digits {
@@ -234,15 +230,19 @@ fn main() {
                     .max(a - dof.limits.max);
             }
         }
-        nan |= tissue.as_ref().is_some_and(|t| {
+        nan |= sim.tissue.as_ref().is_some_and(|t| {
             t.parts
                 .iter()
                 .any(|p| p.mesh.positions.iter().any(|x| !x.is_finite()))
         });
+        nan |= sim
+            .skin
+            .as_ref()
+            .is_some_and(|k| k.positions.iter().flatten().any(|x| !x.is_finite()));
         if csv_path.is_some() {
             let _ = write!(
                 csv,
-                "{step},{time:.4},{total:.2},{eq_us:.2},{:.2},{:.2},{},{:.5},{:.3e}",
+                "{step},{time:.4},{total:.2},{eq_us:.2},{:.2},{:.2},{skin_us:.2},{},{:.5},{:.3e}",
                 stats.collision_us,
                 stats.deformation_us,
                 stats.contacts,
@@ -266,6 +266,7 @@ fn main() {
     {
         fail(format!("{p}: {e}"));
     }
+    let angles = sim.angles;
     let mut final_angles = serde_json::Map::new();
     for d in &model.digits {
         let mut joints = serde_json::Map::new();
@@ -284,7 +285,7 @@ fn main() {
         "scenario": path,
         "nodes": nodes,
         "springs": springs,
-        "skin_triangles": 0,
+        "skin_triangles": skin_triangles,
         "bone_triangles": bevy_hand::geometry::BONE_TRIANGLES * model.bone_count(),
         "steps": steps,
         "dt_s": scenario.dt,
@@ -294,7 +295,7 @@ fn main() {
             "equilibrium": median(&mut t_eq),
             "collision": median(&mut t_col),
             "deformation": median(&mut t_def),
-            "skin": 0.0,
+            "skin": median(&mut t_skin),
         },
         "max_penetration_mm": max_pen * 1e3,
         "max_volume_error": max_vol,

@@ -26,6 +26,8 @@ pub struct HandSimulation {
     pub tissue: Option<TissueSystem>,
     /// The skin, if the hand has one.
     pub skin: Option<SkinSurface>,
+    /// Microseconds the last step spent on the drive, equilibrium and forward kinematics.
+    pub last_equilibrium_us: f64,
     /// Microseconds the last step spent placing the skin.
     pub last_skin_us: f64,
     /// Equilibrium solver settings.
@@ -47,6 +49,7 @@ impl HandSimulation {
             angles: AngleTable::default(),
             tissue,
             skin: None,
+            last_equilibrium_us: 0.0,
             last_skin_us: 0.0,
             solver: SolverOptions::default(),
         }
@@ -72,6 +75,7 @@ impl HandSimulation {
         dt: f64,
         options: &TissueStepOptions,
     ) -> (HandSolution, TissueStepStats) {
+        let start = std::time::Instant::now();
         let solution = solve_hand(
             &self.model,
             self.drive.advance(dt),
@@ -81,6 +85,7 @@ impl HandSimulation {
         self.angles = solution.angles;
         self.previous.clone_from(&self.poses);
         pose_hand(&self.model, &self.angles, &mut self.poses);
+        self.last_equilibrium_us = start.elapsed().as_secs_f64() * 1e6;
         let stats = self
             .tissue
             .as_mut()
