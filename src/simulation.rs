@@ -69,12 +69,20 @@ impl HandSimulation {
 
     /// Advances by `dt` (s): samples the forces, solves the equilibrium warm-started from the
     /// last angles, places the bones, steps the tissue (zero stats without tissue), then
-    /// places the skin.
+    /// places the skin. A `dt` that is not finite and positive changes nothing.
     pub fn step(
         &mut self,
         dt: f64,
         options: &TissueStepOptions,
     ) -> (HandSolution, TissueStepStats) {
+        if !(dt.is_finite() && dt > 0.0) {
+            // Not a step: keep the state exactly as it is.
+            let solution = HandSolution {
+                angles: self.angles,
+                ..Default::default()
+            };
+            return (solution, TissueStepStats::default());
+        }
         let start = std::time::Instant::now();
         let solution = solve_hand(
             &self.model,

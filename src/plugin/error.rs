@@ -6,6 +6,7 @@ use thiserror::Error;
 use crate::anatomy::ModelError;
 use crate::skeleton::ForceError;
 use crate::skin::SkinError;
+use crate::tissue::TissueError;
 
 /// Something a user gave a hand was rejected; the hand kept its last good state.
 /// Read these with `MessageReader<HandInputError>`; each is also logged as a warning.
@@ -26,6 +27,9 @@ pub enum HandError {
     /// A hand model that does not validate.
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// A tissue material or mesh that cannot be simulated.
+    #[error(transparent)]
+    Tissue(#[from] TissueError),
     /// A skin setting that cannot be built.
     #[error(transparent)]
     Skin(#[from] SkinError),

@@ -86,6 +86,18 @@ pub(crate) fn build_tissue(world: &mut World) {
                 e.get::<HandTissue>().unwrap().config.clone(),
             )
         };
+        if let Err(e) = config.material.validate() {
+            world.write_message(super::error::HandInputError {
+                hand,
+                error: e.into(),
+            });
+            // Keep the old tissue, and do not retry this config every frame.
+            if let Some(mut s) = world.get_mut::<TissueState>(hand) {
+                s.config = config;
+                s.generation = generation;
+            }
+            continue;
+        }
         // Despawn the old tissue entities of this hand.
         let old: Vec<Entity> = world
             .query::<(Entity, &SoftTissue)>()

@@ -5,6 +5,7 @@ mod integrate;
 mod mesh;
 mod springs;
 mod system;
+mod validate;
 mod volume;
 
 pub use integrate::{Integrator, IntegratorWorkspace, substep};
@@ -16,4 +17,5 @@ pub use system::{
     TissueConfig, TissuePart, TissueShape, TissueStepOptions, TissueStepStats, TissueSystem,
     tissue_shapes,
 };
+pub use validate::TissueError;
 pub use volume::{VolumeWorkspace, restore_volume};
