@@ -79,8 +79,8 @@ fn run(
 
 fn fist_and_release(ramp: f64, every: usize) -> impl FnMut(usize, &mut HandSimulation) {
     move |step, sim| {
-        if step % every == 0 {
-            let p = if (step / every) % 2 == 0 {
+        if step.is_multiple_of(every) {
+            let p = if (step / every).is_multiple_of(2) {
                 Preset::Fist
             } else {
                 Preset::Rest
@@ -240,7 +240,7 @@ fn an_instant_switch_between_full_flexion_and_extension_every_step_for_1000_step
         0.01,
         &TissueStepOptions::default(),
         |step, sim| {
-            let p = if step % 2 == 0 {
+            let p = if step.is_multiple_of(2) {
                 Preset::Fist
             } else {
                 Preset::Extend
