@@ -23,21 +23,7 @@ struct Worst {
 }
 
 fn tissue_energy(sim: &HandSimulation) -> f64 {
-    let Some(t) = &sim.tissue else {
-        return 0.0;
-    };
-    let mut e = 0.0;
-    for part in &t.parts {
-        let m = &part.mesh;
-        for (v, &mass) in m.velocities.iter().zip(&m.masses) {
-            e += 0.5 * mass * v.length_squared();
-        }
-        for s in &m.springs {
-            let l = m.positions[s.a as usize].distance(m.positions[s.b as usize]);
-            e += 0.5 * s.stiffness * (l - s.rest_length).powi(2);
-        }
-    }
-    e
+    sim.tissue.as_ref().map_or(0.0, |t| t.energy())
 }
 
 fn any_nan(sim: &HandSimulation) -> bool {

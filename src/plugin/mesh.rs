@@ -20,7 +20,7 @@ pub fn to_bevy_mesh(data: &MeshData) -> Mesh {
 /// Overwrites a mesh's positions and normals in place, vertex by vertex, without touching its
 /// buffers' capacity: the one upload path of tissue and skin meshes. Extra source items are
 /// ignored; a mesh without those attributes is left alone.
-pub(crate) fn write_vertices(
+pub fn write_vertices(
     mesh: &mut Mesh,
     positions: impl Iterator<Item = [f32; 3]>,
     normals: impl Iterator<Item = [f32; 3]>,

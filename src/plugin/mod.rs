@@ -26,7 +26,7 @@ pub use asset::{HandModelAsset, HandModelHandle, HandModelLoader, HandModelLoade
 pub use components::{Bone, Hand, HandDrive, JointAngles, Phalanx, TendonForces};
 pub use diagnostics::HandDiagnostics;
 pub use error::{HandError, HandInputError};
-pub use mesh::to_bevy_mesh;
+pub use mesh::{to_bevy_mesh, write_vertices};
 #[cfg(feature = "render")]
 pub use render::{HandMaterials, HandView};
 pub use settings::HandSettings;

@@ -317,6 +317,30 @@ impl TissueSystem {
         self.parts.iter().map(|p| p.mesh.springs.len()).sum()
     }
 
+    /// Mechanical energy of all tissue relative to its bones (J): kinetic energy of the node
+    /// velocities in the bone frames plus the potential energy of the springs.
+    pub fn energy(&self) -> f64 {
+        let mut e = 0.0;
+        for part in &self.parts {
+            let m = &part.mesh;
+            for (v, &mass) in m.velocities.iter().zip(&m.masses) {
+                e += 0.5 * mass * v.length_squared();
+            }
+            for s in &m.springs {
+                let l = m.positions[s.a as usize].distance(m.positions[s.b as usize]);
+                e += 0.5 * s.stiffness * (l - s.rest_length).powi(2);
+            }
+        }
+        e
+    }
+
+    /// Wakes every mesh, so the next step integrates them all (for measurements).
+    pub fn wake(&mut self) {
+        for p in &mut self.parts {
+            p.sleeping = false;
+        }
+    }
+
     /// Positions of every mesh's surface in the hand frame (m), and their hand-frame normals.
     fn update_world(&mut self, poses: &[BonePose]) {
         for part in &mut self.parts {

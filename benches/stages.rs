@@ -1,0 +1,185 @@
+//! Criterion benches of every stage of a step, of the whole step, of the tissue's cost against
+//! its resolution, and of N hands in one headless App.
+//!
+//! ```sh
+//! cargo bench --bench stages
+//! ```
+//!
+//! All at δ = 10 ms in a held fist (the tissue in contact), one thread.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use bevy::asset::{AssetPlugin, RenderAssetUsages};
+use bevy::mesh::{Indices, Mesh, MeshPlugin, PrimitiveTopology};
+use bevy::prelude::*;
+use bevy::time::TimeUpdateStrategy;
+use bevy_hand::anatomy::HandModel;
+use bevy_hand::plugin::write_vertices;
+use bevy_hand::prelude::{
+    Hand, HandPlugin, HandSkin, HandTissue, Preset, SkinConfig, TendonForces,
+};
+use bevy_hand::simulation::HandSimulation;
+use bevy_hand::skeleton::{pose_hand, solve_hand};
+use bevy_hand::tissue::{TissueConfig, TissueStepOptions};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+
+const DT: f64 = 0.01;
+
+/// A hand ramped into a fist over 0.3 s and held to 0.6 s.
+fn held_fist(tissue: Option<&TissueConfig>, skin: Option<usize>) -> HandSimulation {
+    let mut sim = HandSimulation::new(HandModel::generic(), tissue);
+    if let Some(triangles) = skin {
+        sim = sim
+            .with_skin(&SkinConfig {
+                triangles,
+                ..Default::default()
+            })
+            .unwrap();
+    }
+    sim.drive.retarget(&Preset::Fist.forces(), 0.3).unwrap();
+    let options = TissueStepOptions::default();
+    for _ in 0..60 {
+        sim.step(DT, &options);
+    }
+    sim
+}
+
+fn stages(c: &mut Criterion) {
+    let options = TissueStepOptions::default();
+    let mut group = c.benchmark_group("stage");
+    group.sample_size(30);
+    let mut sim = held_fist(Some(&TissueConfig::default()), Some(2000));
+    let forces = Preset::Fist.forces();
+    group.bench_function("equilibrium + FK", |b| {
+        b.iter(|| {
+            let s = solve_hand(&sim.model, black_box(&forces), &sim.angles, &sim.solver);
+            pose_hand(&sim.model, &s.angles, &mut sim.poses);
+        })
+    });
+    // Follow is free: tissue lives in its bone's frame. Collision and deformation are one
+    // substepped step; the bench times the step and reports both parts' shares below.
+    let (poses, previous) = (sim.poses.clone(), sim.previous.clone());
+    let tissue = sim.tissue.as_mut().unwrap();
+    group.bench_function("tissue: collision + deformation (held fist)", |b| {
+        b.iter(|| tissue.step(&previous, &poses, DT, &options))
+    });
+    let s = tissue.step(&previous, &poses, DT, &options);
+    println!(
+        "held fist tissue step: collision {:.0} µs, deformation {:.0} µs",
+        s.collision_us, s.deformation_us
+    );
+    for triangles in [2000, 20_000] {
+        let mut sim = held_fist(Some(&TissueConfig::default()), Some(triangles));
+        let (poses, tissue) = (sim.poses.clone(), sim.tissue.take());
+        let skin = sim.skin.as_mut().unwrap();
+        group.bench_function(BenchmarkId::new("skin", triangles), |b| {
+            b.iter(|| skin.update(&poses, tissue.as_ref()))
+        });
+        let mut mesh = Mesh::new(
+            PrimitiveTopology::TriangleList,
+            RenderAssetUsages::default(),
+        )
+        .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, skin.positions.clone())
+        .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, skin.normals.clone())
+        .with_inserted_indices(Indices::U32(skin.template.indices.clone()));
+        group.bench_function(BenchmarkId::new("upload", triangles), |b| {
+            b.iter(|| {
+                write_vertices(
+                    &mut mesh,
+                    skin.positions.iter().copied(),
+                    skin.normals.iter().copied(),
+                )
+            })
+        });
+    }
+    let mut sim = held_fist(Some(&TissueConfig::default()), Some(2000));
+    group.bench_function("whole step (held fist, tissue, 2k skin)", |b| {
+        b.iter(|| sim.step(DT, &options))
+    });
+    let mut sim = held_fist(None, Some(2000));
+    group.bench_function("whole step (held fist, no tissue, 2k skin)", |b| {
+        b.iter(|| sim.step(DT, &options))
+    });
+    group.finish();
+}
+
+fn resolution(c: &mut Criterion) {
+    let options = TissueStepOptions::default();
+    let mut group = c.benchmark_group("tissue step by resolution");
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_secs(1));
+    for level in [1usize, 2, 4, 8] {
+        let config = TissueConfig {
+            resolution: level,
+            ..Default::default()
+        };
+        // Every mesh awake in the rest pose: the per-node cost of integration, volume and
+        // collision detection without the contact-dependent substep count.
+        let mut sim = HandSimulation::new(HandModel::generic(), Some(&config));
+        let poses = sim.poses.clone();
+        let tissue = sim.tissue.as_mut().unwrap();
+        let nodes = tissue.node_count();
+        group.bench_function(BenchmarkId::new("nodes", nodes), |b| {
+            b.iter(|| {
+                tissue.wake();
+                tissue.step(&poses, &poses, DT, &options)
+            })
+        });
+    }
+    group.finish();
+}
+
+fn app_with_hands(n: usize, tissue: bool, skin: bool) -> App {
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        TransformPlugin,
+        AssetPlugin::default(),
+        MeshPlugin,
+        HandPlugin::default(),
+    ))
+    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
+        10,
+    )));
+    for i in 0..n {
+        let mut e = app.world_mut().spawn((
+            Hand::default(),
+            TendonForces {
+                target: Preset::Fist.forces(),
+                ..TendonForces::default().with_transition(0.3)
+            },
+            Transform::from_xyz(0.3 * i as f32, 0.0, 0.0),
+        ));
+        if tissue {
+            e.insert(HandTissue::default());
+        }
+        if skin {
+            e.insert(HandSkin::default());
+        }
+    }
+    for _ in 0..60 {
+        app.update();
+    }
+    app
+}
+
+fn hands(c: &mut Criterion) {
+    let mut group = c.benchmark_group("hands per App update (one 10 ms step)");
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_secs(1));
+    for (label, tissue, skin) in [
+        ("skeleton", false, false),
+        ("skeleton + skin", false, true),
+        ("tissue + skin", true, true),
+    ] {
+        for n in [1usize, 8, 32, 64] {
+            let mut app = app_with_hands(n, tissue, skin);
+            group.bench_function(BenchmarkId::new(label, n), |b| b.iter(|| app.update()));
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, stages, resolution, hands);
+criterion_main!(benches);

@@ -1,0 +1,550 @@
+//! Speed against error: every tissue integrator at several substep counts and resolutions,
+//! against a converged reference of the same scenario.
+//!
+//! ```sh
+//! cargo run --release --example speed_vs_error            # full sweep, several minutes
+//! cargo run --release --example speed_vs_error -- --quick # resolution 1 only
+//! cargo run --release --example speed_vs_error -- --plot-only # redraw from the CSV
+//! ```
+//!
+//! Scenarios: a fist and release, and an index fingertip pressing into the palm. For each
+//! configuration it measures the µs per step and, sampled every step against the reference,
+//! the RMS and max node error (mm), the max volume error, the max penetration after
+//! resolution (mm), the joint-angle error (rad) and the energy drift. It writes
+//! `docs/speed_vs_error.csv`, `docs/speed_vs_error.md` and the plots
+//! `docs/images/speed_vs_error.png` (error against µs, Pareto front marked) and
+//! `docs/images/cost_vs_resolution.png` (log–log, with the fitted slope).
+//!
+//! The plots need a TrueType font: DejaVu Sans (`apt-get install -y fonts-dejavu-core`).
+
+use std::fmt::Write as _;
+use std::time::Instant;
+
+use bevy_hand::anatomy::HandModel;
+use bevy_hand::simulation::HandSimulation;
+use bevy_hand::skeleton::{ForceTable, Preset};
+use bevy_hand::tissue::{Integrator, TissueConfig, TissueStepOptions};
+use glam::DVec3;
+use indicatif::{ProgressBar, ProgressStyle};
+use plotters::prelude::*;
+
+const DT: f64 = 0.01;
+
+#[derive(Clone, Copy)]
+enum Scenario {
+    FistRelease,
+    Press,
+}
+
+impl Scenario {
+    fn name(self) -> &'static str {
+        match self {
+            Scenario::FistRelease => "fist-release",
+            Scenario::Press => "press",
+        }
+    }
+
+    fn steps(self) -> usize {
+        match self {
+            Scenario::FistRelease => 80,
+            Scenario::Press => 50,
+        }
+    }
+
+    /// Retargets the drive at the keyframes.
+    fn drive(self, step: usize, sim: &mut HandSimulation) {
+        match (self, step) {
+            (Scenario::FistRelease, 0) => sim.drive.retarget(&Preset::Fist.forces(), 0.3),
+            (Scenario::FistRelease, 50) => sim.drive.retarget(&Preset::Rest.forces(), 0.3),
+            (Scenario::Press, 0) => {
+                // The index flexors pull hard: the pulp presses into the palm pad.
+                let mut f: ForceTable = Preset::Rest.forces();
+                f[1][3] = 20.0;
+                f[1][4] = 15.0;
+                sim.drive.retarget(&f, 0.2)
+            }
+            _ => Ok(()),
+        }
+        .unwrap();
+    }
+}
+
+/// Tissue surface and inner nodes of every mesh in the hand frame (m), for comparison.
+fn world_nodes(sim: &HandSimulation, out: &mut Vec<DVec3>) {
+    out.clear();
+    if let Some(t) = &sim.tissue {
+        for part in &t.parts {
+            let pose = part
+                .bone
+                .and_then(|b| sim.poses.get(b).copied())
+                .unwrap_or_default();
+            out.extend(part.mesh.positions.iter().map(|&p| pose.transform_point(p)));
+        }
+    }
+}
+
+fn tissue_energy(sim: &HandSimulation) -> f64 {
+    sim.tissue.as_ref().map_or(0.0, |t| t.energy())
+}
+
+/// One run's trajectory and costs.
+struct Run {
+    nodes: Vec<Vec<DVec3>>,
+    angles: Vec<[[f64; 4]; 5]>,
+    energy: Vec<f64>,
+    us_per_step: f64,
+    max_volume: f64,
+    max_penetration: f64,
+    node_count: usize,
+}
+
+fn simulate(scenario: Scenario, resolution: usize, options: &TissueStepOptions) -> Run {
+    let config = TissueConfig {
+        resolution,
+        ..Default::default()
+    };
+    let mut sim = HandSimulation::new(HandModel::generic(), Some(&config));
+    let node_count = sim.tissue.as_ref().map_or(0, |t| t.node_count());
+    let mut run = Run {
+        nodes: Vec::new(),
+        angles: Vec::new(),
+        energy: Vec::new(),
+        us_per_step: 0.0,
+        max_volume: 0.0,
+        max_penetration: 0.0,
+        node_count,
+    };
+    let mut times = Vec::new();
+    let mut buf = Vec::new();
+    for step in 0..scenario.steps() {
+        scenario.drive(step, &mut sim);
+        let start = Instant::now();
+        let (_, s) = sim.step(DT, options);
+        times.push(start.elapsed().as_secs_f64() * 1e6);
+        run.max_volume = run.max_volume.max(s.max_volume_error);
+        run.max_penetration = run.max_penetration.max(s.max_penetration_after);
+        world_nodes(&sim, &mut buf);
+        run.nodes.push(buf.clone());
+        run.angles.push(std::array::from_fn(|d| {
+            std::array::from_fn(|k| sim.angles[d][k])
+        }));
+        run.energy.push(tissue_energy(&sim));
+    }
+    times.sort_by(f64::total_cmp);
+    run.us_per_step = times[times.len() / 2];
+    run
+}
+
+/// Errors of `run` against `reference`: (RMS mm, max mm, joint-angle rad, energy drift,
+/// peak displacement of the reference mm).
+fn errors(run: &Run, reference: &Run) -> (f64, f64, f64, f64, f64) {
+    let (mut sum, mut n, mut max) = (0.0, 0usize, 0.0f64);
+    let rest = &reference.nodes[0];
+    let mut peak = 0.0f64;
+    for (a, b) in run.nodes.iter().zip(&reference.nodes) {
+        for ((p, q), r) in a.iter().zip(b).zip(rest) {
+            let d = p.distance(*q);
+            sum += d * d;
+            n += 1;
+            max = max.max(d);
+            peak = peak.max(q.distance(*r));
+        }
+    }
+    let angle = run
+        .angles
+        .iter()
+        .zip(&reference.angles)
+        .flat_map(|(a, b)| a.iter().flatten().zip(b.iter().flatten()))
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    let e_scale = reference.energy.iter().copied().fold(1e-12, f64::max);
+    let drift = run
+        .energy
+        .iter()
+        .zip(&reference.energy)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max)
+        / e_scale;
+    (
+        (sum / n.max(1) as f64).sqrt() * 1e3,
+        max * 1e3,
+        angle,
+        drift,
+        peak * 1e3,
+    )
+}
+
+struct Row {
+    scenario: &'static str,
+    integrator: &'static str,
+    substeps: String,
+    nodes: usize,
+    us: f64,
+    rms_mm: f64,
+    max_mm: f64,
+    rms_percent_of_peak: f64,
+    volume: f64,
+    penetration_mm: f64,
+    angle_rad: f64,
+    energy_drift: f64,
+}
+
+fn pareto(points: &[(f64, f64)]) -> Vec<usize> {
+    let mut idx: Vec<usize> = (0..points.len()).collect();
+    idx.sort_by(|&a, &b| points[a].0.total_cmp(&points[b].0));
+    let mut front = Vec::new();
+    let mut best = f64::INFINITY;
+    for i in idx {
+        if points[i].1 < best {
+            best = points[i].1;
+            front.push(i);
+        }
+    }
+    front
+}
+
+fn register_font() -> Result<(), String> {
+    let paths = [
+        "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+        "/usr/share/fonts/TTF/DejaVuSans.ttf",
+    ];
+    for p in paths {
+        if let Ok(bytes) = std::fs::read(p) {
+            let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+            return plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
+                .map_err(|_| format!("{p}: not a usable font"));
+        }
+    }
+    Err("no DejaVu Sans found: apt-get install -y fonts-dejavu-core".into())
+}
+
+fn plot_speed_vs_error(rows: &[Row], path: &str) -> Result<(), Box<dyn std::error::Error>> {
+    let root = BitMapBackend::new(path, (1400, 650)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let panels = root.split_evenly((1, 2));
+    for (panel, scenario) in panels.iter().zip([Scenario::FistRelease, Scenario::Press]) {
+        // The reference itself (RK4 at its stable step) has zero error by definition.
+        let rows: Vec<&Row> = rows
+            .iter()
+            .filter(|r| r.scenario == scenario.name())
+            .filter(|r| !(r.integrator == Integrator::Rk4.name() && r.substeps == "auto"))
+            .collect();
+        let xs: Vec<f64> = rows.iter().map(|r| r.us).collect();
+        let ys: Vec<f64> = rows.iter().map(|r| r.rms_mm.max(1e-4)).collect();
+        let (x0, x1) = (
+            xs.iter().copied().fold(f64::INFINITY, f64::min) * 0.7,
+            xs.iter().copied().fold(0.0, f64::max) * 1.4,
+        );
+        let (y0, y1) = (
+            ys.iter().copied().fold(f64::INFINITY, f64::min) * 0.5,
+            ys.iter().copied().fold(0.0, f64::max) * 2.0,
+        );
+        let mut chart = ChartBuilder::on(panel)
+            .caption(
+                format!("{}: RMS node error against cost", scenario.name()),
+                ("sans-serif", 22),
+            )
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())?;
+        chart
+            .configure_mesh()
+            .x_desc("µs per 10 ms step (median)")
+            .y_desc("RMS node error vs RK4 reference (mm)")
+            .label_style(("sans-serif", 15))
+            .draw()?;
+        let colours = [RED, BLUE, GREEN, MAGENTA];
+        let mut levels: Vec<usize> = rows.iter().map(|r| r.nodes).collect();
+        levels.sort_unstable();
+        levels.dedup();
+        for (k, integrator) in Integrator::ALL.iter().enumerate() {
+            let c = colours[k % colours.len()];
+            let pts: Vec<(f64, f64, String, bool)> = rows
+                .iter()
+                .filter(|r| r.integrator == integrator.name())
+                .map(|r| {
+                    (
+                        r.us,
+                        r.rms_mm.max(1e-4),
+                        r.substeps.clone(),
+                        r.nodes == levels[0],
+                    )
+                })
+                .collect();
+            if pts.is_empty() {
+                continue;
+            }
+            chart
+                .draw_series(pts.iter().map(|p| {
+                    // Filled: the coarsest resolution; hollow: finer ones.
+                    let style = if p.3 { c.filled() } else { c.stroke_width(2) };
+                    EmptyElement::at((p.0, p.1))
+                        + Circle::new((0, 0), 5, style)
+                        + Text::new(format!("×{}", p.2), (6, -14), ("sans-serif", 13))
+                }))?
+                .label(integrator.name())
+                .legend(move |(x, y)| Circle::new((x, y), 5, c.filled()));
+        }
+        // A Pareto front per resolution: each is measured against its own reference.
+        for (i, &nodes) in levels.iter().enumerate() {
+            let points: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| r.nodes == nodes)
+                .map(|r| (r.us, r.rms_mm.max(1e-4)))
+                .collect();
+            let front: Vec<(f64, f64)> = pareto(&points).into_iter().map(|i| points[i]).collect();
+            let colour = if i == 0 {
+                BLACK
+            } else {
+                RGBColor(150, 150, 150)
+            };
+            let fill = if i == 0 { "filled" } else { "hollow" };
+            chart
+                .draw_series(LineSeries::new(front, colour.stroke_width(2)))?
+                .label(format!("Pareto front, {nodes} nodes ({fill})"))
+                .legend(move |(x, y)| PathElement::new(vec![(x - 10, y), (x + 10, y)], colour));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 14))
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+fn plot_cost(
+    points: &[(f64, f64)],
+    slope: f64,
+    path: &str,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let x0 = points.iter().map(|p| p.0).fold(f64::INFINITY, f64::min) * 0.7;
+    let x1 = points.iter().map(|p| p.0).fold(0.0, f64::max) * 1.4;
+    let y0 = points.iter().map(|p| p.1).fold(f64::INFINITY, f64::min) * 0.5;
+    let y1 = points.iter().map(|p| p.1).fold(0.0, f64::max) * 2.0;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!("Tissue step cost against nodes (log-log): slope {slope:.2}"),
+            ("sans-serif", 24),
+        )
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())?;
+    chart
+        .configure_mesh()
+        .x_desc("tissue nodes")
+        .y_desc("µs per step, all meshes awake (median)")
+        .label_style(("sans-serif", 16))
+        .draw()?;
+    chart.draw_series(LineSeries::new(
+        points.iter().copied(),
+        BLUE.stroke_width(2),
+    ))?;
+    chart.draw_series(points.iter().map(|&p| Circle::new(p, 5, BLUE.filled())))?;
+    root.present()?;
+    Ok(())
+}
+
+/// Rows read back from `docs/speed_vs_error.csv`, to redraw the plot without rerunning.
+fn read_rows(path: &str) -> Vec<Row> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let leak = |s: &str| -> &'static str { Box::leak(s.to_string().into_boxed_str()) };
+    text.lines()
+        .skip(1)
+        .filter_map(|line| {
+            let f: Vec<&str> = line.split(',').collect();
+            let num = |i: usize| f.get(i)?.parse::<f64>().ok();
+            let name = *f.get(1)?;
+            Some(Row {
+                scenario: leak(f.first()?),
+                integrator: Integrator::ALL.iter().find(|i| i.name() == name)?.name(),
+                substeps: f.get(2)?.to_string(),
+                nodes: f.get(3)?.parse().ok()?,
+                us: num(4)?,
+                rms_mm: num(5)?,
+                max_mm: num(6)?,
+                rms_percent_of_peak: num(7)?,
+                volume: num(8)?,
+                penetration_mm: num(9)?,
+                angle_rad: num(10)?,
+                energy_drift: num(11)?,
+            })
+        })
+        .collect()
+}
+
+fn main() {
+    if std::env::args().any(|a| a == "--plot-only") {
+        let rows = read_rows("docs/speed_vs_error.csv");
+        register_font().unwrap();
+        plot_speed_vs_error(&rows, "docs/images/speed_vs_error.png").unwrap();
+        println!("redrew docs/images/speed_vs_error.png from docs/speed_vs_error.csv");
+        return;
+    }
+    let quick = std::env::args().any(|a| a == "--quick");
+    let resolutions: &[usize] = if quick { &[1] } else { &[1, 2] };
+    // Explicit schemes run at the smallest stable substep count (automatic): fewer is
+    // unstable, more only costs. Implicit Euler is stable at any count, so it is swept.
+    let mut configs: Vec<(Integrator, u32)> = Integrator::ALL
+        .iter()
+        .filter(|&&i| i != Integrator::ImplicitEuler)
+        .map(|&i| (i, 0))
+        .collect();
+    configs.extend([0, 2, 4, 8, 16, 64].map(|n| (Integrator::ImplicitEuler, n)));
+    let scenarios = [Scenario::FistRelease, Scenario::Press];
+    let runs_total = scenarios.len() * resolutions.len() * (1 + configs.len());
+    let bar = ProgressBar::new(runs_total as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} [{elapsed}, eta {eta}]").unwrap(),
+    );
+    let mut rows = Vec::new();
+    for scenario in scenarios {
+        for &resolution in resolutions {
+            // The reference: RK4 (4th order) at its stable step, which the damped springs
+            // make hundreds of substeps per collision substep: its time error is far below
+            // every other configuration's (implicit Euler at 64 substeps shows the approach).
+            bar.set_message(format!("{} level {resolution} reference", scenario.name()));
+            let reference = simulate(
+                scenario,
+                resolution,
+                &TissueStepOptions {
+                    integrator: Integrator::Rk4,
+                    ..Default::default()
+                },
+            );
+            bar.inc(1);
+            {
+                for &(integrator, n) in &configs {
+                    bar.set_message(format!(
+                        "{} level {resolution} {} ×{n}",
+                        scenario.name(),
+                        integrator.name()
+                    ));
+                    let options = TissueStepOptions {
+                        integrator,
+                        substeps: n,
+                        ..Default::default()
+                    };
+                    let run = simulate(scenario, resolution, &options);
+                    let (rms, max, angle, drift, peak) = errors(&run, &reference);
+                    rows.push(Row {
+                        scenario: scenario.name(),
+                        integrator: integrator.name(),
+                        substeps: if n == 0 { "auto".into() } else { n.to_string() },
+                        nodes: run.node_count,
+                        us: run.us_per_step,
+                        rms_mm: rms,
+                        max_mm: max,
+                        rms_percent_of_peak: 100.0 * rms / peak.max(1e-9),
+                        volume: run.max_volume,
+                        penetration_mm: run.max_penetration * 1e3,
+                        angle_rad: angle,
+                        energy_drift: drift,
+                    });
+                    bar.inc(1);
+                }
+            }
+        }
+    }
+    bar.finish_with_message("done");
+
+    let mut csv = String::from(
+        "scenario,integrator,substeps,nodes,us_per_step,rms_mm,max_mm,rms_percent_of_peak,max_volume_error,max_penetration_mm,joint_angle_error_rad,energy_drift\n",
+    );
+    let mut md = String::from(
+        "| scenario | integrator | substeps | nodes | µs/step | RMS mm | max mm | RMS % of peak | volume err | penetration mm | angle err rad | energy drift |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in &rows {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{:.1},{:.4},{:.4},{:.2},{:.2e},{:.4},{:.1e},{:.3}",
+            r.scenario,
+            r.integrator,
+            r.substeps,
+            r.nodes,
+            r.us,
+            r.rms_mm,
+            r.max_mm,
+            r.rms_percent_of_peak,
+            r.volume,
+            r.penetration_mm,
+            r.angle_rad,
+            r.energy_drift
+        );
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {:.0} | {:.3} | {:.2} | {:.1} | {:.1e} | {:.3} | {:.0e} | {:.2} |",
+            r.scenario,
+            r.integrator,
+            r.substeps,
+            r.nodes,
+            r.us,
+            r.rms_mm,
+            r.max_mm,
+            r.rms_percent_of_peak,
+            r.volume,
+            r.penetration_mm,
+            r.angle_rad,
+            r.energy_drift
+        );
+    }
+    std::fs::create_dir_all("docs/images").unwrap();
+    std::fs::write("docs/speed_vs_error.csv", &csv).unwrap();
+    std::fs::write("docs/speed_vs_error.md", &md).unwrap();
+    print!("{md}");
+
+    // Cost against resolution: one step with every mesh awake in the rest pose.
+    let mut cost = Vec::new();
+    for level in [1usize, 2, 4, 8] {
+        let config = TissueConfig {
+            resolution: level,
+            ..Default::default()
+        };
+        let mut sim = HandSimulation::new(HandModel::generic(), Some(&config));
+        let poses = sim.poses.clone();
+        let t = sim.tissue.as_mut().unwrap();
+        let mut times = Vec::new();
+        for _ in 0..7 {
+            t.wake();
+            let start = Instant::now();
+            t.step(&poses, &poses, DT, &TissueStepOptions::default());
+            times.push(start.elapsed().as_secs_f64() * 1e6);
+        }
+        times.sort_by(f64::total_cmp);
+        cost.push((t.node_count() as f64, times[times.len() / 2]));
+    }
+    // Least-squares slope of log(cost) against log(nodes).
+    let n = cost.len() as f64;
+    let (sx, sy) = cost
+        .iter()
+        .fold((0.0, 0.0), |(a, b), p| (a + p.0.ln(), b + p.1.ln()));
+    let (mx, my) = (sx / n, sy / n);
+    let (num, den) = cost.iter().fold((0.0, 0.0), |(a, b), p| {
+        (
+            a + (p.0.ln() - mx) * (p.1.ln() - my),
+            b + (p.0.ln() - mx).powi(2),
+        )
+    });
+    let slope = num / den;
+    println!("\ncost against resolution (all meshes awake, rest pose):");
+    for (nodes, us) in &cost {
+        println!("  {nodes:>6} nodes: {us:>9.0} µs");
+    }
+    println!("  log-log slope {slope:.2}");
+
+    match register_font() {
+        Ok(()) => {
+            plot_speed_vs_error(&rows, "docs/images/speed_vs_error.png").unwrap();
+            plot_cost(&cost, slope, "docs/images/cost_vs_resolution.png").unwrap();
+            println!("wrote docs/images/speed_vs_error.png and docs/images/cost_vs_resolution.png");
+        }
+        Err(e) => eprintln!("plots skipped: {e}"),
+    }
+    println!("wrote docs/speed_vs_error.csv and docs/speed_vs_error.md");
+}
