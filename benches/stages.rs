@@ -120,6 +120,12 @@ fn resolution(c: &mut Criterion) {
         let poses = sim.poses.clone();
         let tissue = sim.tissue.as_mut().unwrap();
         let nodes = tissue.node_count();
+        tissue.wake();
+        let s = tissue.step(&poses, &poses, DT, &options);
+        println!(
+            "{nodes} nodes, one awake step: collision {:.0} µs, deformation {:.0} µs, substeps {} × {}",
+            s.collision_us, s.deformation_us, s.collision_substeps, s.integration_substeps
+        );
         group.bench_function(BenchmarkId::new("nodes", nodes), |b| {
             b.iter(|| {
                 tissue.wake();

@@ -95,8 +95,8 @@ const VOLUME: f64 = 5e-3;
 const ENERGY_FACTOR: f64 = 5.0;
 
 /// Peak tissue energy (J) of the reference: default material, δ = 10 ms, fist and release.
-/// The fist preset drives the fingertips well into the palm pad's rest volume, so a held fist
-/// stores about 1 J (measured), nearly all of it in the stretched palm springs.
+/// A held fist stores about 1 J at δ = 10 ms and 0.03 J at δ = 1 ms (measured with
+/// `examples/fist_hold.rs`): the contact chatter's intrusion per step grows with δ.
 fn reference_energy() -> f64 {
     let mut sim = with_material(TissueMaterial::default());
     run(

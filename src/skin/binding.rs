@@ -266,7 +266,13 @@ impl SkinSurface {
 
     /// Whether the anchors were made for this tissue (same parts and surface node counts).
     pub fn is_bound_to(&self, tissue: &TissueSystem) -> bool {
-        self.tissue_signature == signature(tissue)
+        // Compared in place: this runs every step, so it must not allocate.
+        self.tissue_signature.len() == tissue.parts.len()
+            && self
+                .tissue_signature
+                .iter()
+                .zip(&tissue.parts)
+                .all(|(&n, p)| n == p.mesh.surface_count)
     }
 
     /// Vertices that follow the tissue at all.
@@ -292,14 +298,7 @@ impl SkinSurface {
             self.motions.push(dual_quaternion(&motion));
             self.rigid.push(motion);
         }
-        let tissue = tissue.filter(|t| {
-            self.tissue_signature.len() == t.parts.len()
-                && self
-                    .tissue_signature
-                    .iter()
-                    .zip(&t.parts)
-                    .all(|(&n, p)| n == p.mesh.surface_count)
-        });
+        let tissue = tissue.filter(|t| self.is_bound_to(t));
         if let Some(tissue) = tissue {
             // Each surface node to the hand frame once, not once per skin vertex over it.
             self.tissue_world.resize_with(tissue.parts.len(), Vec::new);
