@@ -18,6 +18,24 @@ fn app() -> App {
     app
 }
 
+/// A headless app with `Assets<Mesh>` (AssetPlugin + MeshPlugin, no renderer), so the mesh
+/// upload stage runs.
+fn app_with_meshes() -> App {
+    use bevy::mesh::MeshPlugin;
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        TransformPlugin,
+        AssetPlugin::default(),
+        MeshPlugin,
+        HandPlugin::default(),
+    ))
+    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
+        10,
+    )));
+    app
+}
+
 fn spawn_hand(app: &mut App) -> Entity {
     let hand = app.world_mut().spawn(Hand::default()).id();
     app.update();
@@ -294,18 +312,8 @@ fn a_hand_model_loads_from_its_ron_asset() {
 
 #[test]
 fn a_hand_with_tissue_flattens_contacts_in_a_fist_and_uploads_meshes_headless() {
-    use bevy::mesh::{Mesh, Mesh3d, MeshPlugin, VertexAttributeValues};
-    let mut app = App::new();
-    app.add_plugins((
-        MinimalPlugins,
-        TransformPlugin,
-        AssetPlugin::default(),
-        MeshPlugin,
-        HandPlugin::default(),
-    ))
-    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
-        10,
-    )));
+    use bevy::mesh::{Mesh, Mesh3d, VertexAttributeValues};
+    let mut app = app_with_meshes();
     let hand = app
         .world_mut()
         .spawn((
@@ -403,18 +411,8 @@ fn stage_times_and_tissue_statistics_are_published_as_diagnostics() {
 
 #[test]
 fn the_skin_uploads_in_place_headless_and_keeps_its_buffers() {
-    use bevy::mesh::{Mesh, Mesh3d, MeshPlugin, VertexAttributeValues};
-    let mut app = App::new();
-    app.add_plugins((
-        MinimalPlugins,
-        TransformPlugin,
-        AssetPlugin::default(),
-        MeshPlugin,
-        HandPlugin::default(),
-    ))
-    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
-        10,
-    )));
+    use bevy::mesh::{Mesh, Mesh3d, VertexAttributeValues};
+    let mut app = app_with_meshes();
     let hand = app
         .world_mut()
         .spawn((
