@@ -76,6 +76,17 @@ fn fist_and_release(ramp: f64, every: usize) -> impl FnMut(usize, &mut HandSimul
     }
 }
 
+/// `steps` steps at δ = 10 ms of a fist ramped over 0.3 s, switching to rest every 60 steps.
+fn run_fist_and_release(sim: &mut HandSimulation, steps: usize) -> Worst {
+    run(
+        sim,
+        steps,
+        0.01,
+        &TissueStepOptions::default(),
+        fist_and_release(0.3, 60),
+    )
+}
+
 fn with_material(material: TissueMaterial) -> HandSimulation {
     HandSimulation::new(
         HandModel::generic(),
@@ -99,14 +110,7 @@ const ENERGY_FACTOR: f64 = 5.0;
 /// `examples/fist_hold.rs`): the contact chatter's intrusion per step grows with δ.
 fn reference_energy() -> f64 {
     let mut sim = with_material(TissueMaterial::default());
-    run(
-        &mut sim,
-        120,
-        0.01,
-        &TissueStepOptions::default(),
-        fist_and_release(0.3, 60),
-    )
-    .energy
+    run_fist_and_release(&mut sim, 120).energy
 }
 
 fn assert_bounded(w: &Worst, label: &str) {
@@ -144,13 +148,7 @@ fn stiffer_tissue_by_100_and_by_10_000_stays_bounded_at_the_default_step() {
             ..Default::default()
         };
         let mut sim = with_material(material);
-        let w = run(
-            &mut sim,
-            120,
-            0.01,
-            &TissueStepOptions::default(),
-            fist_and_release(0.3, 60),
-        );
+        let w = run_fist_and_release(&mut sim, 120);
         assert_bounded_scaled(&w, &format!("E × {factor}"), factor);
     }
 }
@@ -291,13 +289,7 @@ fn near_zero_masses_and_a_mass_ratio_of_a_million() {
         ..Default::default()
     };
     let mut sim = with_material(light);
-    let w = run(
-        &mut sim,
-        60,
-        0.01,
-        &TissueStepOptions::default(),
-        fist_and_release(0.3, 60),
-    );
+    let w = run_fist_and_release(&mut sim, 60);
     assert_bounded(&w, "near-zero masses");
     // One mesh a million times lighter than the rest, in contact with them.
     let mut sim = with_material(TissueMaterial::default());
@@ -305,13 +297,7 @@ fn near_zero_masses_and_a_mass_ratio_of_a_million() {
     for m in &mut t.parts[0].mesh.masses {
         *m *= 1e-6;
     }
-    let w = run(
-        &mut sim,
-        60,
-        0.01,
-        &TissueStepOptions::default(),
-        fist_and_release(0.3, 60),
-    );
+    let w = run_fist_and_release(&mut sim, 60);
     assert_bounded(&w, "mass ratio 1e6");
 }
 
