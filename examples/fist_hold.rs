@@ -1,6 +1,7 @@
 //! Ramps into a fist over 0.3 s and holds it, printing every 0.1 s the penetration after
 //! resolution, the volume error, the contacts, the fastest free tissue node (relative to its
-//! bone) and the tissue energy: it shows that a held fist does not come fully to rest.
+//! bone) and the tissue energy: it shows whether a held fist comes to rest (it does since
+//! contacts persist between steps; before, contact chatter kept nodes at 0.3–1.2 m/s).
 //!
 //! ```sh
 //! cargo run --release --example fist_hold -- 0.01   # δ in s (default 0.01)

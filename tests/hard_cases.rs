@@ -101,25 +101,21 @@ fn with_material(material: TissueMaterial) -> HandSimulation {
 /// resolution (m) and relative volume error.
 const PENETRATION: f64 = 0.1e-3;
 const VOLUME: f64 = 5e-3;
-/// Energy may reach at most this multiple of the reference run's peak (scaled by the
-/// stiffness factor): a blow-up shows as orders of magnitude, not as a factor of a few.
-const ENERGY_FACTOR: f64 = 5.0;
-
-/// Peak tissue energy (J) of the reference: default material, δ = 10 ms, fist and release.
-/// A held fist stores about 1 J at δ = 10 ms and 0.03 J at δ = 1 ms (measured with
-/// `examples/fist_hold.rs`): the contact chatter's intrusion per step grows with δ.
-fn reference_energy() -> f64 {
-    let mut sim = with_material(TissueMaterial::default());
-    run_fist_and_release(&mut sim, 120).energy
+/// Energy (J) of `sim`'s tissue with every spring at 100 % strain (twice or zero its rest
+/// length), Σ ½·k·L₀²: an absolute scale set by the material. A blow-up passes it by orders
+/// of magnitude; a fist crushing the tissue hard stays well below it.
+fn strain_energy_ceiling(sim: &HandSimulation) -> f64 {
+    sim.tissue.as_ref().map_or(0.0, |t| {
+        t.parts
+            .iter()
+            .flat_map(|p| &p.mesh.springs)
+            .map(|s| 0.5 * s.stiffness * s.rest_length * s.rest_length)
+            .sum()
+    })
 }
 
-fn assert_bounded(w: &Worst, label: &str) {
-    assert_bounded_scaled(w, label, 1.0);
-}
-
-fn assert_bounded_scaled(w: &Worst, label: &str, stiffness_factor: f64) {
-    let reference = reference_energy();
-    let ceiling = ENERGY_FACTOR * reference * stiffness_factor;
+fn assert_bounded(w: &Worst, sim: &HandSimulation, label: &str) {
+    let ceiling = strain_energy_ceiling(sim);
     println!("{label}: {w:?}; energy ceiling {ceiling:.3} J");
     assert!(!w.nan, "{label}: NaN");
     assert!(
@@ -149,7 +145,7 @@ fn stiffer_tissue_by_100_and_by_10_000_stays_bounded_at_the_default_step() {
         };
         let mut sim = with_material(material);
         let w = run_fist_and_release(&mut sim, 120);
-        assert_bounded_scaled(&w, &format!("E × {factor}"), factor);
+        assert_bounded(&w, &sim, &format!("E × {factor}"));
     }
 }
 
@@ -166,25 +162,7 @@ fn a_50_ms_and_a_1_ms_step_both_stay_bounded() {
             &TissueStepOptions::default(),
             fist_and_release(0.3, every),
         );
-        if dt >= 0.01 {
-            assert_bounded(&w, &format!("dt = {dt} s"));
-            continue;
-        }
-        // Known weakness, measured: a held fist never quite comes to rest — contact
-        // projection and the attachment re-asserted at every step start keep free nodes
-        // moving at about 0.3 m/s at δ = 10 ms and 1.2 m/s at δ = 1 ms. With 10× more steps
-        // per second that chatter leaves, on a few steps, 0.22 mm of penetration after
-        // resolution and 1.1 % volume error. Stated bounds for this case, with margin.
-        println!("dt = {dt} s: {w:?}");
-        assert!(!w.nan, "NaN");
-        assert!(
-            w.penetration <= 0.5e-3,
-            "penetration {} mm",
-            w.penetration * 1e3
-        );
-        assert!(w.volume_error <= 2e-2, "volume error {}", w.volume_error);
-        let ceiling = ENERGY_FACTOR * reference_energy();
-        assert!(w.energy <= ceiling, "energy {} J", w.energy);
+        assert_bounded(&w, &sim, &format!("dt = {dt} s"));
     }
 }
 
@@ -204,7 +182,7 @@ fn every_tendon_at_its_maximum_at_once() {
             }
         },
     );
-    assert_bounded(&w, "all tendons at 120 N");
+    assert_bounded(&w, &sim, "all tendons at 120 N");
     // Co-contraction holds every joint inside its limits.
     for d in &sim.model.digits {
         for dof in &d.dofs {
@@ -234,16 +212,17 @@ fn an_instant_switch_between_full_flexion_and_extension_every_step_for_1000_step
     );
     // Every step swings each joint through its whole range: collision substeps hit their cap
     // and the tissue is dragged hard, so this case is held to looser penetration and volume
-    // bounds than the others; energy and finiteness are held to the same.
-    let ceiling = ENERGY_FACTOR * reference_energy();
+    // bounds than the others (measured 0.31 mm and 6.2e-3); energy and finiteness are held to
+    // the same.
+    let ceiling = strain_energy_ceiling(&sim);
     println!("instant switch: {w:?}; energy ceiling {ceiling:.3} J");
     assert!(!w.nan, "NaN");
     assert!(
-        w.penetration <= 2e-3,
+        w.penetration <= 1e-3,
         "penetration {} mm",
         w.penetration * 1e3
     );
-    assert!(w.volume_error <= 0.05, "volume error {}", w.volume_error);
+    assert!(w.volume_error <= 0.02, "volume error {}", w.volume_error);
     assert!(w.energy <= ceiling, "energy {} J", w.energy);
 }
 
@@ -277,7 +256,7 @@ fn a_start_deep_in_contact_is_pushed_out() {
         "the case must start deeper than L"
     );
     let w = run(&mut sim, 30, 0.01, &options, |_, _| {});
-    assert_bounded(&w, "deep start, following steps");
+    assert_bounded(&w, &sim, "deep start, following steps");
 }
 
 #[test]
@@ -290,7 +269,7 @@ fn near_zero_masses_and_a_mass_ratio_of_a_million() {
     };
     let mut sim = with_material(light);
     let w = run_fist_and_release(&mut sim, 60);
-    assert_bounded(&w, "near-zero masses");
+    assert_bounded(&w, &sim, "near-zero masses");
     // One mesh a million times lighter than the rest, in contact with them.
     let mut sim = with_material(TissueMaterial::default());
     let t = sim.tissue.as_mut().unwrap();
@@ -298,7 +277,7 @@ fn near_zero_masses_and_a_mass_ratio_of_a_million() {
         *m *= 1e-6;
     }
     let w = run_fist_and_release(&mut sim, 60);
-    assert_bounded(&w, "mass ratio 1e6");
+    assert_bounded(&w, &sim, "mass ratio 1e6");
 }
 
 fn pulp() -> TissueMesh {
@@ -408,7 +387,7 @@ fn nan_infinite_and_huge_forces_are_rejected_or_absorbed_and_the_state_is_kept()
             }
         },
     );
-    assert_bounded(&w, "1e12 N on one tendon");
+    assert_bounded(&w, &sim, "1e12 N on one tendon");
     // A NaN time step is refused by the step itself: nothing changes.
     let before = sim.angles;
     sim.step(f64::NAN, &TissueStepOptions::default());

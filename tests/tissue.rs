@@ -229,3 +229,79 @@ fn every_integrator_converges_at_its_order_as_dt_halves() {
         }
     }
 }
+
+#[test]
+fn a_held_fist_comes_to_rest_and_its_meshes_sleep() {
+    // Contacts persist between steps: a node pressed onto another mesh stays on its contact
+    // plane instead of being let go, driven back in and projected out again every step.
+    let mut rig = rig(&TissueConfig::default());
+    rig.drive.retarget(&Preset::Fist.forces(), 0.3).unwrap();
+    let options = TissueStepOptions::default();
+    let mut held = 0;
+    for step in 0..80 {
+        let (_, s) = rig.step(0.01, &options);
+        if step >= 60 {
+            held = held.max(s.contacts);
+        }
+    }
+    let t = tissue(&rig);
+    let fastest = t
+        .parts
+        .iter()
+        .flat_map(|p| &p.mesh.velocities)
+        .map(|v| v.length())
+        .fold(0.0, f64::max);
+    let pressed = t
+        .parts
+        .iter()
+        .flat_map(|p| p.pinned.iter().zip(&p.mesh.attached))
+        .filter(|(p, a)| **p && !**a)
+        .count();
+    let asleep = t.parts.iter().filter(|p| p.sleeping).count();
+    println!(
+        "held fist at 0.8 s: fastest node {fastest:.2e} m/s, {pressed} nodes held in contact, \
+         {asleep} of {} meshes asleep, at most {held} new contacts a step over the last 0.2 s",
+        t.parts.len()
+    );
+    // Before, the fastest node moved at 0.27–0.7 m/s through the whole hold.
+    assert!(fastest < 0.01, "still moving at {fastest} m/s");
+    assert!(pressed > 10, "the fist still presses: {pressed} nodes");
+    assert!(asleep >= t.parts.len() / 2, "{asleep} meshes asleep");
+    // Opening the hand lets the fist's contacts go and the tissue comes to rest again. A held
+    // contact sticks (all three coordinates pinned, as in the paper), so pulps that still touch
+    // once the hand is open keep some of the fist's shear: measured 2.2 mm at the worst node
+    // against a hand that never closed. Stated bound with margin; sliding contacts would
+    // remove it (a normal-only constraint in the integrator).
+    let mut open = rig_at_rest();
+    rig.drive.retarget(&Preset::Rest.forces(), 0.3).unwrap();
+    for _ in 0..100 {
+        rig.step(0.01, &options);
+        open.step(0.01, &options);
+    }
+    let fastest = tissue(&rig)
+        .parts
+        .iter()
+        .flat_map(|p| &p.mesh.velocities)
+        .map(|v| v.length())
+        .fold(0.0, f64::max);
+    let offset = tissue(&rig)
+        .parts
+        .iter()
+        .zip(&tissue(&open).parts)
+        .flat_map(|(a, b)| a.mesh.positions.iter().zip(&b.mesh.positions))
+        .map(|(x, y)| x.distance(*y))
+        .fold(0.0, f64::max);
+    println!(
+        "opened: fastest node {fastest:.2e} m/s, largest node offset from the never-closed \
+         hand {:.3} mm",
+        offset * 1e3
+    );
+    assert!(fastest < 0.01, "still moving at {fastest} m/s");
+    assert!(offset < 3e-3, "{} mm left behind", offset * 1e3);
+}
+
+fn rig_at_rest() -> HandSimulation {
+    let mut sim = rig(&TissueConfig::default());
+    sim.drive.retarget(&Preset::Rest.forces(), 0.3).unwrap();
+    sim
+}

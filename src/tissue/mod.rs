@@ -18,4 +18,4 @@ pub use system::{
     tissue_shapes,
 };
 pub use validate::TissueError;
-pub use volume::{VolumeWorkspace, restore_volume};
+pub use volume::{VolumeWorkspace, restore_volume, restore_volume_and_velocity};

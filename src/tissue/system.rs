@@ -9,8 +9,8 @@ use crate::skeleton::{BoneId, BonePose};
 
 use super::integrate::{Integrator, IntegratorWorkspace, substep};
 use super::mesh::{EllipsoidSpec, TissueMaterial, TissueMesh};
-use super::springs::stiffest_mode;
-use super::volume::{VolumeWorkspace, restore_volume};
+use super::springs::{spring_forces, stiffest_mode};
+use super::volume::{VolumeWorkspace, restore_volume_and_velocity};
 
 /// Which parts of the hand carry tissue and how finely it is resolved.
 #[derive(Clone, Debug, PartialEq)]
@@ -108,6 +108,12 @@ pub struct TissuePart {
     pub sleeping: bool,
     /// Nodes held this step: attached, or on a contact plane.
     pub pinned: Vec<bool>,
+    /// Per surface node, the part it rests against (a contact that persists from step to
+    /// step while the node touches and is pressed into it), or [`NO_CONTACT`].
+    contact_with: Vec<u32>,
+    /// Per surface node in contact, the contact plane in the other part's bone frame: the
+    /// point the node was projected to (m) and the other part's outward unit normal.
+    contact_plane: Vec<(DVec3, DVec3)>,
     normals: Vec<DVec3>,
     /// Positions at the start of the step, for the displacement bound (m).
     start: Vec<DVec3>,
@@ -128,7 +134,26 @@ pub struct TissueSystem {
     contacts: Vec<Contact>,
     /// Bone poses of the current collision substep, reused.
     interpolated: Vec<BonePose>,
+    /// Spring forces of one part, for the contact release test (N).
+    forces: Vec<DVec3>,
 }
+
+/// Marks a surface node with no persistent contact.
+const NO_CONTACT: u32 = u32::MAX;
+
+/// A node that rested on another mesh stays in contact while it lies within this distance
+/// (m) outside that mesh's surface and its springs press it towards that mesh. Without the
+/// memory a node left exactly on the surface by the projection is free at the next step, its
+/// compressed springs drive it back in and the projection pushes it out again: the contact
+/// chatters and a held fist never comes to rest.
+const CONTACT_MARGIN: f64 = 0.1e-3;
+
+/// A resting contact is let go once the other mesh has slid this far (m) along the contact
+/// plane past the node: the plane is only valid near the point where it was found.
+const CONTACT_SLIP: f64 = 0.1e-3;
+
+/// A node moved less than this (m) by a contact projection does not wake its mesh.
+const WAKE_DISTANCE: f64 = 1e-7;
 
 /// Most collision substeps per step: enough for a joint to swing its full range in one step.
 pub const MAX_COLLISION_SUBSTEPS: u32 = 256;
@@ -186,12 +211,15 @@ impl TissuePart {
         let thickness = 0.25 * mesh_half_thickness(&mesh);
         let layer = CollisionLayer::new(&mesh, &normals, thickness);
         let pinned = mesh.attached.clone();
+        let surface = mesh.surface_count;
         Self {
             bone,
             id,
             layer,
             sleeping: true,
             pinned,
+            contact_with: vec![NO_CONTACT; surface],
+            contact_plane: vec![(DVec3::ZERO, DVec3::ZERO); surface],
             normals,
             start: Vec::new(),
             last_displacement: 0.0,
@@ -206,15 +234,22 @@ impl TissuePart {
 impl TissuePart {
     /// Projects the volume back to V₀ moving only the free surface nodes (not attached, not
     /// held on a contact plane), as the paper prescribes.
-    fn restore_free_volume(&mut self, options: &TissueStepOptions, ws: &mut VolumeWorkspace) {
+    /// `h` (s) is the integration step the projection corrects, or 0 to leave the velocities.
+    fn restore_free_volume(
+        &mut self,
+        options: &TissueStepOptions,
+        h: f64,
+        ws: &mut VolumeWorkspace,
+    ) {
         self.movable.clear();
         self.movable
             .extend((0..self.mesh.surface_count).map(|i| !self.pinned[i]));
-        restore_volume(
+        restore_volume_and_velocity(
             &mut self.mesh,
             &self.movable,
             options.volume_tolerance,
             options.volume_passes,
+            h,
             ws,
         );
     }
@@ -304,6 +339,7 @@ impl TissueSystem {
             mode_scratch: Vec::new(),
             contacts: Vec::new(),
             interpolated: Vec::new(),
+            forces: Vec::new(),
         }
     }
 
@@ -463,13 +499,23 @@ impl TissueSystem {
                 if let Some((depth, other_normal)) = self.parts[c.other].layer.penetration(local) {
                     target += other_pose.rotation * other_normal * depth;
                 }
+                // The other mesh's outward normal here: the plane normal, oriented away from it.
+                let outward = if c.part == pair.0 { -normal } else { normal };
                 let part = &mut self.parts[c.part];
                 let pose = pose_of(part, poses);
                 part.mesh.positions[c.node] = pose.rotation.inverse() * (target - pose.translation);
                 part.mesh.velocities[c.node] = DVec3::ZERO;
                 part.pinned[c.node] = true;
+                part.contact_with[c.node] = c.other as u32;
+                let inverse = other_pose.rotation.inverse();
+                part.contact_plane[c.node] = (
+                    inverse * (target - other_pose.translation),
+                    inverse * outward,
+                );
+                if target.distance(part.world[c.node]) > WAKE_DISTANCE {
+                    part.sleeping = false;
+                }
                 part.world[c.node] = target;
-                part.sleeping = false;
             }
             // Move the handled pair's contacts out of the way.
             done += 1;
@@ -490,6 +536,53 @@ impl TissueSystem {
         let k = key(&contacts[index]);
         // A pair is handled if it is the current one or appeared before `index`.
         k == pair || contacts[..index].iter().any(|c| key(c) == k)
+    }
+
+    /// Keeps last step's contacts pinned while they still hold: the node lies within
+    /// [`CONTACT_MARGIN`] outside its contact plane and within [`CONTACT_SLIP`] of where it
+    /// was put on it, and, for an awake mesh, its springs press
+    /// it towards the other mesh. A contact that no longer holds is released and wakes its mesh.
+    fn hold_contacts(&mut self, poses: &[BonePose]) {
+        for a in 0..self.parts.len() {
+            if self.parts[a].contact_with.iter().all(|&c| c == NO_CONTACT) {
+                continue;
+            }
+            let awake = !self.parts[a].sleeping;
+            if awake {
+                let m = &self.parts[a].mesh;
+                self.forces.resize(m.node_count(), DVec3::ZERO);
+                spring_forces(m, &m.positions, &m.velocities, &mut self.forces);
+            }
+            let rotation = pose_of(&self.parts[a], poses).rotation;
+            for i in 0..self.parts[a].mesh.surface_count {
+                let b = self.parts[a].contact_with[i];
+                if b == NO_CONTACT {
+                    continue;
+                }
+                let other = &self.parts[b as usize];
+                let other_pose = pose_of(other, poses);
+                let (point, n) = self.parts[a].contact_plane[i];
+                let local = other_pose.rotation.inverse()
+                    * (self.parts[a].world[i] - other_pose.translation);
+                // The plane rides on the other bone: the gap opens as the bones part, and the
+                // plane stops being the other surface as it slides away.
+                let offset = local - point;
+                let gap = offset.dot(n);
+                let touching = gap <= CONTACT_MARGIN && (offset - n * gap).length() <= CONTACT_SLIP;
+                // Held, all three coordinates (the paper's pinning: the contact sticks),
+                // while the springs press the node into the other mesh.
+                let pressed =
+                    !awake || (rotation * self.forces[i]).dot(other_pose.rotation * n) <= 0.0;
+                let part = &mut self.parts[a];
+                if touching && pressed {
+                    part.pinned[i] = true;
+                    part.mesh.velocities[i] = DVec3::ZERO;
+                } else {
+                    part.contact_with[i] = NO_CONTACT;
+                    part.sleeping = false;
+                }
+            }
+        }
     }
 
     /// One step of `dt` (s) from the bone poses `previous` to `poses` (hand frame, in
@@ -529,8 +622,9 @@ impl TissueSystem {
         for part in &mut self.parts {
             // Re-assert the attachment: a contact may have pushed an attached node last step.
             for (i, &a) in part.mesh.attached.iter().enumerate() {
-                if a {
+                if a && part.mesh.positions[i] != part.mesh.rest[i] {
                     part.mesh.positions[i] = part.mesh.rest[i];
+                    part.sleeping = false;
                 }
             }
             part.start.clone_from(&part.mesh.positions);
@@ -551,6 +645,7 @@ impl TissueSystem {
                 part.pinned.clone_from(&part.mesh.attached);
             }
             self.update_world(&interpolated);
+            self.hold_contacts(&interpolated);
             for pass in 0..options.collision_passes.max(1) {
                 let (deepest, contacts, pairs) = self.detect(&interpolated);
                 if pass == 0 {
@@ -588,19 +683,17 @@ impl TissueSystem {
                         &mut self.integrator_ws,
                     );
                 }
-                part.restore_free_volume(options, &mut self.volume_ws);
+                part.restore_free_volume(options, h, &mut self.volume_ws);
                 stats.nodes_integrated += part.mesh.node_count();
-                let touching = part
-                    .pinned
-                    .iter()
-                    .zip(&part.mesh.attached)
-                    .any(|(p, a)| *p && !*a);
+                // Resting contacts are held by `hold_contacts`, so a mesh pressed against
+                // another may sleep too: it wakes when a contact moves it or lets it go. It
+                // sleeps only at its rest volume, which nothing restores while it sleeps.
                 let moving = part
                     .mesh
                     .velocities
                     .iter()
                     .any(|v| v.length() > options.sleep_speed);
-                if !touching && !moving {
+                if !moving && part.mesh.volume_error() < options.volume_tolerance {
                     part.sleeping = true;
                 }
             }
@@ -618,8 +711,10 @@ impl TissueSystem {
                 break;
             }
             self.resolve(poses);
+            // This projection answers the contact projection, not an integration step: it
+            // changes no velocity.
             for part in self.parts.iter_mut().filter(|p| !p.sleeping) {
-                part.restore_free_volume(options, &mut self.volume_ws);
+                part.restore_free_volume(options, 0.0, &mut self.volume_ws);
             }
             self.update_world(poses);
             after = self.detect(poses).0;

@@ -13,6 +13,7 @@ use super::mesh::TissueMesh;
 pub struct VolumeWorkspace {
     normals: Vec<DVec3>,
     gradient: Vec<DVec3>,
+    before: Vec<DVec3>,
 }
 
 /// Newton projections of the volume onto V₀ (always the rest volume, so error never
@@ -56,4 +57,32 @@ pub fn restore_volume(
         }
     }
     mesh.volume_error()
+}
+
+/// [`restore_volume`] after an integration step of `h` (s), with the velocities corrected by
+/// the projection's displacement over `h` (as RATTLE does for SHAKE): v += Δx/h. Without it
+/// the springs keep the velocity that the projection cancels in position, so the free surface
+/// streams at its damping-limited speed against the projection and never comes to rest.
+pub fn restore_volume_and_velocity(
+    mesh: &mut TissueMesh,
+    movable: &[bool],
+    tolerance: f64,
+    max_passes: u32,
+    h: f64,
+    ws: &mut VolumeWorkspace,
+) -> f64 {
+    let n = mesh.surface_count;
+    let mut before = std::mem::take(&mut ws.before);
+    before.clear();
+    before.extend_from_slice(&mesh.positions[..n]);
+    let error = restore_volume(mesh, movable, tolerance, max_passes, ws);
+    if h > 0.0 {
+        for i in 0..n {
+            if movable[i] {
+                mesh.velocities[i] += (mesh.positions[i] - before[i]) / h;
+            }
+        }
+    }
+    ws.before = before;
+    error
 }
