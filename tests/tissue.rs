@@ -269,9 +269,9 @@ fn a_held_fist_comes_to_rest_and_its_meshes_sleep() {
     assert!(asleep >= t.parts.len() / 2, "{asleep} meshes asleep");
     // Opening the hand lets the fist's contacts go and the tissue comes to rest again. A held
     // contact sticks (all three coordinates pinned, as in the paper), so pulps that still touch
-    // once the hand is open keep some of the fist's shear: measured 2.2 mm at the worst node
-    // against a hand that never closed. Stated bound with margin; sliding contacts would
-    // remove it (a normal-only constraint in the integrator).
+    // once the hand is open keep a little of the fist's shear: measured 0.40 mm at the worst
+    // node against a hand that never closed. Sliding contacts (a normal-only constraint in the
+    // integrator) would remove it.
     let mut open = rig_at_rest();
     rig.drive.retarget(&Preset::Rest.forces(), 0.3).unwrap();
     for _ in 0..100 {
@@ -297,7 +297,7 @@ fn a_held_fist_comes_to_rest_and_its_meshes_sleep() {
         offset * 1e3
     );
     assert!(fastest < 0.01, "still moving at {fastest} m/s");
-    assert!(offset < 3e-3, "{} mm left behind", offset * 1e3);
+    assert!(offset < 1e-3, "{} mm left behind", offset * 1e3);
 }
 
 fn rig_at_rest() -> HandSimulation {

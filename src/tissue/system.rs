@@ -49,7 +49,9 @@ pub struct TissueStepOptions {
     pub volume_tolerance: f64,
     /// Most volume projection passes.
     pub volume_passes: u32,
-    /// Most detect-and-project passes per collision substep.
+    /// Most detect-and-project passes per collision substep. Passes stop as soon as nothing
+    /// penetrates; 16 (was 8) resolves the dents of held contacts in 10⁴ steps of fist and
+    /// extension (`tests/stability.rs`), where 8 left up to 0.06 mm.
     pub collision_passes: u32,
     /// A mesh sleeps when no node moves faster than this relative to its bone (m/s).
     pub sleep_speed: f64,
@@ -62,7 +64,7 @@ impl Default for TissueStepOptions {
             substeps: 0,
             volume_tolerance: 1e-4,
             volume_passes: 3,
-            collision_passes: 8,
+            collision_passes: 16,
             sleep_speed: 1e-4,
         }
     }
@@ -142,7 +144,9 @@ pub struct TissueSystem {
 const NO_CONTACT: u32 = u32::MAX;
 
 /// A node that rested on another mesh stays in contact while it lies within this distance
-/// (m) outside that mesh's surface and its springs press it towards that mesh. Without the
+/// (m) of its contact plane, on either side, and its springs press it towards that mesh.
+/// Further out the bones have parted; further in the other mesh has moved into it, a fresh
+/// penetration for detection to resolve (holding it there let nodes sink deep into a dent). Without the
 /// memory a node left exactly on the surface by the projection is free at the next step, its
 /// compressed springs drive it back in and the projection pushes it out again: the contact
 /// chatters and a held fist never comes to rest.
@@ -539,7 +543,7 @@ impl TissueSystem {
     }
 
     /// Keeps last step's contacts pinned while they still hold: the node lies within
-    /// [`CONTACT_MARGIN`] outside its contact plane and within [`CONTACT_SLIP`] of where it
+    /// [`CONTACT_MARGIN`] of its contact plane and within [`CONTACT_SLIP`] of where it
     /// was put on it, and, for an awake mesh, its springs press
     /// it towards the other mesh. A contact that no longer holds is released and wakes its mesh.
     fn hold_contacts(&mut self, poses: &[BonePose]) {
@@ -568,7 +572,8 @@ impl TissueSystem {
                 // plane stops being the other surface as it slides away.
                 let offset = local - point;
                 let gap = offset.dot(n);
-                let touching = gap <= CONTACT_MARGIN && (offset - n * gap).length() <= CONTACT_SLIP;
+                let touching =
+                    gap.abs() <= CONTACT_MARGIN && (offset - n * gap).length() <= CONTACT_SLIP;
                 // Held, all three coordinates (the paper's pinning: the contact sticks),
                 // while the springs press the node into the other mesh.
                 let pressed =
