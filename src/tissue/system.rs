@@ -124,6 +124,8 @@ pub struct TissuePart {
     world: Vec<DVec3>,
     world_normals: Vec<DVec3>,
     movable: Vec<bool>,
+    /// Surface positions (bone frame, m) the normals and the layer were last computed from.
+    layer_positions: Vec<DVec3>,
 }
 
 /// Every soft-tissue mesh of a hand.
@@ -230,6 +232,7 @@ impl TissuePart {
             world: Vec::new(),
             world_normals: Vec::new(),
             movable: Vec::new(),
+            layer_positions: Vec::new(),
             mesh,
         }
     }
@@ -385,9 +388,16 @@ impl TissueSystem {
     fn update_world(&mut self, poses: &[BonePose]) {
         for part in &mut self.parts {
             let pose = pose_of(part, poses);
-            part.mesh.surface_normals(&mut part.normals);
-            part.layer.update(&part.mesh, &part.normals);
             let n = part.mesh.surface_count;
+            // The layer lives in the bone frame: a mesh that did not deform (asleep, or held
+            // still) keeps its normals and tree, however its bone moved.
+            if part.layer_positions[..] != part.mesh.positions[..n] {
+                part.mesh.surface_normals(&mut part.normals);
+                part.layer.update(&part.mesh, &part.normals);
+                part.layer_positions.clear();
+                part.layer_positions
+                    .extend_from_slice(&part.mesh.positions[..n]);
+            }
             part.world.clear();
             part.world_normals.clear();
             part.world.extend(
