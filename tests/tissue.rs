@@ -305,3 +305,32 @@ fn rig_at_rest() -> HandSimulation {
     sim.drive.retarget(&Preset::Rest.forces(), 0.3).unwrap();
     sim
 }
+
+#[test]
+fn replacing_a_mesh_in_contact_keeps_stepping() {
+    // `TissuePart::mesh` is public: a mesh swapped for one of another size mid-contact must
+    // not index the old contact memory.
+    let mut rig = rig(&TissueConfig::default());
+    rig.drive.retarget(&Preset::Fist.forces(), 0.2).unwrap();
+    let options = TissueStepOptions::default();
+    for _ in 0..30 {
+        rig.step(0.01, &options);
+    }
+    let t = rig.tissue.as_mut().unwrap();
+    // Each way round: a bigger mesh outgrows the contact memory, a smaller one leaves the
+    // prism tree with leaves past its prisms.
+    let last = t.parts.len() - 1;
+    let (palm, pulp) = (t.parts[last].mesh.clone(), t.parts[0].mesh.clone());
+    assert!(palm.surface_count > pulp.surface_count);
+    t.parts[0].mesh = palm;
+    t.parts[last].mesh = pulp;
+    for _ in 0..5 {
+        rig.step(0.01, &options);
+    }
+    let finite = tissue(&rig)
+        .parts
+        .iter()
+        .flat_map(|p| &p.mesh.positions)
+        .all(|p| p.is_finite());
+    assert!(finite);
+}

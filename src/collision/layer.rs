@@ -99,7 +99,13 @@ impl CollisionLayer {
     /// Recomputes the prisms for the deformed mesh and refits the tree; rebuilds it if the
     /// root box has grown past twice its size at the last build.
     pub fn update(&mut self, mesh: &TissueMesh, normals: &[DVec3]) {
+        let leaves = self.prisms.len();
         self.compute_prisms(mesh, normals);
+        if self.prisms.len() != leaves {
+            // A different mesh: the tree's leaves no longer match the prisms.
+            self.rebuild();
+            return;
+        }
         for (i, p) in self.prisms.iter().enumerate() {
             let (lo, hi) = p.bounds();
             self.bvh

@@ -147,11 +147,11 @@ const NO_CONTACT: u32 = u32::MAX;
 
 /// A node that rested on another mesh stays in contact while it lies within this distance
 /// (m) of its contact plane, on either side, and its springs press it towards that mesh.
-/// Further out the bones have parted; further in the other mesh has moved into it, a fresh
-/// penetration for detection to resolve (holding it there let nodes sink deep into a dent). Without the
-/// memory a node left exactly on the surface by the projection is free at the next step, its
-/// compressed springs drive it back in and the projection pushes it out again: the contact
-/// chatters and a held fist never comes to rest.
+/// Without the memory a node left exactly on the surface by the projection is free at the
+/// next step, its compressed springs drive it back in and the projection pushes it out again:
+/// the contact chatters and a held fist never comes to rest. Further out the bones have
+/// parted; further in the other mesh has moved into the node, a fresh penetration for
+/// detection to resolve (holding such nodes let them sink into dents).
 const CONTACT_MARGIN: f64 = 0.1e-3;
 
 /// A resting contact is let go once the other mesh has slid this far (m) along the contact
@@ -553,11 +553,17 @@ impl TissueSystem {
     }
 
     /// Keeps last step's contacts pinned while they still hold: the node lies within
-    /// [`CONTACT_MARGIN`] of its contact plane and within [`CONTACT_SLIP`] of where it
-    /// was put on it, and, for an awake mesh, its springs press
-    /// it towards the other mesh. A contact that no longer holds is released and wakes its mesh.
+    /// [`CONTACT_MARGIN`] of its contact plane and within [`CONTACT_SLIP`] of where it was put
+    /// on it, and, for an awake mesh, its springs press it towards the other mesh. A contact
+    /// that no longer holds is released and wakes its mesh.
     fn hold_contacts(&mut self, poses: &[BonePose]) {
         for a in 0..self.parts.len() {
+            // A mesh replaced through the public field starts with no contact memory.
+            let surface = self.parts[a].mesh.surface_count;
+            if self.parts[a].contact_with.len() != surface {
+                self.parts[a].contact_with = vec![NO_CONTACT; surface];
+                self.parts[a].contact_plane = vec![(DVec3::ZERO, DVec3::ZERO); surface];
+            }
             if self.parts[a].contact_with.iter().all(|&c| c == NO_CONTACT) {
                 continue;
             }
@@ -571,6 +577,10 @@ impl TissueSystem {
             for i in 0..self.parts[a].mesh.surface_count {
                 let b = self.parts[a].contact_with[i];
                 if b == NO_CONTACT {
+                    continue;
+                }
+                if b as usize >= self.parts.len() {
+                    self.parts[a].contact_with[i] = NO_CONTACT;
                     continue;
                 }
                 let other = &self.parts[b as usize];
