@@ -245,12 +245,7 @@ fn a_held_fist_comes_to_rest_and_its_meshes_sleep() {
         }
     }
     let t = tissue(&rig);
-    let fastest = t
-        .parts
-        .iter()
-        .flat_map(|p| &p.mesh.velocities)
-        .map(|v| v.length())
-        .fold(0.0, f64::max);
+    let fastest = fastest_node(&rig);
     let pressed = t
         .parts
         .iter()
@@ -278,12 +273,7 @@ fn a_held_fist_comes_to_rest_and_its_meshes_sleep() {
         rig.step(0.01, &options);
         open.step(0.01, &options);
     }
-    let fastest = tissue(&rig)
-        .parts
-        .iter()
-        .flat_map(|p| &p.mesh.velocities)
-        .map(|v| v.length())
-        .fold(0.0, f64::max);
+    let fastest = fastest_node(&rig);
     let offset = tissue(&rig)
         .parts
         .iter()
@@ -298,6 +288,16 @@ fn a_held_fist_comes_to_rest_and_its_meshes_sleep() {
     );
     assert!(fastest < 0.01, "still moving at {fastest} m/s");
     assert!(offset < 1e-3, "{} mm left behind", offset * 1e3);
+}
+
+/// Speed of the fastest tissue node relative to its bone (m/s).
+fn fastest_node(sim: &HandSimulation) -> f64 {
+    tissue(sim)
+        .parts
+        .iter()
+        .flat_map(|p| &p.mesh.velocities)
+        .map(|v| v.length())
+        .fold(0.0, f64::max)
 }
 
 fn rig_at_rest() -> HandSimulation {
