@@ -63,6 +63,15 @@ fn run(
     w
 }
 
+/// Drives towards `forces` (N) over `ramp` (s) from the first step on.
+fn retarget_at_start(forces: ForceTable, ramp: f64) -> impl FnMut(usize, &mut HandSimulation) {
+    move |step, sim| {
+        if step == 0 {
+            sim.drive.retarget(&forces, ramp).unwrap();
+        }
+    }
+}
+
 fn fist_and_release(ramp: f64, every: usize) -> impl FnMut(usize, &mut HandSimulation) {
     move |step, sim| {
         if step.is_multiple_of(every) {
@@ -176,11 +185,7 @@ fn every_tendon_at_its_maximum_at_once() {
         60,
         0.01,
         &TissueStepOptions::default(),
-        |step, sim| {
-            if step == 0 {
-                sim.drive.retarget(&max, 0.0).unwrap();
-            }
-        },
+        retarget_at_start(max, 0.0),
     );
     assert_bounded(&w, &sim, "all tendons at 120 N");
     // Co-contraction holds every joint inside its limits.
@@ -374,18 +379,14 @@ fn nan_infinite_and_huge_forces_are_rejected_or_absorbed_and_the_state_is_kept()
         assert_eq!(&p.mesh.positions, q);
     }
     // Huge but finite forces are valid input: the joints saturate on their limits.
+    let mut huge = Preset::Fist.forces();
+    huge[2][3] = 1e12;
     let w = run(
         &mut sim,
         40,
         0.01,
         &TissueStepOptions::default(),
-        |step, sim| {
-            if step == 0 {
-                let mut f = Preset::Fist.forces();
-                f[2][3] = 1e12;
-                sim.drive.retarget(&f, 0.1).unwrap();
-            }
-        },
+        retarget_at_start(huge, 0.1),
     );
     assert_bounded(&w, &sim, "1e12 N on one tendon");
     // A NaN time step is refused by the step itself: nothing changes.

@@ -50,8 +50,8 @@ pub struct TissueStepOptions {
     /// Most volume projection passes.
     pub volume_passes: u32,
     /// Most detect-and-project passes per collision substep. Passes stop as soon as nothing
-    /// penetrates; 16 (was 8) resolves the dents of held contacts in 10⁴ steps of fist and
-    /// extension (`tests/stability.rs`), where 8 left up to 0.06 mm.
+    /// penetrates; 16 (was 8) resolves the dents of held contacts in the 10⁴ steps of fist and
+    /// extension of `tests/stability.rs` (with 8 it prints up to 0.06 mm after resolution).
     pub collision_passes: u32,
     /// A mesh sleeps when no node moves faster than this relative to its bone (m/s).
     pub sleep_speed: f64,
