@@ -17,7 +17,7 @@ use bevy::time::TimeUpdateStrategy;
 use bevy_hand::anatomy::HandModel;
 use bevy_hand::plugin::write_vertices;
 use bevy_hand::prelude::{
-    Hand, HandPlugin, HandSkin, HandTissue, Preset, SkinConfig, TendonForces,
+    Hand, HandPlugin, HandSettings, HandSkin, HandTissue, Preset, SkinConfig, TendonForces,
 };
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{pose_hand, solve_hand};
@@ -164,6 +164,20 @@ fn app_with_hands(n: usize, tissue: bool, skin: bool) -> App {
             e.insert(HandSkin::default());
         }
     }
+    // Skins build on the async compute pool: wait for them without stepping.
+    app.world_mut().resource_mut::<HandSettings>().enabled = false;
+    let skins = |app: &mut App| {
+        let world = app.world_mut();
+        world
+            .query::<&bevy_hand::plugin::Skin>()
+            .iter(world)
+            .count()
+    };
+    while skin && skins(&mut app) < n {
+        app.update();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    app.world_mut().resource_mut::<HandSettings>().enabled = true;
     for _ in 0..60 {
         app.update();
     }

@@ -43,7 +43,7 @@ fn main() {
         for i in 0..steps {
             app.update();
             step += 1;
-            let timings = app.world().resource::<HandTimings>();
+            let timings = app.world().get::<HandTimings>(hand).unwrap();
             equilibrium_us.push(timings.drive_us + timings.equilibrium_us);
             if i % 10 == 9 {
                 let a = app.world().get::<JointAngles>(hand).unwrap();

@@ -210,8 +210,8 @@ fn main() {
         }
         let start = Instant::now();
         let (_, stats) = sim.step(scenario.dt, &options);
-        let eq_us = sim.last_equilibrium_us;
-        let skin_us = sim.last_skin_us;
+        let eq_us = sim.timings.drive_us + sim.timings.equilibrium_us;
+        let skin_us = sim.timings.skin_us;
         let angles = sim.angles;
         let total = start.elapsed().as_secs_f64() * 1e6;
         t_total.push(total);

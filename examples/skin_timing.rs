@@ -45,8 +45,14 @@ fn main() {
                 TendonForces::default().with_transition(0.3),
             ))
             .id();
+        // The rest skin builds on the async compute pool; the hand waits without stepping.
         let start = Instant::now();
-        app.update();
+        app.world_mut().resource_mut::<HandSettings>().enabled = false;
+        while bevy_hand::plugin::skin_surface(app.world(), hand).is_none() {
+            app.update();
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        app.world_mut().resource_mut::<HandSettings>().enabled = true;
         let build = start.elapsed().as_secs_f64();
         let (mut skin, mut upload) = (Vec::new(), Vec::new());
         for frame in 0..200 {
@@ -62,7 +68,7 @@ fn main() {
                     .target = target;
             }
             app.update();
-            let t = app.world().resource::<HandTimings>();
+            let t = app.world().get::<HandTimings>(hand).unwrap();
             skin.push(t.skin_us);
             upload.push(t.skin_upload_us);
         }

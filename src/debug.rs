@@ -2,7 +2,7 @@
 
 use bevy::prelude::*;
 
-use crate::plugin::{Bone, Hand, HandRig, JointAngles, Phalanx, TissueState};
+use crate::plugin::{Bone, Hand, HandRig, JointAngles, Phalanx};
 use crate::skeleton::local_axis;
 
 /// What [`HandDebugPlugin`] draws.
@@ -98,7 +98,7 @@ fn draw_joints(
 
 fn draw_tissue(
     settings: Res<HandGizmos>,
-    hands: Query<(&TissueState, &HandRig, &GlobalTransform)>,
+    hands: Query<(&HandRig, &GlobalTransform)>,
     mut gizmos: Gizmos,
 ) {
     if !(settings.tissue_wireframe
@@ -108,11 +108,14 @@ fn draw_tissue(
     {
         return;
     }
-    for (state, rig, hand) in &hands {
-        for part in &state.system.parts {
+    for (rig, hand) in &hands {
+        let Some(tissue) = &rig.sim.tissue else {
+            continue;
+        };
+        for part in &tissue.parts {
             let pose = part
                 .bone
-                .and_then(|b| rig.poses.get(b).copied())
+                .and_then(|b| rig.sim.poses.get(b).copied())
                 .unwrap_or_default();
             let to_world = |p: glam::DVec3| hand.transform_point(pose.transform_point(p).as_vec3());
             let m = &part.mesh;

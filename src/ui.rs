@@ -27,14 +27,19 @@ impl Plugin for HandPanelPlugin {
 #[allow(clippy::too_many_arguments)]
 fn panel(
     mut contexts: EguiContexts,
-    mut hands: Query<(&Hand, &mut TendonForces, &JointAngles, &HandStats)>,
+    mut hands: Query<(
+        &Hand,
+        &mut TendonForces,
+        &JointAngles,
+        &HandStats,
+        &HandTimings,
+    )>,
     mut settings: ResMut<HandSettings>,
-    timings: Res<HandTimings>,
     mut view: ResMut<HandView>,
     #[cfg(feature = "debug")] mut gizmos: ResMut<crate::debug::HandGizmos>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
-    let Some((hand, mut forces, angles, stats)) = hands.iter_mut().next() else {
+    let Some((hand, mut forces, angles, stats, timings)) = hands.iter_mut().next() else {
         return Ok(());
     };
     let ctx = ctx.clone();

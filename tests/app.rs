@@ -42,6 +42,21 @@ fn spawn_hand(app: &mut App) -> Entity {
     hand
 }
 
+/// Updates, without stepping, until the hand's skin (built on the async compute pool) is there.
+fn wait_for_skin(app: &mut App, hand: Entity) {
+    app.world_mut().resource_mut::<HandSettings>().enabled = false;
+    let start = std::time::Instant::now();
+    while bevy_hand::plugin::skin_surface(app.world(), hand).is_none() {
+        assert!(
+            start.elapsed().as_secs() < 300,
+            "the skin never finished building"
+        );
+        app.update();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    app.world_mut().resource_mut::<HandSettings>().enabled = true;
+}
+
 fn steps(app: &App, hand: Entity) -> u64 {
     app.world().get::<HandStats>(hand).unwrap().steps
 }
@@ -422,7 +437,7 @@ fn the_skin_uploads_in_place_headless_and_keeps_its_buffers() {
             TendonForces::default().with_transition(0.3),
         ))
         .id();
-    app.update();
+    wait_for_skin(&mut app, hand);
     app.update();
     let world = app.world_mut();
     let (skin, handle) = world
@@ -473,7 +488,7 @@ fn the_skin_uploads_in_place_headless_and_keeps_its_buffers() {
     }
     let stats = app.world().get::<HandStats>(hand).unwrap();
     assert_eq!(stats.skin_triangles, skin.triangles);
-    assert!(app.world().resource::<HandTimings>().skin_us > 0.0);
+    assert!(app.world().get::<HandTimings>(hand).unwrap().skin_us > 0.0);
 }
 
 #[test]

@@ -4,12 +4,13 @@
 //! fingertips, +Y dorsal, +Z towards the little finger). [`HandModel::side`] set to
 //! [`Side::Left`] mirrors the result through the XY plane.
 
+use bevy_reflect::Reflect;
 use serde::{Deserialize, Serialize};
 
 use super::names::{Digit, DofKind, Side, TendonKind};
 
 /// The range of motion of one DOF.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Reflect)]
 #[serde(deny_unknown_fields)]
 pub struct JointLimits {
     /// Lowest angle (rad). Negative values are hyperextension.
@@ -36,7 +37,7 @@ impl JointLimits {
 /// The moment arm of a tendon about one DOF, `r(a) = r0 + r1·a`.
 ///
 /// A positive arm means that pulling the tendon drives the DOF towards positive angles.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize, Reflect)]
 #[serde(deny_unknown_fields)]
 pub struct MomentArm {
     /// Moment arm at angle 0 (m).
@@ -64,7 +65,7 @@ impl MomentArm {
 }
 
 /// One rotational degree of freedom with its passive spring.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Reflect)]
 #[serde(deny_unknown_fields)]
 pub struct DofModel {
     /// Which DOF this is; it fixes the axis of rotation.
@@ -82,7 +83,7 @@ pub struct DofModel {
 }
 
 /// One tendon and its moment arm about each DOF of its digit.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Reflect)]
 #[serde(deny_unknown_fields)]
 pub struct TendonModel {
     /// Which tendon.
@@ -92,7 +93,7 @@ pub struct TendonModel {
 }
 
 /// A phalanx: a movable bone of a digit.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Reflect)]
 #[serde(deny_unknown_fields)]
 pub struct SegmentModel {
     /// Joint centre to joint centre (m).
@@ -104,7 +105,7 @@ pub struct SegmentModel {
 }
 
 /// The fixed metacarpal of a digit, which also sets the digit's base frame.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Reflect)]
 #[serde(deny_unknown_fields)]
 pub struct MetacarpalModel {
     /// Position of the metacarpal base (carpometacarpal joint) in the hand frame (m).
@@ -121,7 +122,7 @@ pub struct MetacarpalModel {
 }
 
 /// One digit: a fixed metacarpal and a serial chain of phalanxes.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Reflect)]
 #[serde(deny_unknown_fields)]
 pub struct DigitModel {
     /// Which digit.
@@ -150,7 +151,7 @@ impl DigitModel {
 }
 
 /// The shape of a bone that does not move.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Reflect)]
 pub enum FixedBoneShape {
     /// A compact bone (the carpals), with semi-axes along its local X, Y and Z (m).
     Ellipsoid {
@@ -167,7 +168,7 @@ pub enum FixedBoneShape {
 }
 
 /// A bone that is drawn but not simulated: a carpal, or the distal radius or ulna.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Reflect)]
 #[serde(deny_unknown_fields)]
 pub struct FixedBoneModel {
     /// Anatomical name.
@@ -185,7 +186,7 @@ pub struct FixedBoneModel {
 ///
 /// Build one with [`HandModel::generic`], load one from RON with [`HandModel::from_ron`], or
 /// fit one to a person with [`HandModel::scaled`]. Check it with [`HandModel::validate`].
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Reflect)]
 #[serde(deny_unknown_fields)]
 pub struct HandModel {
     /// Right or left. Geometry is authored as a right hand and mirrored for a left one.

@@ -1,10 +1,11 @@
 //! Names of the digits, degrees of freedom and tendons, with their fixed indices.
 
+use bevy_reflect::Reflect;
 use serde::{Deserialize, Serialize};
 
 /// Which hand a model describes. A left hand is the mirror image of a right hand through the
 /// hand frame's XY plane (Z flips sign).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, Reflect)]
 pub enum Side {
     /// A right hand: +Z points from the thumb towards the little finger.
     #[default]
@@ -24,7 +25,9 @@ impl Side {
 }
 
 /// One of the five digits, in the fixed order used by every per-digit array of the crate.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, Reflect,
+)]
 pub enum Digit {
     /// The thumb (pollex): two phalanxes, two flexion DOFs.
     Thumb,
@@ -83,7 +86,7 @@ pub enum DofAxis {
 }
 
 /// A named joint degree of freedom. Angles are in rad; 0 is the straight, flat hand.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Reflect)]
 pub enum DofKind {
     /// Metacarpophalangeal flexion (positive = flexion).
     McpFlexion,
@@ -136,7 +139,7 @@ impl DofKind {
 
 /// A tendon. The fingers have EXT, INL, INR, FDP and FDS (paper §2.1); the thumb has a
 /// flexor (FPL) and an extensor (EPL).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Reflect)]
 pub enum TendonKind {
     /// Extensor (digitorum): extends all three finger joints.
     Ext,

@@ -5,7 +5,7 @@ use bevy::prelude::*;
 use crate::anatomy::{Digit, DofKind, HandModel, TendonKind};
 use crate::skeleton::{AngleTable, BoneId, ForceTable, ForceTransition};
 
-use super::stats::HandStats;
+use super::stats::{HandStats, HandTimings};
 
 /// The root of a simulated hand. Its `Transform` places the hand frame (+X towards the
 /// fingertips, +Y dorsal, m) in the world.
@@ -15,10 +15,16 @@ use super::stats::HandStats;
 /// [`HandInputError`](super::HandInputError) and the last good model is kept.
 #[derive(Component, Clone, Debug, Default, Reflect)]
 #[reflect(Component)]
-#[require(TendonForces, JointAngles, HandDrive, HandStats, Transform)]
+#[require(
+    TendonForces,
+    JointAngles,
+    HandDrive,
+    HandStats,
+    HandTimings,
+    Transform
+)]
 pub struct Hand {
     /// The anatomy being simulated.
-    #[reflect(ignore)]
     pub model: HandModel,
 }
 
@@ -104,7 +110,7 @@ impl JointAngles {
 }
 
 /// A bone of a hand: a child of the [`Hand`] entity whose `Transform` is its pose in the
-/// hand frame.
+/// hand frame, named after the bone ("index middle phalanx").
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Reflect)]
 #[reflect(Component)]
 pub struct Bone {
@@ -112,11 +118,13 @@ pub struct Bone {
     pub hand: Entity,
     /// Index into the hand's bone layout ([`crate::skeleton::bone_layout`]).
     pub index: usize,
+    /// Which bone it is.
+    pub id: BoneId,
 }
 
-/// Marks a bone that moves: a phalanx. (Not `Reflect`: the core's [`Digit`] stays free of
-/// engine traits.)
-#[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
+/// Marks a bone that moves: a phalanx.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Reflect)]
+#[reflect(Component)]
 pub struct Phalanx {
     /// Which digit.
     pub digit: Digit,
@@ -133,9 +141,11 @@ impl Phalanx {
     }
 }
 
-/// The force transition in progress, on the [`Hand`] entity. Written by
-/// [`HandSystems::Drive`](super::HandSystems::Drive); read it for the forces actually applied.
-#[derive(Component, Clone, Debug, Default)]
+/// The force transition in progress, on the [`Hand`] entity: a copy of the simulation's,
+/// written by [`HandSystems::Drive`](super::HandSystems::Drive); read it for the forces
+/// actually applied.
+#[derive(Component, Clone, Debug, Default, Reflect)]
+#[reflect(Component)]
 pub struct HandDrive {
     pub(crate) transition: ForceTransition,
 }

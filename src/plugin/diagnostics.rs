@@ -1,4 +1,5 @@
 //! Bevy diagnostics for the simulation: stage times and tissue statistics, summed over hands.
+//! Published in [`HandSystems::Diagnostics`](super::HandSystems::Diagnostics), once per step.
 //! Read them from `DiagnosticsStore`, or print them with `LogDiagnosticsPlugin`.
 
 use bevy::diagnostic::{Diagnostic, DiagnosticPath, Diagnostics, RegisterDiagnostic};
@@ -52,18 +53,23 @@ pub(crate) fn register(app: &mut App) {
     }
 }
 
-pub(crate) fn publish(
-    mut diagnostics: Diagnostics,
-    timings: Res<HandTimings>,
-    hands: Query<&HandStats>,
-) {
-    diagnostics.add_measurement(&HandDiagnostics::DRIVE_US, || timings.drive_us);
-    diagnostics.add_measurement(&HandDiagnostics::EQUILIBRIUM_US, || timings.equilibrium_us);
-    diagnostics.add_measurement(&HandDiagnostics::COLLISION_US, || timings.collision_us);
-    diagnostics.add_measurement(&HandDiagnostics::DEFORMATION_US, || timings.deformation_us);
-    diagnostics.add_measurement(&HandDiagnostics::UPLOAD_US, || timings.upload_us);
+/// Publishes the step's figures, summed (times, counts) or maxed (errors) over hands.
+pub(crate) fn publish(mut diagnostics: Diagnostics, hands: Query<(&HandStats, &HandTimings)>) {
+    let mut t = HandTimings::default();
+    for (_, h) in &hands {
+        t.drive_us += h.drive_us;
+        t.equilibrium_us += h.equilibrium_us;
+        t.collision_us += h.collision_us;
+        t.deformation_us += h.deformation_us;
+        t.upload_us += h.upload_us;
+    }
+    diagnostics.add_measurement(&HandDiagnostics::DRIVE_US, || t.drive_us);
+    diagnostics.add_measurement(&HandDiagnostics::EQUILIBRIUM_US, || t.equilibrium_us);
+    diagnostics.add_measurement(&HandDiagnostics::COLLISION_US, || t.collision_us);
+    diagnostics.add_measurement(&HandDiagnostics::DEFORMATION_US, || t.deformation_us);
+    diagnostics.add_measurement(&HandDiagnostics::UPLOAD_US, || t.upload_us);
     let (mut nodes, mut contacts, mut pen, mut vol) = (0usize, 0usize, 0.0f64, 0.0f64);
-    for s in &hands {
+    for (s, _) in &hands {
         nodes += s.tissue.nodes_integrated;
         contacts += s.tissue.contacts;
         pen = pen.max(s.tissue.max_penetration_after);

@@ -3,6 +3,7 @@
 //! [`HandPlugin`] runs one simulation step per fixed tick as ordered [`HandSystems`] phases.
 
 mod asset;
+mod clock;
 mod components;
 mod diagnostics;
 mod error;
@@ -16,56 +17,59 @@ mod stats;
 mod systems;
 mod tissue;
 
-use bevy::app::PostUpdate;
+use bevy::app::{PostUpdate, RunFixedMainLoop, RunFixedMainLoopSystems};
 use bevy::asset::{AssetApp, AssetEventSystems, AssetPlugin};
 use bevy::ecs::intern::Interned;
 use bevy::ecs::schedule::ScheduleLabel;
 use bevy::prelude::*;
 
 pub use asset::{HandModelAsset, HandModelHandle, HandModelLoader, HandModelLoaderError};
+pub use clock::{HandClock, HandStep};
 pub use components::{Bone, Hand, HandDrive, JointAngles, Phalanx, TendonForces};
 pub use diagnostics::HandDiagnostics;
 pub use error::{HandError, HandInputError};
 pub use mesh::{to_bevy_mesh, write_vertices};
 #[cfg(feature = "render")]
 pub use render::{HandMaterials, HandView};
+#[cfg(feature = "debug")]
+pub(crate) use rig::HandRig;
 pub use settings::HandSettings;
 pub use skin::{HandSkin, Skin, skin_surface};
 pub use stats::{HandStats, HandTimings};
 pub use tissue::{HandTissue, SoftTissue, tissue_surface_positions};
-#[cfg(feature = "debug")]
-pub(crate) use {rig::HandRig, tissue::TissueState};
 
-/// The phases of one simulation step, in order. Stages 1 to 6 run chained in the plugin's
-/// schedule (`FixedUpdate` by default); [`HandSystems::MeshUpload`] runs in `PostUpdate`.
+/// The phases of one simulation step, in order. The first five run chained in the plugin's
+/// step schedule ([`HandStep`] by default, once per δ of the hands' own clock);
+/// [`HandSystems::MeshUpload`] runs in `PostUpdate`. Each phase calls one stage method of the
+/// core's [`HandSimulation`](crate::simulation::HandSimulation), hands in parallel where the
+/// stage is heavy.
 ///
 /// | phase | what it does |
 /// |---|---|
 /// | `Drive` | samples the tendon-force transition for this step (paper §2.3) |
-/// | `Equilibrium` | solves the joint angles, then forward kinematics places the bones |
-/// | `Follow` | soft tissue follows its bone rigidly (paper §3.2): free, as tissue lives in its bone's frame |
-/// | `Collision` | the tissue step: collision (§3.3), deformation and incompressibility (§3.4), substepped together |
-/// | `Deformation` | reserved: deformation runs inside the tissue step, interleaved with collision substeps |
+/// | `Equilibrium` | solves the joint angles, then forward kinematics places the bones (§2.2) |
+/// | `Tissue` | the tissue step: rigid follow (§3.2), collision (§3.3), deformation and incompressibility (§3.4), substepped together |
 /// | `Skin` | places the skin over the bones and the deformed tissue (§4) |
+/// | `Diagnostics` | publishes the step's timings and tissue statistics to Bevy's diagnostics |
 /// | `MeshUpload` | writes deformed tissue and skin vertices and normals into `Assets<Mesh>` in place |
 ///
-/// Order your own systems against these sets, e.g. write [`TendonForces`] `.before(HandSystems::Drive)`
-/// and read [`JointAngles`] `.after(HandSystems::Equilibrium)`.
+/// Order your own systems against these sets in the step schedule, e.g. write
+/// [`TendonForces`] `.before(HandSystems::Drive)` and read [`JointAngles`]
+/// `.after(HandSystems::Equilibrium)`; or simply write in `Update` and read the result the
+/// next frame.
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum HandSystems {
     /// Stage 1: force transitions.
     Drive,
     /// Stage 2: equilibrium and forward kinematics.
     Equilibrium,
-    /// Stage 3: rigid follow of soft tissue.
-    Follow,
-    /// Stage 4: collision detection and resolution.
-    Collision,
-    /// Stage 5: soft-tissue deformation and incompressibility.
-    Deformation,
-    /// Stage 6: skin update.
+    /// Stage 3: soft tissue: follow, collision, deformation and volume.
+    Tissue,
+    /// Stage 4: skin update.
     Skin,
-    /// Stage 7, in `PostUpdate` before asset events: mesh upload.
+    /// After the stages: diagnostics.
+    Diagnostics,
+    /// In `PostUpdate` before asset events: mesh upload.
     MeshUpload,
 }
 
@@ -80,25 +84,35 @@ pub enum HandSystems {
 ///     .run();
 /// ```
 ///
+/// **How δ is chosen.** By default the hands keep their own clock, `Time<HandClock>`, with the
+/// paper's δ = 10 ms: [`HandStep`] runs once per 10 ms of virtual time, from `RunFixedMainLoop`
+/// after `FixedMain`. The app's `Time<Fixed>` is left alone, so avian (in `FixedPostUpdate`)
+/// and any other fixed-step user keep the rate they set. Change δ with
+/// [`HandPlugin::with_timestep`]; or step the hands in a schedule of your own with
+/// [`HandPlugin::new`] (for example `FixedUpdate`, to share avian's step), where δ is that
+/// schedule's `Time` delta.
+///
 /// Add Bevy's `AssetPlugin` before this plugin to load `.hand.ron` models.
 pub struct HandPlugin {
-    /// The schedule the simulation stages run in.
+    /// The schedule the simulation stages run in: [`HandStep`] (the hands' own clock) by
+    /// default.
     pub schedule: Interned<dyn ScheduleLabel>,
-    /// If set, the plugin sets `Time<Fixed>` to this step (s). The paper's δ is 10 ms.
-    pub timestep: Option<f64>,
+    /// δ of the hands' own clock (s), used when `schedule` is [`HandStep`]. The paper's is
+    /// 10 ms.
+    pub timestep: f64,
 }
 
 impl Default for HandPlugin {
     fn default() -> Self {
         Self {
-            schedule: FixedUpdate.intern(),
-            timestep: Some(0.01),
+            schedule: HandStep.intern(),
+            timestep: 0.01,
         }
     }
 }
 
 impl HandPlugin {
-    /// Runs the simulation in `schedule` instead of `FixedUpdate`. The step is that
+    /// Runs the simulation in `schedule` instead of on the hands' own clock. The step is that
     /// schedule's `Time` delta.
     pub fn new(schedule: impl ScheduleLabel) -> Self {
         Self {
@@ -107,8 +121,8 @@ impl HandPlugin {
         }
     }
 
-    /// Sets the fixed step δ (s), or `None` to leave `Time<Fixed>` as the app has it.
-    pub fn with_timestep(mut self, seconds: Option<f64>) -> Self {
+    /// Sets δ of the hands' own clock (s). `Time<Fixed>` is not touched.
+    pub fn with_timestep(mut self, seconds: f64) -> Self {
         self.timestep = seconds;
         self
     }
@@ -117,30 +131,39 @@ impl HandPlugin {
 impl Plugin for HandPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<HandSettings>()
-            .init_resource::<HandTimings>()
             .add_message::<HandInputError>()
             .register_type::<HandSettings>()
             .register_type::<HandTimings>()
             .register_type::<Hand>()
+            .register_type::<HandDrive>()
+            .register_type::<HandTissue>()
+            .register_type::<HandSkin>()
             .register_type::<TendonForces>()
             .register_type::<JointAngles>()
             .register_type::<HandStats>()
             .register_type::<Bone>()
+            .register_type::<Phalanx>()
             .register_type::<SoftTissue>()
-            .register_type::<Skin>();
+            .register_type::<Skin>()
+            .register_type::<Time<HandClock>>();
         diagnostics::register(app);
-        if let Some(dt) = self.timestep {
-            app.insert_resource(Time::<Fixed>::from_seconds(dt));
+        if self.schedule == HandStep.intern() {
+            let clock = HandClock::from_seconds(self.timestep);
+            app.insert_resource(Time::new_with(clock))
+                .init_schedule(HandStep)
+                .add_systems(
+                    RunFixedMainLoop,
+                    clock::run_hand_steps.in_set(RunFixedMainLoopSystems::AfterFixedMainLoop),
+                );
         }
         app.configure_sets(
             self.schedule,
             (
                 HandSystems::Drive,
                 HandSystems::Equilibrium,
-                HandSystems::Follow,
-                HandSystems::Collision,
-                HandSystems::Deformation,
+                HandSystems::Tissue,
                 HandSystems::Skin,
+                HandSystems::Diagnostics,
             )
                 .chain()
                 .run_if(|s: Res<HandSettings>| s.enabled),
@@ -153,9 +176,14 @@ impl Plugin for HandPlugin {
             self.schedule,
             (
                 systems::drive.in_set(HandSystems::Drive),
-                systems::equilibrium.in_set(HandSystems::Equilibrium),
-                tissue::step_tissue.in_set(HandSystems::Collision),
+                (systems::equilibrium, systems::place_bones)
+                    .chain()
+                    .in_set(HandSystems::Equilibrium),
+                (tissue::step_tissue, tissue::place_tissue)
+                    .chain()
+                    .in_set(HandSystems::Tissue),
                 skin::update_skin.in_set(HandSystems::Skin),
+                diagnostics::publish.in_set(HandSystems::Diagnostics),
             ),
         )
         .add_systems(
@@ -171,7 +199,6 @@ impl Plugin for HandPlugin {
                 .after(rig::rebuild_changed_hands),
         )
         .add_systems(PreUpdate, rig::rebuild_changed_hands)
-        .add_systems(self.schedule, diagnostics::publish.after(HandSystems::Skin))
         .add_observer(rig::on_hand_inserted);
 
         #[cfg(feature = "render")]

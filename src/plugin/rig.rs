@@ -3,22 +3,26 @@
 use bevy::prelude::*;
 
 use crate::anatomy::HandModel;
-use crate::skeleton::{BoneId, BonePose, bone_layout, pose_hand};
+use crate::simulation::HandSimulation;
+use crate::skeleton::{BoneId, BonePose, bone_layout};
 
-use super::components::{Bone, Hand, JointAngles, Phalanx};
+use super::components::{Bone, Hand, HandDrive, JointAngles, Phalanx};
 use super::error::{HandError, HandInputError};
 
-/// The validated model a hand is simulating, and its bone entities. Internal.
-#[derive(Component, Debug)]
+/// The core simulation of one hand (the validated model, its state, tissue and skin) and its
+/// bone entities. Internal: the stage systems call its stage methods.
+#[derive(Component)]
 pub(crate) struct HandRig {
-    pub model: HandModel,
+    pub sim: HandSimulation,
     pub bones: Vec<Entity>,
-    /// Bone poses of this step (hand frame), reused every step.
-    pub poses: Vec<BonePose>,
-    /// Bone poses of the previous step, for tissue substepping.
-    pub previous_poses: Vec<BonePose>,
     /// Changes whenever the bones are respawned, so dependent parts rebuild.
     pub generation: u64,
+}
+
+impl HandRig {
+    pub fn model(&self) -> &HandModel {
+        &self.sim.model
+    }
 }
 
 pub(crate) fn pose_to_transform(pose: &BonePose) -> Transform {
@@ -29,7 +33,7 @@ pub(crate) fn pose_to_transform(pose: &BonePose) -> Transform {
     }
 }
 
-fn bone_name(model: &HandModel, id: BoneId) -> String {
+pub(crate) fn bone_name(model: &HandModel, id: BoneId) -> String {
     match id {
         BoneId::Fixed(i) => model.fixed_bones[i].name.clone(),
         BoneId::Metacarpal(d) => format!("{} metacarpal", d.name()),
@@ -57,13 +61,16 @@ pub(crate) fn rebuild_rig(world: &mut World, hand: Entity) {
             hand,
             error: HandError::Model(error),
         });
-        let good = world.get::<HandRig>(hand).map(|r| r.model.clone());
+        let good = world.get::<HandRig>(hand).map(|r| r.model().clone());
         if let (Some(good), Some(mut h)) = (good, world.get_mut::<Hand>(hand)) {
             h.model = good;
         }
         return;
     }
-    if world.get::<HandRig>(hand).is_some_and(|r| r.model == model) {
+    if world
+        .get::<HandRig>(hand)
+        .is_some_and(|r| *r.model() == model)
+    {
         return;
     }
     let generation = world.get::<HandRig>(hand).map_or(0, |r| r.generation + 1);
@@ -73,19 +80,24 @@ pub(crate) fn rebuild_rig(world: &mut World, hand: Entity) {
         }
     }
     let layout = bone_layout(&model);
-    let mut poses = vec![BonePose::default(); layout.len()];
     let angles = world
         .get::<JointAngles>(hand)
         .map(|a| a.angles)
         .unwrap_or_default();
-    pose_hand(&model, &angles, &mut poses);
+    let drive = world
+        .get::<HandDrive>(hand)
+        .map(|d| d.transition.clone())
+        .unwrap_or_default();
+    // The new model starts where the hand is, with the forces it applies.
+    let sim = HandSimulation::posed(model, angles, drive);
+    let (model, poses) = (&sim.model, &sim.poses);
     let bones: Vec<Entity> = layout
         .iter()
         .enumerate()
         .map(|(index, &id)| {
             let mut e = world.spawn((
-                Bone { hand, index },
-                Name::new(bone_name(&model, id)),
+                Bone { hand, index, id },
+                Name::new(bone_name(model, id)),
                 pose_to_transform(&poses[index]),
                 ChildOf(hand),
             ));
@@ -96,12 +108,10 @@ pub(crate) fn rebuild_rig(world: &mut World, hand: Entity) {
         })
         .collect();
     #[cfg(feature = "render")]
-    super::render::attach_bone_meshes(world, hand, &model, &bones);
+    super::render::attach_bone_meshes(world, hand, &sim.model, &bones);
     world.entity_mut(hand).insert(HandRig {
-        model,
+        sim,
         bones,
-        previous_poses: poses.clone(),
-        poses,
         generation,
     });
 }
@@ -118,7 +128,7 @@ pub(crate) fn rebuild_changed_hands(
     mut commands: Commands,
 ) {
     for (hand, h, rig) in &hands {
-        if rig.is_some_and(|r| r.model != h.model) {
+        if rig.is_some_and(|r| *r.model() != h.model) {
             commands.queue(move |world: &mut World| rebuild_rig(world, hand));
         }
     }

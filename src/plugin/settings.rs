@@ -20,7 +20,6 @@ pub struct HandSettings {
     /// Most Newton iterations per digit per step.
     pub solver_max_iterations: u32,
     /// The soft-tissue integrator.
-    #[reflect(ignore)]
     pub integrator: Integrator,
     /// Tissue integration substeps per collision substep, or 0 to choose them from the
     /// stiffest-mode estimate so the integrator is stable at any δ.

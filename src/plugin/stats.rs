@@ -19,7 +19,6 @@ pub struct HandStats {
     /// Fixed steps simulated so far.
     pub steps: u64,
     /// What the last soft-tissue step did (zero for a hand without tissue).
-    #[reflect(ignore)]
     pub tissue: TissueStepStats,
     /// Surface triangles of the soft tissue (0 for a hand without tissue).
     pub tissue_triangles: usize,
@@ -27,9 +26,10 @@ pub struct HandStats {
     pub skin_triangles: usize,
 }
 
-/// Wall-clock time of each stage of the last fixed step, summed over all hands (µs).
-#[derive(Resource, Clone, Debug, Default, PartialEq, Reflect)]
-#[reflect(Resource)]
+/// Wall-clock time of each stage of this hand's last step (µs), on the [`Hand`](super::Hand)
+/// entity. Hands step in parallel, so each keeps its own; the diagnostics sum them.
+#[derive(Component, Clone, Debug, Default, PartialEq, Reflect)]
+#[reflect(Component)]
 pub struct HandTimings {
     /// Drive: force transitions (µs).
     pub drive_us: f64,
@@ -45,4 +45,11 @@ pub struct HandTimings {
     pub upload_us: f64,
     /// Writing deformed skin vertices into meshes (µs).
     pub skin_upload_us: f64,
+}
+
+impl HandTimings {
+    /// The simulation stages of the step, without the uploads (µs).
+    pub fn step_us(&self) -> f64 {
+        self.drive_us + self.equilibrium_us + self.collision_us + self.deformation_us + self.skin_us
+    }
 }

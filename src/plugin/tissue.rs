@@ -1,31 +1,34 @@
 //! Soft tissue in the app: the `HandTissue` opt-in, `SoftTissue` child entities, the tissue
-//! step and the in-place mesh upload.
-
-use std::time::Instant;
+//! stage and the in-place mesh upload.
 
 use bevy::asset::RenderAssetUsages;
 use bevy::mesh::{Indices, Mesh, Mesh3d, PrimitiveTopology};
+use bevy::platform::time::Instant;
 use bevy::prelude::*;
 use glam::DVec3;
 
-use crate::skeleton::bone_layout;
-use crate::tissue::{TissueConfig, TissueStepOptions, TissueSystem};
+use crate::simulation::is_step;
+use crate::tissue::{TissueConfig, TissuePart, TissueStepOptions};
 
 use super::mesh::write_vertices;
-use super::rig::HandRig;
+use super::rig::{HandRig, bone_name, pose_to_transform};
 use super::settings::HandSettings;
 use super::stats::{HandStats, HandTimings};
 
 /// Put this on a [`Hand`](super::Hand) to give it soft tissue: a pulp on every phalanx of the
 /// enabled digits and a palm pad (paper §3). Without it the hand solves only the skeleton.
-#[derive(Component, Clone, Debug, Default)]
+/// A config that does not validate is reported as a
+/// [`HandInputError`](super::HandInputError) and the old tissue is kept.
+#[derive(Component, Clone, Debug, Default, PartialEq, Reflect)]
+#[reflect(Component)]
 pub struct HandTissue {
     /// Which parts carry tissue, the resolution and the material.
     pub config: TissueConfig,
 }
 
-/// One soft-tissue mesh: a child of its bone (or of the hand, for the palm), whose mesh
-/// vertices are the tissue's surface nodes in that bone's frame.
+/// One soft-tissue mesh: a child of the hand whose `Transform` follows its bone (so hiding
+/// the bones leaves it shown) and whose mesh vertices are the tissue's surface nodes in that
+/// bone's frame. Named after its bone: "index distal pulp", "palm pad".
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Reflect)]
 #[reflect(Component)]
 pub struct SoftTissue {
@@ -35,16 +38,17 @@ pub struct SoftTissue {
     pub part: usize,
 }
 
-/// The simulated tissue of a hand. Internal.
+/// What the hand's tissue was built from, and its entities. Internal.
 #[derive(Component)]
-pub(crate) struct TissueState {
-    pub system: TissueSystem,
+pub(crate) struct TissueBuild {
     pub config: TissueConfig,
     /// The [`HandRig::generation`] it was built for.
     pub generation: u64,
+    /// One entity per part, with its mesh where the app has `Assets<Mesh>`.
+    pub entities: Vec<(Entity, Option<Handle<Mesh>>)>,
 }
 
-fn surface_mesh(part: &crate::tissue::TissuePart) -> Mesh {
+fn surface_mesh(part: &TissuePart) -> Mesh {
     let m = &part.mesh;
     let n = m.surface_count;
     let positions: Vec<[f32; 3]> = m.positions[..n]
@@ -67,157 +71,178 @@ fn surface_mesh(part: &crate::tissue::TissuePart) -> Mesh {
 /// Builds (or rebuilds) the tissue of hands whose rig or tissue config changed.
 pub(crate) fn build_tissue(world: &mut World) {
     let mut todo = Vec::new();
-    let mut q = world.query::<(Entity, &HandRig, &HandTissue, Option<&TissueState>)>();
-    for (hand, rig, tissue, state) in q.iter(world) {
-        let stale =
-            state.is_none_or(|s| s.config != tissue.config || s.generation != rig.generation);
-        if stale {
-            todo.push(hand);
+    let mut q = world.query::<(Entity, &HandRig, &HandTissue, Option<&TissueBuild>)>();
+    for (hand, rig, tissue, built) in q.iter(world) {
+        if built.is_none_or(|b| b.config != tissue.config || b.generation != rig.generation) {
+            todo.push((hand, tissue.config.clone(), rig.generation));
         }
     }
-    for hand in todo {
-        let (model, bones, generation, config) = {
-            let e = world.entity(hand);
-            let rig = e.get::<HandRig>().unwrap();
-            (
-                rig.model.clone(),
-                rig.bones.clone(),
-                rig.generation,
-                e.get::<HandTissue>().unwrap().config.clone(),
-            )
-        };
-        if let Err(e) = config.material.validate() {
+    for (hand, config, generation) in todo {
+        let result = world
+            .get_mut::<HandRig>(hand)
+            .map(|mut rig| rig.sim.set_tissue(Some(&config)));
+        if let Some(Err(e)) = result {
+            warn!("hand {hand}: rejected tissue: {e}; keeping the old tissue");
             world.write_message(super::error::HandInputError {
                 hand,
                 error: e.into(),
             });
             // Keep the old tissue, and do not retry this config every frame.
-            if let Some(mut s) = world.get_mut::<TissueState>(hand) {
-                s.config = config;
-                s.generation = generation;
+            if let Some(mut b) = world.get_mut::<TissueBuild>(hand) {
+                b.config = config;
+                b.generation = generation;
             }
             continue;
         }
-        // Despawn the old tissue entities of this hand.
-        let old: Vec<Entity> = world
-            .query::<(Entity, &SoftTissue)>()
-            .iter(world)
-            .filter(|(_, t)| t.hand == hand)
-            .map(|(e, _)| e)
-            .collect();
-        for e in old {
-            world.despawn(e);
-        }
-        let system = TissueSystem::for_hand(&model, &bone_layout(&model), &config);
-        let meshes: Option<Vec<Handle<Mesh>>> =
-            world.get_resource_mut::<Assets<Mesh>>().map(|mut assets| {
-                system
-                    .parts
-                    .iter()
-                    .map(|p| assets.add(surface_mesh(p)))
-                    .collect()
-            });
-        for (i, part) in system.parts.iter().enumerate() {
-            let parent = part
-                .bone
-                .and_then(|b| bones.get(b).copied())
-                .unwrap_or(hand);
-            let mut e = world.spawn((
-                SoftTissue { hand, part: i },
-                Name::new(format!("soft tissue {i}")),
-                Transform::IDENTITY,
-                ChildOf(parent),
-            ));
-            if let Some(meshes) = &meshes {
-                e.insert(Mesh3d(meshes[i].clone()));
-            }
-            #[cfg(feature = "render")]
-            {
-                let id = e.id();
-                super::render::attach_tissue_material(world, id);
+        if let Some(old) = world.entity_mut(hand).take::<TissueBuild>() {
+            for (e, _) in old.entities {
+                world.despawn(e);
             }
         }
-        let triangles = system.parts.iter().map(|p| p.mesh.triangles.len()).sum();
-        if let Some(mut stats) = world.get_mut::<HandStats>(hand) {
-            stats.tissue_triangles = triangles;
-        }
-        world.entity_mut(hand).insert(TissueState {
-            system,
+        let entities = spawn_tissue_entities(world, hand);
+        world.entity_mut(hand).insert(TissueBuild {
             config,
             generation,
+            entities,
         });
     }
 }
 
-/// Stages 4–5: collision, deformation and incompressibility of every hand's tissue. They are
-/// one system because collision substeps interleave with the integration; their times are
-/// reported separately.
+fn spawn_tissue_entities(world: &mut World, hand: Entity) -> Vec<(Entity, Option<Handle<Mesh>>)> {
+    let rig = world.get::<HandRig>(hand).expect("built above");
+    let Some(tissue) = &rig.sim.tissue else {
+        return Vec::new();
+    };
+    let parts: Vec<(Mesh, Transform, String)> = tissue
+        .parts
+        .iter()
+        .map(|p| {
+            let pose = p.bone.and_then(|b| rig.sim.poses.get(b)).copied();
+            let name = match p.id {
+                Some(id) => format!(
+                    "{} pulp",
+                    bone_name(&rig.sim.model, id).replace(" phalanx", "")
+                ),
+                None => "palm pad".to_string(),
+            };
+            (
+                surface_mesh(p),
+                pose.map_or(Transform::IDENTITY, |q| pose_to_transform(&q)),
+                name,
+            )
+        })
+        .collect();
+    let triangles = tissue.parts.iter().map(|p| p.mesh.triangles.len()).sum();
+    if let Some(mut stats) = world.get_mut::<HandStats>(hand) {
+        stats.tissue_triangles = triangles;
+    }
+    let mut entities = Vec::with_capacity(parts.len());
+    for (i, (mesh, transform, name)) in parts.into_iter().enumerate() {
+        let handle = world
+            .get_resource_mut::<Assets<Mesh>>()
+            .map(|mut assets| assets.add(mesh));
+        let mut e = world.spawn((
+            SoftTissue { hand, part: i },
+            Name::new(name),
+            transform,
+            ChildOf(hand),
+        ));
+        if let Some(h) = &handle {
+            e.insert(Mesh3d(h.clone()));
+        }
+        let id = e.id();
+        #[cfg(feature = "render")]
+        super::render::attach_tissue_material(world, id);
+        entities.push((id, handle));
+    }
+    entities
+}
+
+/// Stage 3: collision, deformation and incompressibility of every hand's tissue, hands in
+/// parallel. One stage, because collision substeps interleave with the integration; their
+/// times are reported separately.
 pub(crate) fn step_tissue(
     time: Res<Time>,
     settings: Res<HandSettings>,
-    mut timings: ResMut<HandTimings>,
-    mut hands: Query<(&HandRig, &mut TissueState, &mut HandStats)>,
+    mut hands: Query<(&mut HandRig, &mut HandStats, &mut HandTimings)>,
 ) {
     let dt = time.delta_secs_f64();
+    if !is_step(dt) {
+        return;
+    }
     let options = TissueStepOptions {
         integrator: settings.integrator,
         substeps: settings.tissue_substeps,
         ..default()
     };
-    let (mut collision, mut deformation) = (0.0, 0.0);
-    for (rig, mut state, mut stats) in &mut hands {
-        if dt <= 0.0 {
-            continue;
-        }
-        let s = state
-            .system
-            .step(&rig.previous_poses, &rig.poses, dt, &options);
-        collision += s.collision_us;
-        deformation += s.deformation_us;
-        stats.tissue = s;
-    }
-    timings.collision_us = collision;
-    timings.deformation_us = deformation;
+    hands
+        .par_iter_mut()
+        .for_each(|(mut rig, mut stats, mut timings)| {
+            if rig.sim.tissue.is_none() {
+                return;
+            }
+            stats.tissue = rig.sim.tissue(dt, &options);
+            timings.collision_us = rig.sim.timings.collision_us;
+            timings.deformation_us = rig.sim.timings.deformation_us;
+        });
 }
 
-/// Stage 7: writes the tissue surface positions and normals into their meshes in place.
+/// Stage 3, after the step: each tissue entity takes its bone's pose.
+pub(crate) fn place_tissue(
+    hands: Query<(&HandRig, &TissueBuild)>,
+    mut transforms: Query<&mut Transform, With<SoftTissue>>,
+) {
+    for (rig, built) in &hands {
+        let Some(tissue) = &rig.sim.tissue else {
+            continue;
+        };
+        for ((entity, _), part) in built.entities.iter().zip(&tissue.parts) {
+            let Some(pose) = part.bone.and_then(|b| rig.sim.poses.get(b)) else {
+                continue;
+            };
+            if let Ok(mut t) = transforms.get_mut(*entity) {
+                t.set_if_neq(pose_to_transform(pose));
+            }
+        }
+    }
+}
+
+/// Mesh upload: writes the tissue surface positions and normals into their meshes in place.
 pub(crate) fn upload_tissue_meshes(
-    hands: Query<&TissueState>,
-    tissue: Query<(&SoftTissue, &Mesh3d)>,
+    mut hands: Query<(&HandRig, &TissueBuild, &mut HandTimings)>,
     mut meshes: ResMut<Assets<Mesh>>,
     mut normals: Local<Vec<DVec3>>,
-    mut timings: ResMut<HandTimings>,
 ) {
-    let start = Instant::now();
-    for (t, handle) in &tissue {
-        let Ok(state) = hands.get(t.hand) else {
+    for (rig, built, mut timings) in &mut hands {
+        let start = Instant::now();
+        let Some(tissue) = &rig.sim.tissue else {
             continue;
         };
-        let Some(part) = state.system.parts.get(t.part) else {
-            continue;
-        };
-        let Some(mut mesh) = meshes.get_mut(&handle.0) else {
-            continue;
-        };
-        let m = &part.mesh;
-        m.surface_normals(&mut normals);
-        write_vertices(
-            &mut mesh,
-            m.positions[..m.surface_count]
-                .iter()
-                .map(|p| p.as_vec3().to_array()),
-            normals.iter().map(|n| n.as_vec3().to_array()),
-        );
+        for ((_, handle), part) in built.entities.iter().zip(&tissue.parts) {
+            let Some(mut mesh) = handle.as_ref().and_then(|h| meshes.get_mut(h)) else {
+                continue;
+            };
+            let m = &part.mesh;
+            m.surface_normals(&mut normals);
+            write_vertices(
+                &mut mesh,
+                m.positions[..m.surface_count]
+                    .iter()
+                    .map(|p| p.as_vec3().to_array()),
+                normals.iter().map(|n| n.as_vec3().to_array()),
+            );
+        }
+        timings.upload_us = start.elapsed().as_secs_f64() * 1e6;
     }
-    timings.upload_us = start.elapsed().as_secs_f64() * 1e6;
 }
 
 /// The surface node positions (m, bone frame, as `f32`) of one tissue mesh, as the upload
 /// writes them: for tests and tools that read the simulation.
 pub fn tissue_surface_positions(world: &World, tissue: SoftTissue) -> Vec<[f32; 3]> {
     world
-        .get::<TissueState>(tissue.hand)
-        .and_then(|s| s.system.parts.get(tissue.part))
+        .get::<HandRig>(tissue.hand)
+        .and_then(|r| r.sim.tissue.as_ref())
+        .and_then(|t| t.parts.get(tissue.part))
         .map(|p| {
             p.mesh.positions[..p.mesh.surface_count]
                 .iter()

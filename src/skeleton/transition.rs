@@ -7,7 +7,7 @@ use super::tables::{ForceError, ForceTable, lerp_forces, validate_forces};
 ///
 /// A new target set mid-transition starts from the forces applied at that moment, so the
 /// applied forces never jump.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, bevy_reflect::Reflect)]
 pub struct ForceTransition {
     from: ForceTable,
     to: ForceTable,

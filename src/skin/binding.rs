@@ -264,6 +264,12 @@ impl SkinSurface {
         self.tissue_signature = signature(tissue);
     }
 
+    /// Drops the tissue anchors: the bones alone place the skin.
+    pub fn unbind_tissue(&mut self) {
+        self.anchors.fill(None);
+        self.tissue_signature.clear();
+    }
+
     /// Whether the anchors were made for this tissue (same parts and surface node counts).
     pub fn is_bound_to(&self, tissue: &TissueSystem) -> bool {
         // Compared in place: this runs every step, so it must not allocate.

@@ -40,7 +40,7 @@ pub use polygonize::{TriMesh, marching_tetrahedra};
 pub use topology::{Topology, check_topology};
 
 /// How fine the skin is and where it lies.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, bevy_reflect::Reflect)]
 pub struct SkinConfig {
     /// Triangle budget: 2000 is the paper's; 20 000 and 100 000 suit film.
     pub triangles: usize,

@@ -10,7 +10,16 @@ use super::springs::{spring_forces, stiffness_damping_product};
 
 /// How the tissue springs are integrated.
 #[derive(
-    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    Hash,
+    serde::Serialize,
+    serde::Deserialize,
+    bevy_reflect::Reflect,
 )]
 pub enum Integrator {
     /// The paper's predictor-corrector, read plainly: predict with an explicit Euler step,

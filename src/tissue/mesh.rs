@@ -44,7 +44,7 @@ pub struct EllipsoidSpec {
 }
 
 /// Material of a tissue mesh.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, bevy_reflect::Reflect)]
 pub struct TissueMaterial {
     /// Young's modulus (Pa); a spring of rest length l gets stiffness E·l.
     pub youngs_modulus: f64,

@@ -17,5 +17,5 @@ pub use system::{
     TissueConfig, TissuePart, TissueShape, TissueStepOptions, TissueStepStats, TissueSystem,
     tissue_shapes,
 };
-pub use validate::TissueError;
+pub use validate::{MAX_RESOLUTION, TissueError};
 pub use volume::{VolumeWorkspace, restore_volume, restore_volume_and_velocity};

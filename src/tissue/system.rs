@@ -13,7 +13,7 @@ use super::springs::{spring_forces, stiffest_mode};
 use super::volume::{VolumeWorkspace, restore_volume_and_velocity};
 
 /// Which parts of the hand carry tissue and how finely it is resolved.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, bevy_reflect::Reflect)]
 pub struct TissueConfig {
     /// Resolution level: 1 is the paper's (40 nodes per phalanx, about 700 in all); level n
     /// has about n² times as many nodes.
@@ -38,7 +38,7 @@ impl Default for TissueConfig {
 }
 
 /// How each step is integrated.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, bevy_reflect::Reflect)]
 pub struct TissueStepOptions {
     /// The integrator.
     pub integrator: Integrator,
@@ -71,7 +71,7 @@ impl Default for TissueStepOptions {
 }
 
 /// What one tissue step did.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bevy_reflect::Reflect)]
 pub struct TissueStepStats {
     /// Node updates integrated, summed over meshes and substeps divided by substeps: the nodes
     /// of awake meshes.

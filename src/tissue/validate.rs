@@ -1,6 +1,7 @@
 //! Checks of tissue meshes and materials: a degenerate mesh or a non-physical material is an
 //! error naming the field and the value, never a NaN later.
 
+use super::TissueConfig;
 use super::mesh::{TissueMaterial, TissueMesh};
 
 /// A tissue mesh or material that cannot be simulated.
@@ -9,6 +10,16 @@ pub enum TissueError {
     /// A material constant out of range.
     #[error("material.{field} = {value}: must be finite and {rule}")]
     Material {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        rule: &'static str,
+    },
+    /// A [`TissueConfig`](super::TissueConfig) setting out of range.
+    #[error("tissue.{field} = {value}: must be {rule}")]
+    Config {
         /// The field.
         field: &'static str,
         /// Its value.
@@ -105,6 +116,24 @@ impl TissueMaterial {
             self.damping_ratio >= 0.0,
             "≥ 0",
         )
+    }
+}
+
+/// Finest resolution level a [`TissueConfig`] may ask for: level n has about 700·n² nodes, so
+/// 12 is about 100k nodes, twice the largest the benches measure.
+pub const MAX_RESOLUTION: usize = 12;
+
+impl TissueConfig {
+    /// Checks the resolution level (1 to [`MAX_RESOLUTION`]) and the material.
+    pub fn validate(&self) -> Result<(), TissueError> {
+        if !(1..=MAX_RESOLUTION).contains(&self.resolution) {
+            return Err(TissueError::Config {
+                field: "resolution",
+                value: self.resolution as f64,
+                rule: "an integer from 1 to 12 (about 700·n² nodes)",
+            });
+        }
+        self.material.validate()
     }
 }
 

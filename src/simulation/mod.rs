@@ -1,0 +1,210 @@
+//! One hand stepped without an ECS: the only code that steps a hand. Tests, benchmarks, the
+//! scenario runner and the Bevy plugin all call it; the plugin holds one per hand and calls the
+//! stage methods from its [`HandSystems`](crate::plugin::HandSystems) sets.
+//!
+//! [`HandSimulation::step`] is the pipeline, in the paper's order:
+//!
+//! 1. [`drive`](HandSimulation::drive): sample the tendon-force transition (§2.3);
+//! 2. [`equilibrium`](HandSimulation::equilibrium): solve the joint angles within their limits,
+//!    then place the bones by forward kinematics (§2.2);
+//! 3. [`tissue`](HandSimulation::tissue): follow, collision, deformation and incompressibility
+//!    of the soft tissue, substepped together (§3);
+//! 4. [`skin`](HandSimulation::skin): place the skin over the bones and the deformed tissue (§4).
+
+mod timings;
+
+pub use timings::StageTimings;
+
+use std::sync::Arc;
+
+use bevy_platform::time::Instant;
+
+use crate::anatomy::HandModel;
+use crate::skeleton::{
+    AngleTable, BonePose, ForceTable, ForceTransition, HandSolution, SolverOptions, bone_layout,
+    pose_hand, solve_hand,
+};
+use crate::skin::{SkinConfig, SkinError, SkinSurface, SkinTemplate};
+use crate::tissue::{TissueConfig, TissueError, TissueStepOptions, TissueStepStats, TissueSystem};
+use timings::micros_since;
+
+/// One hand's state between steps.
+pub struct HandSimulation {
+    /// The anatomy.
+    pub model: HandModel,
+    /// The tendon-force transition; retarget it to change the forces.
+    pub drive: ForceTransition,
+    /// Joint angles of the last step (rad).
+    pub angles: AngleTable,
+    /// Bone poses of the last step (hand frame).
+    pub poses: Vec<BonePose>,
+    /// Bone poses of the step before.
+    pub previous: Vec<BonePose>,
+    /// Soft tissue, if the hand has any.
+    pub tissue: Option<TissueSystem>,
+    /// The skin, if the hand has one.
+    pub skin: Option<SkinSurface>,
+    /// Equilibrium solver settings.
+    pub solver: SolverOptions,
+    /// What each stage of the last step cost.
+    pub timings: StageTimings,
+}
+
+/// `true` for a step length the simulation can take: finite and positive (s).
+pub fn is_step(dt: f64) -> bool {
+    dt.is_finite() && dt > 0.0
+}
+
+impl HandSimulation {
+    /// A hand at rest (zero forces, flat), with tissue built from `tissue` if given. The
+    /// config is taken as it is; [`HandSimulation::set_tissue`] validates it first.
+    pub fn new(model: HandModel, tissue: Option<&TissueConfig>) -> Self {
+        let layout = bone_layout(&model);
+        let tissue = tissue.map(|c| TissueSystem::for_hand(&model, &layout, c));
+        let mut poses = vec![BonePose::default(); layout.len()];
+        pose_hand(&model, &AngleTable::default(), &mut poses);
+        Self {
+            previous: poses.clone(),
+            poses,
+            model,
+            drive: ForceTransition::default(),
+            angles: AngleTable::default(),
+            tissue,
+            skin: None,
+            solver: SolverOptions::default(),
+            timings: StageTimings::default(),
+        }
+    }
+
+    /// A hand of `model` already in `angles` (rad), with the forces `drive` applies: what the
+    /// plugin keeps when a model is replaced mid-motion.
+    pub fn posed(model: HandModel, angles: AngleTable, drive: ForceTransition) -> Self {
+        let mut sim = Self::new(model, None);
+        sim.angles = angles;
+        pose_hand(&sim.model, &angles, &mut sim.poses);
+        sim.previous.clone_from(&sim.poses);
+        sim.drive = drive;
+        sim
+    }
+
+    /// Gives the hand a skin built for `config`, anchored over its tissue if it has any.
+    pub fn with_skin(mut self, config: &SkinConfig) -> Result<Self, SkinError> {
+        let template = Arc::new(SkinTemplate::build(&self.model, config)?);
+        self.set_skin(Some(template.instance()));
+        Ok(self)
+    }
+
+    /// Replaces the tissue with one built from `config` (or removes it with `None`). A config
+    /// that does not validate is an error naming the field, and the old tissue is kept. The
+    /// skin, if any, is anchored over the new tissue.
+    pub fn set_tissue(&mut self, config: Option<&TissueConfig>) -> Result<(), TissueError> {
+        self.tissue = match config {
+            Some(c) => {
+                c.validate()?;
+                Some(TissueSystem::for_hand(
+                    &self.model,
+                    &bone_layout(&self.model),
+                    c,
+                ))
+            }
+            None => None,
+        };
+        if let Some(skin) = &mut self.skin {
+            match &self.tissue {
+                Some(t) => skin.bind_tissue(t),
+                None => skin.unbind_tissue(),
+            }
+        }
+        Ok(())
+    }
+
+    /// Replaces the skin (or removes it with `None`), anchored over the tissue and placed at
+    /// the current pose.
+    pub fn set_skin(&mut self, skin: Option<SkinSurface>) {
+        self.skin = skin;
+        if let Some(skin) = &mut self.skin {
+            if let Some(t) = &self.tissue {
+                skin.bind_tissue(t);
+            }
+            skin.update(&self.poses, self.tissue.as_ref());
+        }
+    }
+
+    /// Advances by `dt` (s): [`drive`](Self::drive), [`equilibrium`](Self::equilibrium),
+    /// [`tissue`](Self::tissue) (zero stats without tissue), then [`skin`](Self::skin). A `dt`
+    /// that is not finite and positive changes nothing.
+    pub fn step(
+        &mut self,
+        dt: f64,
+        options: &TissueStepOptions,
+    ) -> (HandSolution, TissueStepStats) {
+        if !is_step(dt) {
+            // Not a step: keep the state exactly as it is.
+            let solution = HandSolution {
+                angles: self.angles,
+                ..Default::default()
+            };
+            return (solution, TissueStepStats::default());
+        }
+        self.drive(dt);
+        let solution = self.equilibrium();
+        let stats = self.tissue(dt, options);
+        self.skin();
+        (solution, stats)
+    }
+
+    /// Stage 1: advances the force transition by `dt` (s) and returns the forces to apply (N).
+    pub fn drive(&mut self, dt: f64) -> &ForceTable {
+        let start = Instant::now();
+        self.drive.advance(dt);
+        self.timings.drive_us = micros_since(start);
+        self.drive.current()
+    }
+
+    /// Stage 2: solves the equilibrium for the applied forces, warm-started from the last
+    /// angles, and places the bones; the poses before become [`previous`](Self::previous).
+    pub fn equilibrium(&mut self) -> HandSolution {
+        let start = Instant::now();
+        let solution = solve_hand(
+            &self.model,
+            self.drive.current(),
+            &self.angles,
+            &self.solver,
+        );
+        self.angles = solution.angles;
+        self.previous.clone_from(&self.poses);
+        pose_hand(&self.model, &self.angles, &mut self.poses);
+        self.timings.equilibrium_us = micros_since(start);
+        solution
+    }
+
+    /// Stage 3: steps the soft tissue by `dt` (s) from the previous bone poses to the current
+    /// ones. Zero stats for a hand without tissue.
+    pub fn tissue(&mut self, dt: f64, options: &TissueStepOptions) -> TissueStepStats {
+        let stats = self
+            .tissue
+            .as_mut()
+            .map(|t| t.step(&self.previous, &self.poses, dt, options))
+            .unwrap_or_default();
+        self.timings.collision_us = stats.collision_us;
+        self.timings.deformation_us = stats.deformation_us;
+        stats
+    }
+
+    /// Stage 4: places the skin over the bones and the deformed tissue, re-anchoring it if the
+    /// tissue was replaced.
+    pub fn skin(&mut self) {
+        let Some(skin) = &mut self.skin else {
+            self.timings.skin_us = 0.0;
+            return;
+        };
+        let start = Instant::now();
+        if let Some(t) = &self.tissue
+            && !skin.is_bound_to(t)
+        {
+            skin.bind_tissue(t);
+        }
+        skin.update(&self.poses, self.tissue.as_ref());
+        self.timings.skin_us = micros_since(start);
+    }
+}
