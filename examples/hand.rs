@@ -216,12 +216,17 @@ fn orbit_camera(
 fn screenshot(
     mut commands: Commands,
     options: Res<Options>,
+    skins: Query<(), With<Skin>>,
     mut frame: Local<u32>,
     mut exit: MessageWriter<AppExit>,
 ) {
     let Some(path) = &options.screenshot else {
         return;
     };
+    // The skin builds in the background: count frames once it is there.
+    if options.skin && skins.is_empty() {
+        return;
+    }
     *frame += 1;
     if *frame == options.frames {
         commands

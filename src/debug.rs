@@ -3,7 +3,7 @@
 use bevy::prelude::*;
 
 use crate::plugin::{Bone, Hand, HandRig, JointAngles, Phalanx};
-use crate::skeleton::local_axis;
+use crate::skeleton::{local_axis, pose_of};
 
 /// What [`HandDebugPlugin`] draws.
 #[derive(Resource, Clone, Debug, PartialEq, Reflect)]
@@ -112,11 +112,8 @@ fn draw_tissue(
         let Some(tissue) = &rig.sim.tissue else {
             continue;
         };
-        for part in &tissue.parts {
-            let pose = part
-                .bone
-                .and_then(|b| rig.sim.poses.get(b).copied())
-                .unwrap_or_default();
+        for (part, surface) in tissue.parts.iter().zip(&tissue.collision.surfaces) {
+            let pose = pose_of(&rig.sim.poses, part.bone);
             let to_world = |p: glam::DVec3| hand.transform_point(pose.transform_point(p).as_vec3());
             let m = &part.mesh;
             if settings.tissue_wireframe {
@@ -141,7 +138,7 @@ fn draw_tissue(
                     let p = m.positions[i];
                     gizmos.line(
                         to_world(p),
-                        to_world(p - *n * part.layer.thickness),
+                        to_world(p - *n * surface.layer.thickness),
                         Color::srgb(0.4, 0.6, 1.0),
                     );
                 }

@@ -252,9 +252,10 @@ fn a_start_deep_in_contact_is_pushed_out() {
         .tissue
         .as_ref()
         .unwrap()
-        .parts
+        .collision
+        .surfaces
         .iter()
-        .map(|p| p.layer.thickness)
+        .map(|s| s.layer.thickness)
         .fold(f64::INFINITY, f64::min);
     assert!(
         first.max_penetration_before > layer,

@@ -33,6 +33,17 @@ impl HandModel {
             + outer(Digit::Little)
     }
 
+    /// This hand's size relative to the generic hand: (length ratio, length ratio, breadth
+    /// ratio), as [`HandModel::scaled`] stretches X, Y and Z. Exactly 1 for the generic hand.
+    /// Shapes authored in metres for the generic hand (the palm pad, the skin over the palm
+    /// and wrist) scale by it, so a scaled or custom hand gets a palm of its own size.
+    pub fn size_relative_to_generic(&self) -> DVec3 {
+        let generic = HandModel::generic();
+        let length = self.hand_length() / generic.hand_length();
+        let breadth = self.hand_breadth() / generic.hand_breadth();
+        DVec3::new(length, length, breadth)
+    }
+
     /// This hand scaled to a person's hand `length` and `breadth` (both m; see
     /// [`HandModel::hand_length`] and [`HandModel::hand_breadth`] for what they measure).
     ///

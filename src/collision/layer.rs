@@ -7,8 +7,6 @@ use parry3d::bounding_volume::Aabb;
 use parry3d::math::Vector;
 use parry3d::partitioning::{Bvh, BvhBuildStrategy, BvhWorkspace};
 
-use crate::tissue::TissueMesh;
-
 use super::prism::Prism;
 
 /// Padding of every box (m), so f32 rounding never drops a candidate.
@@ -47,32 +45,36 @@ pub struct CollisionLayer {
 }
 
 impl CollisionLayer {
-    /// Builds the prisms and the tree for the current shape of `mesh`; `normals` are its unit
-    /// surface normals.
-    pub fn new(mesh: &TissueMesh, normals: &[DVec3], thickness: f64) -> Self {
+    /// Builds the prisms and the tree for a surface: `positions` of its nodes (m, bone frame),
+    /// its outward-wound `triangles` and its unit vertex `normals`.
+    pub fn new(
+        positions: &[DVec3],
+        triangles: &[[u32; 3]],
+        normals: &[DVec3],
+        thickness: f64,
+    ) -> Self {
         let mut layer = Self {
             thickness,
-            prisms: Vec::with_capacity(mesh.triangles.len()),
+            prisms: Vec::with_capacity(triangles.len()),
             bvh: Bvh::new(),
             workspace: BvhWorkspace::default(),
             built_volume: 0.0,
             rebuilds: 0,
             bounds: (DVec3::ZERO, DVec3::ZERO),
         };
-        layer.compute_prisms(mesh, normals);
+        layer.compute_prisms(positions, triangles, normals);
         layer.rebuild();
         layer.rebuilds = 0;
         layer
     }
 
-    fn compute_prisms(&mut self, mesh: &TissueMesh, normals: &[DVec3]) {
+    fn compute_prisms(&mut self, positions: &[DVec3], triangles: &[[u32; 3]], normals: &[DVec3]) {
         self.prisms.clear();
         let mut lo = DVec3::splat(f64::INFINITY);
         let mut hi = DVec3::splat(f64::NEG_INFINITY);
-        for t in &mesh.triangles {
-            let top = t.map(|i| mesh.positions[i as usize]);
-            let bottom =
-                t.map(|i| mesh.positions[i as usize] - normals[i as usize] * self.thickness);
+        for t in triangles {
+            let top = t.map(|i| positions[i as usize]);
+            let bottom = t.map(|i| positions[i as usize] - normals[i as usize] * self.thickness);
             let prism = Prism { top, bottom };
             let (a, b) = prism.bounds();
             lo = lo.min(a);
@@ -96,11 +98,11 @@ impl CollisionLayer {
         self.rebuilds += 1;
     }
 
-    /// Recomputes the prisms for the deformed mesh and refits the tree; rebuilds it if the
+    /// Recomputes the prisms for the deformed surface and refits the tree; rebuilds it if the
     /// root box has grown past twice its size at the last build.
-    pub fn update(&mut self, mesh: &TissueMesh, normals: &[DVec3]) {
+    pub fn update(&mut self, positions: &[DVec3], triangles: &[[u32; 3]], normals: &[DVec3]) {
         let leaves = self.prisms.len();
-        self.compute_prisms(mesh, normals);
+        self.compute_prisms(positions, triangles, normals);
         if self.prisms.len() != leaves {
             // A different mesh: the tree's leaves no longer match the prisms.
             self.rebuild();

@@ -1,5 +1,9 @@
 //! An engine-neutral triangle mesh: positions, normals and indices.
 
+use glam::{DVec3, Vec3};
+
+use super::surface::{mirror_points_z, reverse_winding, vertex_normals};
+
 /// A triangle mesh in some local frame. Positions in m, normals unit length; triangles wind
 /// counter-clockwise seen from outside.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -20,37 +24,24 @@ impl MeshData {
 
     /// Recomputes smooth normals as the area-weighted mean of the adjacent face normals.
     pub fn recompute_normals(&mut self) {
-        let mut acc = vec![glam::Vec3::ZERO; self.positions.len()];
-        for tri in self.indices.chunks_exact(3) {
-            let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| i as usize);
-            let pa = glam::Vec3::from_array(self.positions[a]);
-            let pb = glam::Vec3::from_array(self.positions[b]);
-            let pc = glam::Vec3::from_array(self.positions[c]);
-            // The cross product's length is twice the area: area weighting for free.
-            let n = (pb - pa).cross(pc - pa);
-            acc[a] += n;
-            acc[b] += n;
-            acc[c] += n;
-        }
-        self.normals = acc
-            .into_iter()
-            .map(|n| n.try_normalize().unwrap_or(glam::Vec3::X).to_array())
-            .collect();
+        let mut normals = vec![DVec3::ZERO; self.positions.len()];
+        let positions = &self.positions;
+        vertex_normals(
+            self.indices.as_chunks::<3>().0.iter().copied(),
+            |i| Vec3::from_array(positions[i]).as_dvec3(),
+            DVec3::X,
+            &mut normals,
+        );
+        self.normals = normals.iter().map(|n| n.as_vec3().to_array()).collect();
     }
 
     /// The mirror image through the local XY plane (z → −z), with the winding reversed so
     /// the triangles still face outwards.
     pub fn mirrored_z(&self) -> Self {
-        let flip = |v: &[f32; 3]| [v[0], v[1], -v[2]];
-        let mut indices = self.indices.clone();
-        for tri in indices.chunks_exact_mut(3) {
-            tri.swap(1, 2);
-        }
-        Self {
-            positions: self.positions.iter().map(flip).collect(),
-            normals: self.normals.iter().map(flip).collect(),
-            indices,
-        }
+        let mut m = self.clone();
+        mirror_points_z(m.positions.iter_mut().chain(m.normals.iter_mut()));
+        reverse_winding(m.indices.as_chunks_mut::<3>().0);
+        m
     }
 
     /// Signed volume enclosed (m³), positive for a closed, outward-wound mesh:

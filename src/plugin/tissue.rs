@@ -8,6 +8,7 @@ use bevy::prelude::*;
 use glam::DVec3;
 
 use crate::simulation::is_step;
+use crate::skeleton::pose_of;
 use crate::tissue::{TissueConfig, TissuePart, TissueStepOptions};
 
 use super::mesh::write_vertices;
@@ -117,7 +118,7 @@ fn spawn_tissue_entities(world: &mut World, hand: Entity) -> Vec<(Entity, Option
         .parts
         .iter()
         .map(|p| {
-            let pose = p.bone.and_then(|b| rig.sim.poses.get(b)).copied();
+            let pose = pose_of(&rig.sim.poses, p.bone);
             let name = match p.id {
                 Some(id) => format!(
                     "{} pulp",
@@ -125,11 +126,7 @@ fn spawn_tissue_entities(world: &mut World, hand: Entity) -> Vec<(Entity, Option
                 ),
                 None => "palm pad".to_string(),
             };
-            (
-                surface_mesh(p),
-                pose.map_or(Transform::IDENTITY, |q| pose_to_transform(&q)),
-                name,
-            )
+            (surface_mesh(p), pose_to_transform(&pose), name)
         })
         .collect();
     let triangles = tissue.parts.iter().map(|p| p.mesh.triangles.len()).sum();
@@ -197,11 +194,8 @@ pub(crate) fn place_tissue(
             continue;
         };
         for ((entity, _), part) in built.entities.iter().zip(&tissue.parts) {
-            let Some(pose) = part.bone.and_then(|b| rig.sim.poses.get(b)) else {
-                continue;
-            };
             if let Ok(mut t) = transforms.get_mut(*entity) {
-                t.set_if_neq(pose_to_transform(pose));
+                t.set_if_neq(pose_to_transform(&pose_of(&rig.sim.poses, part.bone)));
             }
         }
     }

@@ -26,6 +26,12 @@ pub struct BonePose {
     pub translation: DVec3,
 }
 
+/// The pose of `bone` in `poses`, or the hand frame itself (identity) for `None` (the palm)
+/// or an index past the end.
+pub fn pose_of(poses: &[BonePose], bone: Option<usize>) -> BonePose {
+    bone.and_then(|b| poses.get(b).copied()).unwrap_or_default()
+}
+
 impl Default for BonePose {
     fn default() -> Self {
         Self {

@@ -11,6 +11,7 @@ pub use equilibrium::{DigitSolution, HandSolution, SolverOptions, solve_digit, s
 pub use kinematics::{
     BoneId, BonePose, DigitKinematics, MAX_DOFS, MAX_PHALANGES, bone_layout, digit_angles,
     digit_kinematics, fixed_bone_pose, frame_rotation, local_axis, metacarpal_pose, pose_hand,
+    pose_of,
 };
 pub use presets::Preset;
 pub use tables::{AngleTable, ForceError, ForceTable, lerp_forces, validate_forces};

@@ -5,7 +5,8 @@ use std::sync::Arc;
 
 use glam::{DQuat, DVec3};
 
-use crate::skeleton::BonePose;
+use crate::geometry::vertex_normals;
+use crate::skeleton::{BonePose, pose_of};
 use crate::tissue::TissueSystem;
 
 use super::field::SkinField;
@@ -214,10 +215,7 @@ impl SkinSurface {
         let t = &self.template;
         let mut world: Vec<Vec<DVec3>> = Vec::with_capacity(tissue.parts.len());
         for part in &tissue.parts {
-            let pose = part
-                .bone
-                .and_then(|b| t.rest_poses.get(b).copied())
-                .unwrap_or_default();
+            let pose = pose_of(&t.rest_poses, part.bone);
             world.push(
                 part.mesh.rest[..part.mesh.surface_count]
                     .iter()
@@ -309,10 +307,7 @@ impl SkinSurface {
             // Each surface node to the hand frame once, not once per skin vertex over it.
             self.tissue_world.resize_with(tissue.parts.len(), Vec::new);
             for (world, part) in self.tissue_world.iter_mut().zip(&tissue.parts) {
-                let pose = part
-                    .bone
-                    .and_then(|b| poses.get(b).copied())
-                    .unwrap_or_default();
+                let pose = pose_of(poses, part.bone);
                 world.clear();
                 world.extend(
                     part.mesh.positions[..part.mesh.surface_count]
@@ -381,18 +376,15 @@ impl SkinSurface {
 
     /// Area-weighted vertex normals of the current positions.
     fn recompute_normals(&mut self) {
-        self.accumulated.fill(DVec3::ZERO);
-        for tri in self.template.indices.chunks_exact(3) {
-            let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| i as usize);
-            let [pa, pb, pc] =
-                [a, b, c].map(|i| glam::Vec3::from_array(self.positions[i]).as_dvec3());
-            let n = (pb - pa).cross(pc - pa);
-            self.accumulated[a] += n;
-            self.accumulated[b] += n;
-            self.accumulated[c] += n;
-        }
+        let positions = &self.positions;
+        vertex_normals(
+            self.template.indices.as_chunks::<3>().0.iter().copied(),
+            |i| glam::Vec3::from_array(positions[i]).as_dvec3(),
+            DVec3::Y,
+            &mut self.accumulated,
+        );
         for (dst, n) in self.normals.iter_mut().zip(&self.accumulated) {
-            *dst = n.try_normalize().unwrap_or(DVec3::Y).as_vec3().to_array();
+            *dst = n.as_vec3().to_array();
         }
     }
 }

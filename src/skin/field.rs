@@ -7,7 +7,7 @@
 use glam::{DQuat, DVec3};
 
 use crate::anatomy::{Digit, HandModel, Side};
-use crate::skeleton::{AngleTable, BoneId, BonePose, bone_layout, pose_hand};
+use crate::skeleton::{AngleTable, BoneId, BonePose, bone_layout, pose_hand, pose_of};
 use crate::tissue::{TissueConfig, tissue_shapes};
 
 use super::binding::closest_on_triangle;
@@ -253,7 +253,7 @@ impl SkinField {
         // Soft tissue, grown by the skin offset.
         let tissue = TissueConfig::default();
         for shape in tissue_shapes(&right, &layout, &tissue) {
-            let pose = shape.bone.map(|b| poses[b]).unwrap_or_default();
+            let pose = pose_of(&poses, shape.bone);
             primitives.push(Primitive {
                 pose,
                 shape: Shape::Ellipsoid {

@@ -28,7 +28,8 @@ use std::sync::Arc;
 use glam::DVec3;
 
 use crate::anatomy::{HandModel, Side};
-use crate::skeleton::{AngleTable, BonePose, bone_layout, pose_hand};
+use crate::geometry::{mirror_points_z, reverse_winding};
+use crate::skeleton::{AngleTable, BonePose, bone_layout, pose_hand, pose_of};
 
 pub use binding::{
     BoneInfluence, MAX_INFLUENCES, SkinSurface, SkinTemplate, TissueAnchor, bone_influence,
@@ -112,7 +113,7 @@ fn tissue_samples(model: &HandModel) -> Vec<DVec3> {
     };
     let mut out = Vec::new();
     for shape in crate::tissue::tissue_shapes(&right, &layout, &config) {
-        let pose = shape.bone.map(|b| poses[b]).unwrap_or_default();
+        let pose = pose_of(&poses, shape.bone);
         let mesh = crate::tissue::TissueMesh::ellipsoid(&shape.spec, &config.material);
         out.extend(
             mesh.rest[..mesh.surface_count]
@@ -220,12 +221,8 @@ impl SkinTemplate {
             .map(|&p| bone_influence(&field, p))
             .collect();
         if model.side == Side::Left {
-            for p in &mut mesh.positions {
-                p.z = -p.z;
-            }
-            for t in &mut mesh.triangles {
-                t.swap(1, 2);
-            }
+            mirror_points_z(&mut mesh.positions);
+            reverse_winding(&mut mesh.triangles);
         }
         let indices: Vec<u32> = mesh.triangles.iter().flatten().copied().collect();
         let topology = check_topology(&indices, mesh.positions.len());

@@ -10,6 +10,8 @@ use std::f64::consts::PI;
 
 use glam::DVec3;
 
+use crate::geometry::vertex_normals;
+
 /// Size of the inner shell relative to the outer surface, about the ellipsoid centre.
 pub const INNER_SHELL_SCALE: f64 = 0.45;
 
@@ -229,17 +231,12 @@ impl TissueMesh {
 
     /// Area-weighted vertex normals of the outer surface, written into `out` (unit vectors).
     pub fn surface_normals(&self, out: &mut Vec<DVec3>) {
-        out.clear();
         out.resize(self.surface_count, DVec3::ZERO);
-        for t in &self.triangles {
-            let [a, b, c] = t.map(|i| self.positions[i as usize]);
-            let n = (b - a).cross(c - a);
-            for &i in t {
-                out[i as usize] += n;
-            }
-        }
-        for n in out.iter_mut() {
-            *n = n.normalize_or_zero();
-        }
+        vertex_normals(
+            self.triangles.iter().copied(),
+            |i| self.positions[i],
+            DVec3::ZERO,
+            out,
+        );
     }
 }

@@ -1,0 +1,90 @@
+//! What a hand's tissue is made of and how it is stepped: the config, the step options and
+//! what a step reports.
+
+use super::integrate::Integrator;
+use super::mesh::TissueMaterial;
+use crate::anatomy::Digit;
+
+/// Which parts of the hand carry tissue and how finely it is resolved.
+#[derive(Clone, Debug, PartialEq, bevy_reflect::Reflect)]
+pub struct TissueConfig {
+    /// Resolution level: 1 is the paper's (40 nodes per phalanx, about 700 in all); level n
+    /// has about n² times as many nodes.
+    pub resolution: usize,
+    /// Tissue on the phalanxes of each digit, indexed by [`Digit::index`].
+    pub digits: [bool; Digit::COUNT],
+    /// Tissue on the palm.
+    pub palm: bool,
+    /// The material.
+    pub material: TissueMaterial,
+}
+
+impl Default for TissueConfig {
+    fn default() -> Self {
+        Self {
+            resolution: 1,
+            digits: [true; Digit::COUNT],
+            palm: true,
+            material: TissueMaterial::default(),
+        }
+    }
+}
+
+/// How each step is integrated.
+#[derive(Clone, Copy, Debug, PartialEq, bevy_reflect::Reflect)]
+pub struct TissueStepOptions {
+    /// The integrator.
+    pub integrator: Integrator,
+    /// Fixed number of integration substeps per collision substep, or 0 to choose it from the
+    /// stiffest-mode estimate so the integrator is stable.
+    pub substeps: u32,
+    /// Relative volume tolerance of the incompressibility projection.
+    pub volume_tolerance: f64,
+    /// Most volume projection passes.
+    pub volume_passes: u32,
+    /// Most detect-and-project passes per collision substep. Passes stop as soon as nothing
+    /// penetrates; 16 (was 8) resolves the dents of held contacts in the 10⁴ steps of fist and
+    /// extension of `tests/stability.rs` (with 8 it prints up to 0.06 mm after resolution).
+    pub collision_passes: u32,
+    /// A mesh sleeps when no node moves faster than this relative to its bone (m/s).
+    pub sleep_speed: f64,
+}
+
+impl Default for TissueStepOptions {
+    fn default() -> Self {
+        Self {
+            integrator: Integrator::default(),
+            substeps: 0,
+            volume_tolerance: 1e-4,
+            volume_passes: 3,
+            collision_passes: 16,
+            sleep_speed: 1e-4,
+        }
+    }
+}
+
+/// What one tissue step did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, bevy_reflect::Reflect)]
+pub struct TissueStepStats {
+    /// Node updates integrated, summed over meshes and substeps divided by substeps: the nodes
+    /// of awake meshes.
+    pub nodes_integrated: usize,
+    /// Mesh pairs whose boxes overlapped and were tested node by node.
+    pub pairs_tested: usize,
+    /// Nodes found inside another mesh.
+    pub contacts: usize,
+    /// Deepest penetration before resolution (m).
+    pub max_penetration_before: f64,
+    /// Deepest penetration after the whole step (m).
+    pub max_penetration_after: f64,
+    /// Largest |V − V₀|/V₀ over meshes after the step.
+    pub max_volume_error: f64,
+    /// Collision substeps (so that no node moves more than the layer thickness in one).
+    pub collision_substeps: u32,
+    /// Integration substeps per collision substep (the largest over meshes).
+    pub integration_substeps: u32,
+    /// Microseconds in collision.
+    pub collision_us: f64,
+    /// Microseconds in deformation and volume restoration.
+    pub deformation_us: f64,
+}
