@@ -10,12 +10,12 @@
 use std::hint::black_box;
 use std::time::Duration;
 
-use bevy::asset::{AssetPlugin, RenderAssetUsages};
-use bevy::mesh::{Indices, Mesh, MeshPlugin, PrimitiveTopology};
+use bevy::asset::AssetPlugin;
+use bevy::mesh::MeshPlugin;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use bevy_hand::anatomy::HandModel;
-use bevy_hand::plugin::write_vertices;
+use bevy_hand::plugin::{to_bevy_mesh, write_vertices};
 use bevy_hand::prelude::{
     Hand, HandPlugin, HandSettings, HandSkin, HandTissue, Preset, SkinConfig, TendonForces,
 };
@@ -76,13 +76,7 @@ fn stages(c: &mut Criterion) {
         group.bench_function(BenchmarkId::new("skin", triangles), |b| {
             b.iter(|| skin.update(&poses, tissue.as_ref()))
         });
-        let mut mesh = Mesh::new(
-            PrimitiveTopology::TriangleList,
-            RenderAssetUsages::default(),
-        )
-        .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, skin.positions.clone())
-        .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, skin.normals.clone())
-        .with_inserted_indices(Indices::U32(skin.template.indices.clone()));
+        let mut mesh = to_bevy_mesh(&skin.mesh_data());
         group.bench_function(BenchmarkId::new("upload", triangles), |b| {
             b.iter(|| {
                 write_vertices(

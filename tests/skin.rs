@@ -2,7 +2,7 @@
 
 use bevy_hand::anatomy::{HandModel, Side};
 use bevy_hand::simulation::HandSimulation;
-use bevy_hand::skeleton::{BonePose, Preset};
+use bevy_hand::skeleton::{Preset, pose_of};
 use bevy_hand::skin::{
     SkinConfig, SkinError, SkinSurface, check_topology, closest_on_triangle, winding_number,
 };
@@ -76,10 +76,7 @@ fn tissue_outside_skin(sim: &HandSimulation) -> (usize, usize, f64) {
     let tissue = sim.tissue.as_ref().unwrap();
     let (mut nodes, mut outside, mut worst) = (0, 0, 0.0f64);
     for part in &tissue.parts {
-        let pose = part
-            .bone
-            .and_then(|b| sim.poses.get(b).copied())
-            .unwrap_or_else(BonePose::default);
+        let pose = pose_of(&sim.poses, part.bone);
         for p in &part.mesh.positions[..part.mesh.surface_count] {
             let q = pose.transform_point(*p);
             nodes += 1;
@@ -293,4 +290,37 @@ fn buffers_keep_their_capacity_from_step_to_step() {
     let before = caps(skin(&sim));
     run_fist(&mut sim, 20);
     assert_eq!(caps(skin(&sim)), before);
+}
+
+#[test]
+fn a_scaled_hand_gets_a_palm_pad_and_a_skin_of_its_size() {
+    // A child's hand: 0.75 of the generic length and breadth.
+    let generic = HandModel::generic();
+    let s = 0.75;
+    let child = generic
+        .scaled(s * generic.hand_length(), s * generic.hand_breadth())
+        .unwrap();
+    let palm = |model: &HandModel| {
+        let layout = bevy_hand::skeleton::bone_layout(model);
+        let shapes = bevy_hand::tissue::tissue_shapes(model, &layout, &TissueConfig::default());
+        shapes.last().unwrap().spec
+    };
+    let (big, small) = (palm(&generic), palm(&child));
+    assert!((small.centre - big.centre * s).length() < 1e-12);
+    assert!((small.radii - big.radii * s).length() < 1e-12);
+    // The skin encloses about s³ of the generic volume, and the scaled hand's tissue.
+    let adult = hand_with_skin(generic, 2000);
+    let sim = hand_with_skin(child, 2000);
+    let ratio = skin(&sim).template.rest_volume() / skin(&adult).template.rest_volume();
+    assert!(
+        (ratio / (s * s * s) - 1.0).abs() < 0.1,
+        "volume ratio {ratio:.3}, expected about {:.3}",
+        s * s * s
+    );
+    let (total, outside, worst) = tissue_outside_skin(&sim);
+    assert!(
+        worst <= SkinConfig::default().offset,
+        "{outside} of {total} tissue nodes outside the skin, by up to {:.3} mm",
+        worst * 1e3
+    );
 }

@@ -9,8 +9,7 @@ use bevy::prelude::*;
 use bevy::tasks::{AsyncComputeTaskPool, Task, block_on, poll_once};
 
 use crate::anatomy::HandModel;
-use crate::geometry::MeshData;
-use crate::skin::{SkinConfig, SkinError, SkinSurface, SkinTemplate};
+use crate::skin::{SkinConfig, SkinError, SkinTemplate};
 
 use super::error::{HandError, HandInputError};
 use super::mesh::{to_bevy_mesh, write_vertices};
@@ -99,14 +98,6 @@ impl SkinTemplates {
     }
 }
 
-fn mesh_data(surface: &SkinSurface) -> MeshData {
-    MeshData {
-        positions: surface.positions.clone(),
-        normals: surface.normals.clone(),
-        indices: surface.template.indices.clone(),
-    }
-}
-
 /// Builds (or rebuilds) the skin of hands whose rig or skin setting changed, once its rest
 /// template is ready. A setting that cannot be built is reported as a [`HandInputError`] and
 /// the old skin is kept.
@@ -162,7 +153,7 @@ pub(crate) fn build_skin(world: &mut World) {
         };
         rig.sim.set_skin(Some(template.instance()));
         let surface = rig.sim.skin.as_ref().expect("just set");
-        let (data, triangles) = (mesh_data(surface), surface.triangle_count());
+        let (data, triangles) = (surface.mesh_data(), surface.triangle_count());
         if let Some(mut stats) = world.get_mut::<HandStats>(hand) {
             stats.skin_triangles = triangles;
         }

@@ -1,17 +1,16 @@
 //! Soft tissue in the app: the `HandTissue` opt-in, `SoftTissue` child entities, the tissue
 //! stage and the in-place mesh upload.
 
-use bevy::asset::RenderAssetUsages;
-use bevy::mesh::{Indices, Mesh, Mesh3d, PrimitiveTopology};
+use bevy::mesh::{Mesh, Mesh3d};
 use bevy::platform::time::Instant;
 use bevy::prelude::*;
 use glam::DVec3;
 
 use crate::simulation::is_step;
 use crate::skeleton::pose_of;
-use crate::tissue::{TissueConfig, TissuePart, TissueStepOptions};
+use crate::tissue::{TissueConfig, TissueStepOptions};
 
-use super::mesh::write_vertices;
+use super::mesh::{to_bevy_mesh, write_vertices};
 use super::rig::{HandRig, bone_name, pose_to_transform};
 use super::settings::HandSettings;
 use super::stats::{HandStats, HandTimings};
@@ -47,26 +46,6 @@ pub(crate) struct TissueBuild {
     pub generation: u64,
     /// One entity per part, with its mesh where the app has `Assets<Mesh>`.
     pub entities: Vec<(Entity, Option<Handle<Mesh>>)>,
-}
-
-fn surface_mesh(part: &TissuePart) -> Mesh {
-    let m = &part.mesh;
-    let n = m.surface_count;
-    let positions: Vec<[f32; 3]> = m.positions[..n]
-        .iter()
-        .map(|p| p.as_vec3().to_array())
-        .collect();
-    let mut normals = Vec::new();
-    m.surface_normals(&mut normals);
-    let normals: Vec<[f32; 3]> = normals.iter().map(|v| v.as_vec3().to_array()).collect();
-    let indices: Vec<u32> = m.triangles.iter().flatten().copied().collect();
-    Mesh::new(
-        PrimitiveTopology::TriangleList,
-        RenderAssetUsages::default(),
-    )
-    .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
-    .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, normals)
-    .with_inserted_indices(Indices::U32(indices))
 }
 
 /// Builds (or rebuilds) the tissue of hands whose rig or tissue config changed.
@@ -126,7 +105,11 @@ fn spawn_tissue_entities(world: &mut World, hand: Entity) -> Vec<(Entity, Option
                 ),
                 None => "palm pad".to_string(),
             };
-            (surface_mesh(p), pose_to_transform(&pose), name)
+            (
+                to_bevy_mesh(&p.mesh.surface_mesh_data()),
+                pose_to_transform(&pose),
+                name,
+            )
         })
         .collect();
     let triangles = tissue.parts.iter().map(|p| p.mesh.triangles.len()).sum();

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use glam::{DQuat, DVec3};
 
-use crate::geometry::vertex_normals;
+use crate::geometry::{MeshData, vertex_normals};
 use crate::skeleton::{BonePose, pose_of};
 use crate::tissue::TissueSystem;
 
@@ -202,6 +202,15 @@ impl SkinSurface {
         };
         s.recompute_normals();
         s
+    }
+
+    /// The deformed skin as an engine-neutral mesh (m, hand frame), for drawing.
+    pub fn mesh_data(&self) -> MeshData {
+        MeshData {
+            positions: self.positions.clone(),
+            normals: self.normals.clone(),
+            indices: self.template.indices.clone(),
+        }
     }
 
     /// Number of triangles.

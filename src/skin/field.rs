@@ -149,6 +149,11 @@ impl SkinField {
         let mut poses = vec![BonePose::default(); layout.len()];
         pose_hand(&right, &AngleTable::default(), &mut poses);
         let mut primitives = Vec::new();
+        // The palm, wrist and web constants below are the generic hand's (m): stretched by
+        // the model's size, so a scaled hand gets a palm of its own size. Radii scale with
+        // breadth, as `HandModel::scaled` scales bone radii.
+        let size = model.size_relative_to_generic();
+        let radius = size.z;
         let hand_frame = |rotation: DQuat, translation: DVec3| BonePose {
             rotation,
             translation,
@@ -163,9 +168,9 @@ impl SkinField {
                     // The palm: wide, flat capsules that merge into a slab; the thumb's one is
                     // the thenar eminence.
                     let (r0, r1, flatten) = if thumb {
-                        (12.5e-3, 9.5e-3, 0.85)
+                        (12.5e-3 * radius, 9.5e-3 * radius, 0.85)
                     } else {
-                        (9.5e-3, 2.1 * mc.radius, 0.75)
+                        (9.5e-3 * radius, 2.1 * mc.radius, 0.75)
                     };
                     primitives.push(Primitive {
                         pose,
@@ -207,20 +212,20 @@ impl SkinField {
         // Carpus and wrist: a flat block over the carpals, and a forearm stub that ends in a
         // rounded cap 45 mm proximal of the wrist.
         primitives.push(Primitive {
-            pose: hand_frame(DQuat::IDENTITY, DVec3::new(14e-3, -3e-3, 0.0)),
+            pose: hand_frame(DQuat::IDENTITY, DVec3::new(14e-3, -3e-3, 0.0) * size),
             shape: Shape::Ellipsoid {
                 centre: DVec3::ZERO,
-                radii: DVec3::new(20e-3, 13e-3, 27e-3),
+                radii: DVec3::new(20e-3, 13e-3, 27e-3) * size,
                 inflate: 0.0,
             },
             bone: None,
         });
         primitives.push(Primitive {
-            pose: hand_frame(DQuat::IDENTITY, DVec3::new(-45e-3, -1e-3, 1.5e-3)),
+            pose: hand_frame(DQuat::IDENTITY, DVec3::new(-45e-3, -1e-3, 1.5e-3) * size),
             shape: Shape::RoundCone {
-                length: 45e-3,
-                r0: 25e-3,
-                r1: 26e-3,
+                length: 45e-3 * size.x,
+                r0: 25e-3 * radius,
+                r1: 26e-3 * radius,
                 flatten: 0.62,
             },
             bone: None,
@@ -244,7 +249,7 @@ impl SkinField {
                     pose: BonePose::default(),
                     shape: Shape::Slab {
                         corners,
-                        radius: 6.5e-3,
+                        radius: 6.5e-3 * radius,
                     },
                     bone: None,
                 });

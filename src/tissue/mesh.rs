@@ -10,7 +10,7 @@ use std::f64::consts::PI;
 
 use glam::DVec3;
 
-use crate::geometry::vertex_normals;
+use crate::geometry::{MeshData, vertex_normals};
 
 /// Size of the inner shell relative to the outer surface, about the ellipsoid centre.
 pub const INNER_SHELL_SCALE: f64 = 0.45;
@@ -227,6 +227,20 @@ impl TissueMesh {
     /// Relative volume error |V − V₀| / V₀.
     pub fn volume_error(&self) -> f64 {
         (self.volume() - self.rest_volume).abs() / self.rest_volume
+    }
+
+    /// The outer surface as an engine-neutral mesh (m, as `f32`), for drawing.
+    pub fn surface_mesh_data(&self) -> MeshData {
+        let mut normals = Vec::new();
+        self.surface_normals(&mut normals);
+        MeshData {
+            positions: self.positions[..self.surface_count]
+                .iter()
+                .map(|p| p.as_vec3().to_array())
+                .collect(),
+            normals: normals.iter().map(|n| n.as_vec3().to_array()).collect(),
+            indices: self.triangles.iter().flatten().copied().collect(),
+        }
     }
 
     /// Area-weighted vertex normals of the outer surface, written into `out` (unit vectors).
