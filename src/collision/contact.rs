@@ -114,3 +114,28 @@ impl Collision {
         }
     }
 }
+
+impl Collision {
+    /// The surface pairs `(a, b)`, `a < b`, in contact after the last step: a node of one
+    /// rests on the other. Sorted.
+    pub fn touching_pairs(&self) -> &[(usize, usize)] {
+        &self.touching
+    }
+
+    /// Recomputes [`touching_pairs`](Self::touching_pairs) from the resting contacts.
+    pub fn update_touching(&mut self) {
+        self.touching.clear();
+        for (a, surface) in self.surfaces.iter().enumerate() {
+            for &b in &surface.resting.with {
+                if b == NO_CONTACT || b as usize >= self.surfaces.len() {
+                    continue;
+                }
+                let pair = (a.min(b as usize), a.max(b as usize));
+                if !self.touching.contains(&pair) {
+                    self.touching.push(pair);
+                }
+            }
+        }
+        self.touching.sort_unstable();
+    }
+}

@@ -32,6 +32,8 @@ pub struct Collision {
     projections: Vec<Projection>,
     /// Hand-frame boxes of the surfaces this pass (m).
     boxes: Vec<(DVec3, DVec3)>,
+    /// Surface pairs in contact after the last step.
+    touching: Vec<(usize, usize)>,
 }
 
 impl Collision {

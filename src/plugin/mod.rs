@@ -5,6 +5,7 @@
 mod asset;
 mod clock;
 mod components;
+mod contacts;
 mod diagnostics;
 mod error;
 mod mesh;
@@ -26,6 +27,7 @@ use bevy::prelude::*;
 pub use asset::{HandModelAsset, HandModelHandle, HandModelLoader, HandModelLoaderError};
 pub use clock::{HandClock, HandStep};
 pub use components::{Bone, Hand, HandDrive, JointAngles, Phalanx, TendonForces};
+pub use contacts::{TissueContactEnded, TissueContactStarted};
 pub use diagnostics::HandDiagnostics;
 pub use error::{HandError, HandInputError};
 pub use mesh::{to_bevy_mesh, write_vertices};
@@ -48,7 +50,7 @@ pub use tissue::{HandTissue, SoftTissue, tissue_surface_positions};
 /// |---|---|
 /// | `Drive` | samples the tendon-force transition for this step (paper §2.3) |
 /// | `Equilibrium` | solves the joint angles, then forward kinematics places the bones (§2.2) |
-/// | `Tissue` | the tissue step: rigid follow (§3.2), collision (§3.3), deformation and incompressibility (§3.4), substepped together |
+/// | `Tissue` | the tissue step: rigid follow (§3.2), collision (§3.3), deformation and incompressibility (§3.4), substepped together; then [`TissueContactStarted`] / [`TissueContactEnded`] messages |
 /// | `Skin` | places the skin over the bones and the deformed tissue (§4) |
 /// | `Diagnostics` | publishes the step's timings and tissue statistics to Bevy's diagnostics |
 /// | `MeshUpload` | writes deformed tissue and skin vertices and normals into `Assets<Mesh>` in place |
@@ -132,6 +134,8 @@ impl Plugin for HandPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<HandSettings>()
             .add_message::<HandInputError>()
+            .add_message::<TissueContactStarted>()
+            .add_message::<TissueContactEnded>()
             .register_type::<HandSettings>()
             .register_type::<HandTimings>()
             .register_type::<Hand>()
@@ -179,7 +183,11 @@ impl Plugin for HandPlugin {
                 (systems::equilibrium, systems::place_bones)
                     .chain()
                     .in_set(HandSystems::Equilibrium),
-                (tissue::step_tissue, tissue::place_tissue)
+                (
+                    tissue::step_tissue,
+                    tissue::place_tissue,
+                    contacts::report_contacts,
+                )
                     .chain()
                     .in_set(HandSystems::Tissue),
                 skin::update_skin.in_set(HandSystems::Skin),

@@ -46,6 +46,8 @@ pub(crate) struct TissueBuild {
     pub generation: u64,
     /// One entity per part, with its mesh where the app has `Assets<Mesh>`.
     pub entities: Vec<(Entity, Option<Handle<Mesh>>)>,
+    /// Part pairs in contact after the last step, for the contact messages.
+    pub touching: Vec<(usize, usize)>,
 }
 
 /// Builds (or rebuilds) the tissue of hands whose rig or tissue config changed.
@@ -84,6 +86,7 @@ pub(crate) fn build_tissue(world: &mut World) {
             config,
             generation,
             entities,
+            touching: Vec::new(),
         });
     }
 }

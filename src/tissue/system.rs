@@ -121,7 +121,8 @@ impl TissueSystem {
     ///    springs of awake meshes with contact nodes pinned, restore the volume, sleep);
     /// 3. **separate**: a last detect-and-project at the final poses, so the step ends
     ///    without interpenetration;
-    /// 4. measure the displacement bound for the next step and the volume error.
+    /// 4. measure the displacement bound for the next step and the volume error, and list the
+    ///    mesh pairs in contact ([`Collision::touching_pairs`]).
     ///
     /// Tissue follows its bone rigidly for free: each mesh lives in its bone's frame.
     pub fn step(
@@ -159,6 +160,7 @@ impl TissueSystem {
         }
         self.interpolated = interpolated;
         stats.max_penetration_after = self.separate(poses, options);
+        self.collision.update_touching();
         for part in &mut self.parts {
             part.last_displacement = part
                 .mesh
