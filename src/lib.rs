@@ -1,4 +1,67 @@
-#![doc = include_str!("../README.md")]
+//! A Bevy plugin that simulates the human hand, after Sibille, Teschner, Srivastava and
+//! Latombe, *Interactive simulation of the human hand* (2002): 29 bones posed by tendon forces
+//! through a quasi-static equilibrium with exact joint limits, damped mass-spring soft tissue
+//! that deforms where it collides, and one closed skin over both. SI units throughout (m, kg,
+//! s, N, N·m, rad).
+//!
+//! ```no_run
+//! use bevy::prelude::*;
+//! use bevy_hand::prelude::*;
+//!
+//! App::new()
+//!     .add_plugins((MinimalPlugins, HandPlugin::default()))
+//!     .add_systems(Startup, |mut commands: Commands| {
+//!         commands.spawn((Hand::default(), HandTissue::default(), HandSkin::default()));
+//!     })
+//!     .run();
+//! ```
+//!
+//! # Map
+//!
+//! The numerical core is plain Rust with no ECS; the Bevy layer is thin glue over it.
+//!
+//! | module | what it holds |
+//! |---|---|
+//! | [`anatomy`] | what a hand is: digits, bones, joints, limits, tendons, moment arms; [`anatomy::HandModel`], its RON form, scaling and mirroring |
+//! | [`skeleton`] | forward kinematics, the tendon-to-torque map, the equilibrium solver, force transitions |
+//! | [`tissue`] | mass-spring meshes, integrators, incompressibility, and the tissue step's pipeline |
+//! | [`collision`] | prism layers and their trees, detection, resting contacts, separating-plane resolution |
+//! | [`skin`] | the skin surface: built once per model, placed each step over bones and tissue |
+//! | [`geometry`] | bone meshes and the mesh helpers the layers share |
+//! | [`simulation`] | [`simulation::HandSimulation`]: **the** stepping code of one hand, as stage methods |
+//! | [`plugin`] | Bevy: components, [`plugin::HandSystems`] sets, the hands' clock, mesh upload, messages, diagnostics |
+//! | `debug` | gizmos (feature `debug`) |
+//! | `ui` | the egui panel (feature `egui`) |
+//!
+//! # Features
+//!
+//! | feature | what it adds |
+//! |---|---|
+//! | *(none)* | the simulation, headless: [`plugin::HandPlugin`], components, `.hand.ron` assets |
+//! | `render` | meshes and materials for bones, tissue and skin; `HandView` toggles each layer |
+//! | `debug` | `HandDebugPlugin`: gizmos for joints, torques, tissue, prisms and contacts |
+//! | `egui` | `HandPanelPlugin`: tendon sliders, presets, joint angles, stage timings |
+//! | `viewer` | all of the above plus a window, keyboard and mouse (the `hand` example) |
+//!
+//! # Plugins and phases
+//!
+//! [`plugin::HandPlugin`] steps every hand on its own clock (`Time<HandClock>`, δ = 10 ms,
+//! the paper's) in the [`plugin::HandStep`] schedule, leaving the app's `Time<Fixed>` alone;
+//! `HandPlugin::new(schedule)` steps in a schedule of yours instead. One step runs the chained
+//! [`plugin::HandSystems`] phases, each one stage method of the hand's `HandSimulation`:
+//!
+//! | set | stage |
+//! |---|---|
+//! | `Drive` | sample the tendon-force transition |
+//! | `Equilibrium` | joint angles and bone poses; bone `Transform`s |
+//! | `Tissue` | follow, collision, deformation, volume; tissue contact messages |
+//! | `Skin` | place the skin |
+//! | `Diagnostics` | publish timings and statistics |
+//! | `MeshUpload` | (`PostUpdate`) write tissue and skin vertices into `Assets<Mesh>` in place |
+//!
+//! Hands step in parallel on Bevy's compute pool; rest skins build on the async compute pool.
+//! `HandDebugPlugin` (feature `debug`) and `HandPanelPlugin` (feature `egui`) add the gizmos
+//! and the panel. The README has the measured speed and accuracy figures.
 #![warn(missing_docs)]
 
 pub mod anatomy;
@@ -14,9 +77,10 @@ pub mod tissue;
 pub mod prelude {
     pub use crate::anatomy::{Digit, DofKind, HandModel, Side, TendonKind};
     pub use crate::plugin::{
-        Hand, HandDrive, HandInputError, HandModelAsset, HandModelHandle, HandPlugin, HandSettings,
-        HandSkin, HandStats, HandSystems, HandTimings, HandTissue, JointAngles, Phalanx, Skin,
-        SoftTissue, TendonForces,
+        Bone, Hand, HandClock, HandDrive, HandInputError, HandModelAsset, HandModelHandle,
+        HandPlugin, HandSettings, HandSkin, HandStats, HandStep, HandSystems, HandTimings,
+        HandTissue, JointAngles, Phalanx, Skin, SoftTissue, TendonForces, TissueContactEnded,
+        TissueContactStarted,
     };
     pub use crate::skeleton::Preset;
     pub use crate::skin::SkinConfig;
@@ -26,3 +90,8 @@ pub mod prelude {
 pub mod debug;
 #[cfg(feature = "egui")]
 pub mod ui;
+
+/// The README's examples, compiled and run as doctests so they stay true.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

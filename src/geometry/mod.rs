@@ -6,4 +6,4 @@ mod surface;
 
 pub use bone_mesh::{BONE_RINGS, BONE_SEGMENTS, BONE_TRIANGLES, BoneProfile, bone_meshes};
 pub use mesh_data::MeshData;
-pub use surface::{MirrorZ, mirror_points_z, reverse_winding, vertex_normals};
+pub(crate) use surface::{mirror_points_z, reverse_winding, vertex_normals};

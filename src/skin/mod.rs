@@ -2,13 +2,13 @@
 //! and soft tissue. Plain Rust, no ECS.
 //!
 //! How it is built, once per model and setting ([`SkinTemplate::build`]):
-//! 1. an implicit surface at rest ([`SkinField`]): a smooth union of tapered capsules round
+//! 1. an implicit surface at rest (`SkinField`): a smooth union of tapered capsules round
 //!    the bones and the soft-tissue ellipsoids grown by the skin offset, so fingers join the
 //!    palm with webs instead of the paper's separately extruded parts;
-//! 2. polygonised by marching tetrahedra on a fine grid ([`marching_tetrahedra`]): closed
+//! 2. polygonised by marching tetrahedra on a fine grid (`marching_tetrahedra`): closed
 //!    and manifold by construction;
 //! 3. simplified to the triangle budget by quadric edge collapse that keeps it manifold
-//!    ([`decimate`]), and its vertices put back onto the implicit surface;
+//!    (`decimate`), and its vertices put back onto the implicit surface;
 //! 4. bound: each vertex to up to four bones (dual-quaternion skinning, which keeps volume at
 //!    the knuckles where linear blending collapses), and, near the tissue, to a frame on the
 //!    nearest tissue triangle ([`SkinSurface::bind_tissue`]).
@@ -32,13 +32,14 @@ use crate::geometry::{mirror_points_z, reverse_winding};
 use crate::skeleton::{AngleTable, BonePose, bone_layout, pose_hand, pose_of};
 
 pub use binding::{
-    BoneInfluence, MAX_INFLUENCES, SkinSurface, SkinTemplate, TissueAnchor, bone_influence,
-    closest_on_triangle,
+    BoneInfluence, MAX_INFLUENCES, SkinSurface, SkinTemplate, TissueAnchor, closest_on_triangle,
 };
-pub use decimate::decimate;
-pub use field::{Primitive, Shape, SkinField, smooth_min};
-pub use polygonize::{TriMesh, marching_tetrahedra};
 pub use topology::{Topology, check_topology};
+// Stages of the skin build, internal: polygonise the implicit field, simplify, bind.
+pub(crate) use binding::bone_influence;
+pub(crate) use decimate::decimate;
+pub(crate) use field::SkinField;
+pub(crate) use polygonize::{TriMesh, marching_tetrahedra};
 
 /// How fine the skin is and where it lies.
 #[derive(Clone, Copy, Debug, PartialEq, bevy_reflect::Reflect)]

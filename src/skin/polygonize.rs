@@ -234,9 +234,4 @@ impl TriMesh {
             }
         }
     }
-
-    /// Signed enclosed volume (m³), positive for an outward-wound closed mesh.
-    pub fn volume(&self) -> f64 {
-        crate::tissue::enclosed_volume(&self.positions, &self.triangles)
-    }
 }

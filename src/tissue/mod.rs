@@ -18,7 +18,6 @@ pub use mesh::{
 };
 pub use part::TissuePart;
 pub use shapes::{TissueShape, tissue_shapes};
-pub use springs::{spring_forces, stiffest_mode};
 pub use system::{MAX_COLLISION_SUBSTEPS, TissueSystem};
 pub use validate::{MAX_RESOLUTION, TissueError};
 pub use volume::{VolumeWorkspace, restore_volume, restore_volume_and_velocity};

@@ -42,7 +42,7 @@ pub struct TissueShape {
     pub spec: EllipsoidSpec,
 }
 
-/// The tissue meshes `config` asks for, in the order [`TissueSystem::for_hand`] builds them:
+/// The tissue meshes `config` asks for, in the order [`TissueSystem::for_hand`](super::TissueSystem::for_hand) builds them:
 /// the phalanx pulps of the enabled digits, then the palm pad. Shapes are for a right hand; a
 /// left hand mirrors them through the bone frame's XY plane.
 pub fn tissue_shapes(
