@@ -130,7 +130,7 @@ fn resolution(c: &mut Criterion) {
     group.finish();
 }
 
-fn app_with_hands(n: usize, tissue: bool, skin: bool) -> App {
+fn app_with_hands(n: usize, tissue: bool, skin: bool, parallel: bool) -> App {
     let mut app = App::new();
     app.add_plugins((
         MinimalPlugins,
@@ -171,7 +171,9 @@ fn app_with_hands(n: usize, tissue: bool, skin: bool) -> App {
         app.update();
         std::thread::sleep(Duration::from_millis(5));
     }
-    app.world_mut().resource_mut::<HandSettings>().enabled = true;
+    let mut settings = app.world_mut().resource_mut::<HandSettings>();
+    settings.enabled = true;
+    settings.parallel = parallel;
     for _ in 0..60 {
         app.update();
     }
@@ -182,13 +184,16 @@ fn hands(c: &mut Criterion) {
     let mut group = c.benchmark_group("hands per App update (one 10 ms step)");
     group.sample_size(10);
     group.warm_up_time(Duration::from_secs(1));
-    for (label, tissue, skin) in [
-        ("skeleton", false, false),
-        ("skeleton + skin", false, true),
-        ("tissue + skin", true, true),
+    // Hands step in parallel on the compute pool; "serial" is the same App with
+    // `HandSettings::parallel` off, for the gain on this machine's cores.
+    for (label, tissue, skin, parallel) in [
+        ("skeleton", false, false, true),
+        ("skeleton + skin", false, true, true),
+        ("tissue + skin", true, true, true),
+        ("tissue + skin, serial", true, true, false),
     ] {
         for n in [1usize, 8, 32, 64] {
-            let mut app = app_with_hands(n, tissue, skin);
+            let mut app = app_with_hands(n, tissue, skin, parallel);
             group.bench_function(BenchmarkId::new(label, n), |b| b.iter(|| app.update()));
         }
     }

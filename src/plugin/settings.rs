@@ -24,6 +24,9 @@ pub struct HandSettings {
     /// Tissue integration substeps per collision substep, or 0 to choose them from the
     /// stiffest-mode estimate so the integrator is stable at any δ.
     pub tissue_substeps: u32,
+    /// Step hands in parallel on Bevy's compute pool (the default); `false` steps them one
+    /// after another. The results are the same bit for bit either way.
+    pub parallel: bool,
 }
 
 impl Default for HandSettings {
@@ -36,6 +39,7 @@ impl Default for HandSettings {
             solver_max_iterations: 50,
             integrator: Integrator::default(),
             tissue_substeps: 0,
+            parallel: true,
         }
     }
 }

@@ -180,12 +180,21 @@ pub(crate) fn build_skin(world: &mut World) {
     }
 }
 
-/// Stage 4: places the skin over the bones and the deformed tissue, hands in parallel.
-pub(crate) fn update_skin(mut hands: Query<(&mut HandRig, &mut HandTimings), With<SkinBuild>>) {
-    hands.par_iter_mut().for_each(|(mut rig, mut timings)| {
+/// Stage 4: places the skin over the bones and the deformed tissue, hands in parallel (see
+/// [`HandSettings::parallel`](super::HandSettings::parallel)).
+pub(crate) fn update_skin(
+    settings: Res<super::HandSettings>,
+    mut hands: Query<(&mut HandRig, &mut HandTimings), With<SkinBuild>>,
+) {
+    let place = |(mut rig, mut timings): (Mut<HandRig>, Mut<HandTimings>)| {
         rig.sim.skin();
         timings.skin_us = rig.sim.timings.skin_us;
-    });
+    };
+    if settings.parallel {
+        hands.par_iter_mut().for_each(place);
+    } else {
+        hands.iter_mut().for_each(place);
+    }
 }
 
 /// Mesh upload: writes the skin positions and normals into its mesh in place.

@@ -50,45 +50,52 @@ pub(crate) fn drive(
     }
 }
 
-/// Stage 2: solve each hand's equilibrium and place its bones, hands in parallel.
+type EquilibriumData = (
+    &'static mut HandRig,
+    &'static mut JointAngles,
+    &'static mut HandStats,
+    &'static mut HandTimings,
+    Option<&'static GlobalTransform>,
+);
+type EquilibriumItem<'w, 's> = bevy::ecs::query::QueryItem<'w, 's, EquilibriumData>;
+
+/// Stage 2: solve each hand's equilibrium and place its bones, hands in parallel (see
+/// [`HandSettings::parallel`]).
 pub(crate) fn equilibrium(
     time: Res<Time>,
     settings: Res<HandSettings>,
-    mut hands: Query<(
-        &mut HandRig,
-        &mut JointAngles,
-        &mut HandStats,
-        &mut HandTimings,
-        Option<&GlobalTransform>,
-    )>,
+    mut hands: Query<EquilibriumData>,
 ) {
     if !is_step(time.delta_secs_f64()) {
         return;
     }
-    hands
-        .par_iter_mut()
-        .for_each(|(mut rig, mut angles, mut stats, mut timings, global)| {
-            let gravity = settings.gravity_enabled.then(|| {
-                let to_hand = global.map_or(Quat::IDENTITY, |g| g.rotation().inverse());
-                (to_hand * settings.gravity).as_dvec3()
-            });
-            let sim = &mut rig.sim;
-            sim.solver = SolverOptions {
-                tolerance: settings.solver_tolerance,
-                max_iterations: settings.solver_max_iterations,
-                gravity,
-            };
-            let solution = sim.equilibrium();
-            angles.angles = solution.angles;
-            angles.limit_torque = solution.limit_torque;
-            angles.drive_torque = solution.drive_torque;
-            stats.solver_iterations = solution.iterations;
-            stats.kkt_residual = solution.kkt_residual;
-            stats.converged = solution.converged;
-            stats.transition_progress = sim.drive.progress();
-            stats.steps += 1;
-            timings.equilibrium_us = sim.timings.equilibrium_us;
+    let solve = |(mut rig, mut angles, mut stats, mut timings, global): EquilibriumItem| {
+        let gravity = settings.gravity_enabled.then(|| {
+            let to_hand = global.map_or(Quat::IDENTITY, |g| g.rotation().inverse());
+            (to_hand * settings.gravity).as_dvec3()
         });
+        let sim = &mut rig.sim;
+        sim.solver = SolverOptions {
+            tolerance: settings.solver_tolerance,
+            max_iterations: settings.solver_max_iterations,
+            gravity,
+        };
+        let solution = sim.equilibrium();
+        angles.angles = solution.angles;
+        angles.limit_torque = solution.limit_torque;
+        angles.drive_torque = solution.drive_torque;
+        stats.solver_iterations = solution.iterations;
+        stats.kkt_residual = solution.kkt_residual;
+        stats.converged = solution.converged;
+        stats.transition_progress = sim.drive.progress();
+        stats.steps += 1;
+        timings.equilibrium_us = sim.timings.equilibrium_us;
+    };
+    if settings.parallel {
+        hands.par_iter_mut().for_each(solve);
+    } else {
+        hands.iter_mut().for_each(solve);
+    }
 }
 
 /// Stage 2, after the solve: the bone entities take their poses. Only bones that moved are

@@ -142,7 +142,7 @@ fn spawn_tissue_entities(world: &mut World, hand: Entity) -> Vec<(Entity, Option
 }
 
 /// Stage 3: collision, deformation and incompressibility of every hand's tissue, hands in
-/// parallel. One stage, because collision substeps interleave with the integration; their
+/// parallel (see [`HandSettings::parallel`]). One stage, because collision substeps interleave with the integration; their
 /// times are reported separately.
 pub(crate) fn step_tissue(
     time: Res<Time>,
@@ -158,16 +158,20 @@ pub(crate) fn step_tissue(
         substeps: settings.tissue_substeps,
         ..default()
     };
-    hands
-        .par_iter_mut()
-        .for_each(|(mut rig, mut stats, mut timings)| {
+    let step =
+        |(mut rig, mut stats, mut timings): (Mut<HandRig>, Mut<HandStats>, Mut<HandTimings>)| {
             if rig.sim.tissue.is_none() {
                 return;
             }
             stats.tissue = rig.sim.tissue(dt, &options);
             timings.collision_us = rig.sim.timings.collision_us;
             timings.deformation_us = rig.sim.timings.deformation_us;
-        });
+        };
+    if settings.parallel {
+        hands.par_iter_mut().for_each(step);
+    } else {
+        hands.iter_mut().for_each(step);
+    }
 }
 
 /// Stage 3, after the step: each tissue entity takes its bone's pose.
