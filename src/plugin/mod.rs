@@ -212,6 +212,7 @@ impl Plugin for HandPlugin {
         #[cfg(feature = "render")]
         app.init_resource::<render::HandView>()
             .register_type::<render::HandView>()
+            .register_type::<render::HandMaterials>()
             .add_systems(
                 PostUpdate,
                 render::apply_view.run_if(resource_exists::<Assets<StandardMaterial>>),

@@ -8,7 +8,8 @@ use crate::geometry::bone_meshes;
 use super::mesh::to_bevy_mesh;
 
 /// The materials the plugin gives the parts of a hand. Change them to restyle every hand.
-#[derive(Resource, Clone, Debug)]
+#[derive(Resource, Clone, Debug, Reflect)]
+#[reflect(Resource)]
 pub struct HandMaterials {
     /// Bones: an ivory, slightly glossy material.
     pub bone: Handle<StandardMaterial>,
