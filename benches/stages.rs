@@ -10,6 +10,7 @@
 use std::hint::black_box;
 use std::time::Duration;
 
+use bevy::app::{TaskPoolOptions, TaskPoolThreadAssignmentPolicy};
 use bevy::asset::AssetPlugin;
 use bevy::mesh::MeshPlugin;
 use bevy::prelude::*;
@@ -132,8 +133,20 @@ fn resolution(c: &mut Criterion) {
 
 fn app_with_hands(n: usize, tissue: bool, skin: bool, parallel: bool) -> App {
     let mut app = App::new();
+    // Bevy's default pools give the compute pool one thread on a 2-core machine (IO and async
+    // compute take one each), and a parallel query with one thread runs serially: give the
+    // compute pool both cores, as an app that wants the hands in parallel here would.
+    let compute = TaskPoolThreadAssignmentPolicy {
+        min_threads: 2,
+        ..TaskPoolOptions::default().compute
+    };
     app.add_plugins((
-        MinimalPlugins,
+        MinimalPlugins.set(TaskPoolPlugin {
+            task_pool_options: TaskPoolOptions {
+                compute,
+                ..default()
+            },
+        }),
         TransformPlugin,
         AssetPlugin::default(),
         MeshPlugin,

@@ -9,7 +9,7 @@
 //! Drag with the left mouse button to orbit, scroll to zoom. Options: `--preset NAME`,
 //! `--screenshot FILE`, `--frames N`, `--yaw RAD`, `--pitch RAD`, `--wireframe`,
 //! `--triangles N` (skin budget, default 2000), `--skin-opacity A` (0–1), `--no-skin`,
-//! `--no-tissue`.
+//! `--no-tissue`, `--no-bones`.
 
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
@@ -38,9 +38,10 @@ struct Options {
     triangles: usize,
     /// Skin opacity (0–1).
     skin_opacity: f32,
-    /// Show the skin and the tissue.
+    /// Show the skin, the tissue and the bones.
     skin: bool,
     tissue: bool,
+    bones: bool,
 }
 
 fn options() -> Options {
@@ -52,6 +53,7 @@ fn options() -> Options {
         skin_opacity: 1.0,
         skin: true,
         tissue: true,
+        bones: true,
         ..default()
     };
     let mut args = std::env::args().skip(1);
@@ -76,6 +78,7 @@ fn options() -> Options {
             }
             "--no-skin" => o.skin = false,
             "--no-tissue" => o.tissue = false,
+            "--no-bones" => o.bones = false,
             other => {
                 eprintln!("unknown argument {other:?}");
                 std::process::exit(2);
@@ -138,6 +141,7 @@ fn setup(
     gizmos.tissue_wireframe = options.wireframe;
     view.skin = options.skin;
     view.tissue = options.tissue;
+    view.bones = options.bones;
     view.skin_opacity = options.skin_opacity;
     // Hand upright, palm towards the camera: hand +X (fingers) → world +Y, hand +Y (dorsal) →
     // world −Z. For a right hand the thumb is then on the viewer's right.

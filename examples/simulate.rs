@@ -153,7 +153,10 @@ fn main() {
         palm: s.palm,
         ..Default::default()
     });
-    let mut sim = HandSimulation::new(model, tissue.as_ref());
+    let mut sim = HandSimulation::new(model, None);
+    if let Err(e) = sim.set_tissue(tissue.as_ref()) {
+        fail(format!("{path}: settings: {e}"));
+    }
     if s.skin {
         sim = sim
             .with_skin(&SkinConfig {

@@ -27,6 +27,10 @@ DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset fist --yaw 1.75 -
 # The same without skin, with the tissue wireframe: the contacts flatten.
 DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset fist --yaw 1.75 --pitch 0.1 \
     --no-skin --wireframe --screenshot docs/images/hand_fist_contacts.png
+# Tissue alone: bones and skin hidden, the pulps stay shown (they follow their bones but are
+# children of the hand).
+DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset fist --yaw 1.75 --pitch 0.1 \
+    --no-skin --no-bones --screenshot docs/images/hand_fist_tissue_only.png
 # A film skin: 20 000 triangles.
 DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset point --triangles 20000 \
     --screenshot docs/images/hand_point_20k.png
