@@ -6,7 +6,9 @@
 //!
 //! A scenario (RON) sets the model, the settings and timed keyframes of tendon forces or
 //! presets. The runner drives the numerical core directly, one fixed step at a time, writes a
-//! per-step CSV if asked, and prints a one-line JSON summary as its last line. A malformed file
+//! per-step CSV if asked (stage times, substep counts, contacts, errors, angles), and prints a
+//! one-line JSON summary as its last line: per-stage median, mean, p95 and worst step (µs), the
+//! real-time factor, the largest substep counts, and the error bounds. A malformed file
 //! is reported with its line, column and field, and the exit code is 2.
 
 use std::fmt::Write as _;
@@ -80,6 +82,78 @@ struct ModelOverrides {
     hand_breadth: Option<f64>,
 }
 
+/// Random keyframes, so a long animation stays a short file: from `start` to the end, every
+/// `every` seconds a new target with every tendon of every digit uniform in [0, `max_force`],
+/// reached over `transition` seconds. Seeded, so a run repeats exactly.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RandomForces {
+    seed: u64,
+    /// Largest force of one tendon (N).
+    max_force: f64,
+    /// Time between targets (s); the step δ gives a new target every step.
+    every: f64,
+    /// Duration of each transition (s); 0 jumps.
+    #[serde(default)]
+    transition: f64,
+    /// When the first target comes (s).
+    #[serde(default)]
+    start: f64,
+}
+
+/// A small deterministic generator (xorshift64*): the runner needs no RNG crate.
+struct Rng(u64);
+
+impl Rng {
+    /// Uniform in [0, 1).
+    fn unit(&mut self) -> f64 {
+        let mut x = self.0;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.0 = x;
+        (x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+impl RandomForces {
+    fn keyframes(&self, model: &HandModel, duration: f64, path: &str) -> Vec<Keyframe> {
+        for (field, value, ok) in [
+            ("max_force", self.max_force, self.max_force >= 0.0),
+            ("every", self.every, self.every > 0.0),
+            ("transition", self.transition, self.transition >= 0.0),
+            ("start", self.start, self.start >= 0.0),
+        ] {
+            if !(value.is_finite() && ok) {
+                fail(format!("{path}: random.{field} = {value} is out of range"));
+            }
+        }
+        // A zero seed would stay zero.
+        let mut rng = Rng(self.seed.max(1));
+        let mut out = Vec::new();
+        let mut k = 0;
+        loop {
+            let time = self.start + k as f64 * self.every;
+            if time >= duration {
+                return out;
+            }
+            let mut forces = ForceTable::default();
+            for d in &model.digits {
+                for t in &d.tendons {
+                    forces[d.digit.index()][t.kind.index()] = self.max_force * rng.unit();
+                }
+            }
+            out.push(Keyframe {
+                time,
+                preset: None,
+                forces: Some(forces),
+                transition: self.transition,
+            });
+            k += 1;
+        }
+    }
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Scenario {
@@ -92,7 +166,11 @@ struct Scenario {
     model: ModelOverrides,
     #[serde(default)]
     settings: Settings,
+    #[serde(default)]
     keyframes: Vec<Keyframe>,
+    /// Random keyframes, added to the listed ones.
+    #[serde(default)]
+    random: Option<RandomForces>,
 }
 
 fn default_dt() -> f64 {
@@ -104,27 +182,127 @@ fn fail(message: String) -> ! {
     std::process::exit(2);
 }
 
-fn median(v: &mut [f64]) -> f64 {
-    if v.is_empty() {
-        return 0.0;
+/// Per-step times of one stage (µs), for its median, mean, 95th percentile and worst step:
+/// real time is decided by the mean and the worst step, not the median.
+#[derive(Default)]
+struct Series(Vec<f64>);
+
+impl Series {
+    fn push(&mut self, us: f64) {
+        self.0.push(us);
     }
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+
+    fn sorted(&self) -> Vec<f64> {
+        let mut v = self.0.clone();
+        v.sort_by(f64::total_cmp);
+        v
+    }
+
+    fn median(&self) -> f64 {
+        let v = self.sorted();
+        v.get(v.len() / 2).copied().unwrap_or(0.0)
+    }
+
+    fn mean(&self) -> f64 {
+        if self.0.is_empty() {
+            0.0
+        } else {
+            self.0.iter().sum::<f64>() / self.0.len() as f64
+        }
+    }
+
+    /// The smallest time at least 95 % of the steps stay within.
+    fn p95(&self) -> f64 {
+        let v = self.sorted();
+        let rank = ((0.95 * v.len() as f64).ceil() as usize).max(1);
+        v.get(rank - 1).copied().unwrap_or(0.0)
+    }
+
+    fn max(&self) -> f64 {
+        self.0.iter().copied().fold(0.0, f64::max)
+    }
+
+    fn sum(&self) -> f64 {
+        self.0.iter().sum()
+    }
+}
+
+/// The stage times of every step.
+#[derive(Default)]
+struct StageSeries {
+    total: Series,
+    equilibrium: Series,
+    collision: Series,
+    deformation: Series,
+    skin: Series,
+}
+
+impl StageSeries {
+    /// `{"total": …, "equilibrium": …, …}` of one statistic.
+    fn json(&self, statistic: fn(&Series) -> f64) -> serde_json::Value {
+        serde_json::json!({
+            "total": statistic(&self.total),
+            "equilibrium": statistic(&self.equilibrium),
+            "collision": statistic(&self.collision),
+            "deformation": statistic(&self.deformation),
+            "skin": statistic(&self.skin),
+        })
+    }
 }
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let path = args
-        .next()
-        .unwrap_or_else(|| fail("usage: simulate SCENARIO.ron [--csv FILE]".into()));
-    let mut csv_path = None;
+    let (mut paths, mut csv_path) = (Vec::new(), None);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--csv" => csv_path = args.next(),
-            other => fail(format!("unknown argument {other:?}")),
+            other if other.starts_with("--") => fail(format!("unknown argument {other:?}")),
+            path => paths.push(path.to_string()),
         }
     }
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| fail(format!("{path}: {e}")));
+    if paths.is_empty() {
+        fail("usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE]".into());
+    }
+    if paths.len() > 1 && csv_path.is_some() {
+        fail("--csv takes one scenario".into());
+    }
+    let summaries: Vec<serde_json::Value> =
+        paths.iter().map(|p| run(p, csv_path.as_deref())).collect();
+    if summaries.len() > 1 {
+        print_table(&summaries);
+    }
+}
+
+/// A markdown table of several summaries: the means and worst steps that decide real time.
+fn print_table(summaries: &[serde_json::Value]) {
+    println!();
+    println!(
+        "| scenario | steps | mean µs | p95 µs | max µs | median µs | real-time factor | substeps (collision × integration) | penetration mm | volume error |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for s in summaries {
+        let name = s["scenario"].as_str().unwrap_or("?");
+        let name = name.rsplit('/').next().unwrap_or(name);
+        let total = |key: &str| s[key]["total"].as_f64().unwrap_or(f64::NAN);
+        println!(
+            "| {name} | {} | {:.0} | {:.0} | {:.0} | {:.0} | {:.2} | {} × {} | {:.3} | {:.1e} |",
+            s["steps"],
+            total("us_per_step_mean"),
+            total("us_per_step_p95"),
+            total("us_per_step_max"),
+            total("us_per_step"),
+            s["realtime_factor"].as_f64().unwrap_or(f64::NAN),
+            s["collision_substeps"],
+            s["integration_substeps"],
+            s["max_penetration_mm"].as_f64().unwrap_or(f64::NAN),
+            s["max_volume_error"].as_f64().unwrap_or(f64::NAN),
+        );
+    }
+}
+
+/// Runs one scenario, prints its JSON summary line and returns it.
+fn run(path: &str, csv_path: Option<&str>) -> serde_json::Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| fail(format!("{path}: {e}")));
     let scenario: Scenario = ron::from_str(&text).unwrap_or_else(|e| fail(format!("{path}:{e}")));
     if !(scenario.dt.is_finite() && scenario.dt > 0.0) {
         fail(format!("{path}: dt must be > 0 s, got {}", scenario.dt));
@@ -145,6 +323,9 @@ fn main() {
         model.side = side;
     }
     let mut keyframes = scenario.keyframes;
+    if let Some(r) = &scenario.random {
+        keyframes.extend(r.keyframes(&model, scenario.duration, path));
+    }
     keyframes.sort_by(|a, b| a.time.total_cmp(&b.time));
     let s = &scenario.settings;
     let tissue = s.tissue.then(|| TissueConfig {
@@ -178,12 +359,12 @@ fn main() {
     let model = sim.model.clone();
     let steps = (scenario.duration / scenario.dt).round() as usize;
     let mut next_key = 0;
-    let (mut t_total, mut t_eq, mut t_col, mut t_def, mut t_skin) =
-        (vec![], vec![], vec![], vec![], vec![]);
+    let mut times = StageSeries::default();
+    let (mut max_collision_substeps, mut max_integration_substeps) = (0u32, 0u32);
     let (mut max_pen, mut max_vol, mut max_violation): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let mut nan = false;
     let mut csv = String::new();
-    csv.push_str("step,time_s,total_us,equilibrium_us,collision_us,deformation_us,skin_us,contacts,penetration_mm,volume_error");
+    csv.push_str("step,time_s,total_us,equilibrium_us,collision_us,deformation_us,skin_us,collision_substeps,integration_substeps,contacts,penetration_mm,volume_error");
     for d in &model.digits {
         for dof in &d.dofs {
             let _ = write!(
@@ -217,11 +398,13 @@ fn main() {
         let skin_us = sim.timings.skin_us;
         let angles = sim.angles;
         let total = start.elapsed().as_secs_f64() * 1e6;
-        t_total.push(total);
-        t_eq.push(eq_us);
-        t_col.push(stats.collision_us);
-        t_def.push(stats.deformation_us);
-        t_skin.push(skin_us);
+        times.total.push(total);
+        times.equilibrium.push(eq_us);
+        times.collision.push(stats.collision_us);
+        times.deformation.push(stats.deformation_us);
+        times.skin.push(skin_us);
+        max_collision_substeps = max_collision_substeps.max(stats.collision_substeps);
+        max_integration_substeps = max_integration_substeps.max(stats.integration_substeps);
         max_pen = max_pen.max(stats.max_penetration_after);
         max_vol = max_vol.max(stats.max_volume_error);
         for d in &model.digits {
@@ -245,9 +428,11 @@ fn main() {
         if csv_path.is_some() {
             let _ = write!(
                 csv,
-                "{step},{time:.4},{total:.2},{eq_us:.2},{:.2},{:.2},{skin_us:.2},{},{:.5},{:.3e}",
+                "{step},{time:.4},{total:.2},{eq_us:.2},{:.2},{:.2},{skin_us:.2},{},{},{},{:.5},{:.3e}",
                 stats.collision_us,
                 stats.deformation_us,
+                stats.collision_substeps,
+                stats.integration_substeps,
                 stats.contacts,
                 stats.max_penetration_after * 1e3,
                 stats.max_volume_error
@@ -293,13 +478,14 @@ fn main() {
         "steps": steps,
         "dt_s": scenario.dt,
         "integrator": s.integrator.name(),
-        "us_per_step": {
-            "total": median(&mut t_total),
-            "equilibrium": median(&mut t_eq),
-            "collision": median(&mut t_col),
-            "deformation": median(&mut t_def),
-            "skin": median(&mut t_skin),
-        },
+        "us_per_step": times.json(Series::median),
+        "us_per_step_mean": times.json(Series::mean),
+        "us_per_step_p95": times.json(Series::p95),
+        "us_per_step_max": times.json(Series::max),
+        // Simulated seconds per wall-clock second of stepping: above 1 is faster than real time.
+        "realtime_factor": steps as f64 * scenario.dt / (times.total.sum() * 1e-6).max(1e-12),
+        "collision_substeps": max_collision_substeps,
+        "integration_substeps": max_integration_substeps,
         "max_penetration_mm": max_pen * 1e3,
         "max_volume_error": max_vol,
         "max_limit_violation_rad": max_violation.max(0.0),
@@ -307,4 +493,5 @@ fn main() {
         "final_angles_deg": final_angles,
     });
     println!("{summary}");
+    summary
 }

@@ -4,57 +4,27 @@ use std::time::Duration;
 
 use bevy::asset::AssetPlugin;
 use bevy::prelude::*;
-use bevy::time::TimeUpdateStrategy;
 use bevy_hand::plugin::Bone;
 use bevy_hand::prelude::*;
 use bevy_hand::skeleton::{AngleTable, SolverOptions, solve_hand};
 
+mod common;
+
+use common::app::{headless_app, wait_for_skins};
+
 fn app() -> App {
-    let mut app = App::new();
-    app.add_plugins((MinimalPlugins, TransformPlugin, HandPlugin::default()))
-        .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
-            10,
-        )));
-    app
+    headless_app(Duration::from_millis(10), false)
 }
 
-/// A headless app with `Assets<Mesh>` (AssetPlugin + MeshPlugin, no renderer), so the mesh
-/// upload stage runs.
+/// A headless app with `Assets<Mesh>`, so the mesh upload stage runs.
 fn app_with_meshes() -> App {
-    use bevy::mesh::MeshPlugin;
-    let mut app = App::new();
-    app.add_plugins((
-        MinimalPlugins,
-        TransformPlugin,
-        AssetPlugin::default(),
-        MeshPlugin,
-        HandPlugin::default(),
-    ))
-    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
-        10,
-    )));
-    app
+    headless_app(Duration::from_millis(10), true)
 }
 
 fn spawn_hand(app: &mut App) -> Entity {
     let hand = app.world_mut().spawn(Hand::default()).id();
     app.update();
     hand
-}
-
-/// Updates, without stepping, until the hand's skin (built on the async compute pool) is there.
-fn wait_for_skin(app: &mut App, hand: Entity) {
-    app.world_mut().resource_mut::<HandSettings>().enabled = false;
-    let start = std::time::Instant::now();
-    while bevy_hand::plugin::skin_surface(app.world(), hand).is_none() {
-        assert!(
-            start.elapsed().as_secs() < 300,
-            "the skin never finished building"
-        );
-        app.update();
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    app.world_mut().resource_mut::<HandSettings>().enabled = true;
 }
 
 fn steps(app: &App, hand: Entity) -> u64 {
@@ -437,7 +407,7 @@ fn the_skin_uploads_in_place_headless_and_keeps_its_buffers() {
             TendonForces::default().with_transition(0.3),
         ))
         .id();
-    wait_for_skin(&mut app, hand);
+    wait_for_skins(&mut app, &[hand]);
     app.update();
     let world = app.world_mut();
     let (skin, handle) = world
@@ -498,4 +468,42 @@ fn a_hand_without_skin_has_no_skin_entity() {
     app.update();
     let world = app.world_mut();
     assert_eq!(world.query::<&Skin>().iter(world).count(), 0);
+}
+
+#[test]
+fn a_new_model_replaces_the_skin_and_the_old_one_does_not_linger() {
+    let mut app = app_with_meshes();
+    let hand = app
+        .world_mut()
+        .spawn((Hand::default(), HandSkin::default()))
+        .id();
+    wait_for_skins(&mut app, &[hand]);
+    let skins = |app: &mut App| {
+        let world = app.world_mut();
+        world.query::<&Skin>().iter(world).count()
+    };
+    assert_eq!(skins(&mut app), 1);
+    let generic = HandModel::generic();
+    let child = generic
+        .scaled(0.8 * generic.hand_length(), 0.8 * generic.hand_breadth())
+        .unwrap();
+    app.world_mut().get_mut::<Hand>(hand).unwrap().model = child;
+    app.update();
+    assert_eq!(
+        skins(&mut app),
+        0,
+        "the old skin does not fit the new bones"
+    );
+    wait_for_skins(&mut app, &[hand]);
+    assert_eq!(skins(&mut app), 1);
+    // The new skin is the smaller hand's: every vertex within the old hand's reach.
+    let (positions, _) = bevy_hand::plugin::skin_surface(app.world(), hand).unwrap();
+    let reach = positions
+        .iter()
+        .map(|p| p[0])
+        .fold(f32::NEG_INFINITY, f32::max);
+    assert!(
+        (reach as f64) < 0.85 * generic.hand_length(),
+        "fingertip skin at x = {reach} m"
+    );
 }

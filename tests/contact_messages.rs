@@ -5,18 +5,17 @@ use std::collections::BTreeSet;
 use std::time::Duration;
 
 use bevy::prelude::*;
-use bevy::time::TimeUpdateStrategy;
 use bevy_hand::plugin::{TissueContactEnded, TissueContactStarted};
 use bevy_hand::prelude::*;
 use bevy_hand::skeleton::BoneId;
 
+mod common;
+
+use common::app::headless_app;
+
 #[test]
 fn a_fist_starts_tissue_contacts_and_opening_the_hand_ends_them() {
-    let mut app = App::new();
-    app.add_plugins((MinimalPlugins, TransformPlugin, HandPlugin::default()))
-        .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
-            10,
-        )));
+    let mut app = headless_app(Duration::from_millis(10), false);
     let hand = app
         .world_mut()
         .spawn((

@@ -4,8 +4,6 @@
 
 use std::time::Duration;
 
-use bevy::asset::AssetPlugin;
-use bevy::mesh::MeshPlugin;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use bevy_hand::plugin::{Bone, HandClock, HandError, skin_surface, tissue_surface_positions};
@@ -13,17 +11,12 @@ use bevy_hand::prelude::*;
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::tissue::{TissueError, TissueStepOptions};
 
-fn app(step: Duration) -> App {
-    let mut app = App::new();
-    app.add_plugins((
-        MinimalPlugins,
-        TransformPlugin,
-        AssetPlugin::default(),
-        MeshPlugin,
-        HandPlugin::default(),
-    ))
-    .insert_resource(TimeUpdateStrategy::ManualDuration(step));
-    app
+mod common;
+
+use common::app::{headless_app, wait_for_skins};
+
+fn app(frame: Duration) -> App {
+    headless_app(frame, true)
 }
 
 fn steps(app: &App, hand: Entity) -> u64 {
@@ -58,16 +51,7 @@ fn a_scenario_through_the_plugin_and_through_the_core_is_bit_identical() {
                 .id()
         })
         .collect();
-    // The skins build on the async pool; wait for them without stepping.
-    app.world_mut().resource_mut::<HandSettings>().enabled = false;
-    while hands
-        .iter()
-        .any(|&h| skin_surface(app.world(), h).is_none())
-    {
-        app.update();
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    app.world_mut().resource_mut::<HandSettings>().enabled = true;
+    wait_for_skins(&mut app, &hands);
     assert_eq!(steps(&app, hands[0]), 0);
 
     let mut core = HandSimulation::new(HandModel::generic(), Some(&TissueConfig::default()))

@@ -103,10 +103,26 @@ impl SkinTemplates {
 /// the old skin is kept.
 pub(crate) fn build_skin(world: &mut World) {
     let mut todo = Vec::new();
+    let mut stale = Vec::new();
     let mut q = world.query::<(Entity, &HandRig, &HandSkin, Option<&SkinBuild>)>();
     for (hand, rig, skin, built) in q.iter(world) {
         if built.is_none_or(|b| b.config != skin.config || b.generation != rig.generation) {
             todo.push((hand, rig.model().clone(), skin.config, rig.generation));
+        }
+        // A new model has new bones: the old skin no longer fits it, so it goes now rather
+        // than stand frozen until the new one is built. (A new setting keeps the old skin
+        // stepping until then.)
+        if let Some(b) = built
+            && b.generation != rig.generation
+            && let Some((entity, _)) = &b.entity
+        {
+            stale.push((hand, *entity));
+        }
+    }
+    for (hand, entity) in stale {
+        world.despawn(entity);
+        if let Some(mut b) = world.get_mut::<SkinBuild>(hand) {
+            b.entity = None;
         }
     }
     let mut templates = world.get_resource_or_insert_with(SkinTemplates::default);

@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod app;
+
 /// A small deterministic generator (xorshift64*), so tests need no RNG crate and are repeatable.
 pub struct Rng(pub u64);
 
