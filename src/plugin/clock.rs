@@ -65,7 +65,10 @@ impl Default for HandClock {
 
 /// Runs [`HandStep`] once per δ of virtual time elapsed, with `Time` set to the hands' clock.
 pub(crate) fn run_hand_steps(world: &mut World) {
-    let delta = world.resource::<Time<Virtual>>().delta();
+    // Without Bevy's TimePlugin there is no virtual time to follow: nothing steps.
+    let Some(delta) = world.get_resource::<Time<Virtual>>().map(|t| t.delta()) else {
+        return;
+    };
     let mut steps = 0;
     {
         let mut clock = world.resource_mut::<Time<HandClock>>();

@@ -1,0 +1,95 @@
+//! One hand with tissue and skin in a headless App, as a game would run it: random tendon
+//! forces (a new target in [0, 10] N every 0.1 s, seeded) while the hand's root entity moves
+//! and turns. Prints the wall time per App update (one 10 ms step each): mean, median, p95,
+//! worst, and the real-time factor.
+//!
+//! ```sh
+//! cargo run --release --example app_motion
+//! ```
+
+use std::time::{Duration, Instant};
+
+use bevy::asset::AssetPlugin;
+use bevy::mesh::MeshPlugin;
+use bevy::prelude::*;
+use bevy::time::TimeUpdateStrategy;
+use bevy_hand::plugin::skin_surface;
+use bevy_hand::prelude::*;
+use bevy_hand::skeleton::ForceTable;
+
+const UPDATES: usize = 500;
+
+fn main() {
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        TransformPlugin,
+        AssetPlugin::default(),
+        MeshPlugin,
+        HandPlugin::default(),
+    ))
+    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
+        10,
+    )));
+    let hand = app
+        .world_mut()
+        .spawn((
+            Hand::default(),
+            HandTissue::default(),
+            HandSkin::default(),
+            TendonForces::default().with_transition(0.1),
+        ))
+        .id();
+    // The rest skin builds on the async pool: wait for it without stepping.
+    app.world_mut().resource_mut::<HandSettings>().enabled = false;
+    while skin_surface(app.world(), hand).is_none() {
+        app.update();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    app.world_mut().resource_mut::<HandSettings>().enabled = true;
+
+    let model = HandModel::generic();
+    // xorshift64*, seeded: every run is the same motion.
+    let mut state: u64 = 11;
+    let mut unit = move || {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut times = Vec::with_capacity(UPDATES);
+    for update in 0..UPDATES {
+        let t = update as f32 * 0.01;
+        if update % 10 == 0 {
+            let mut target = ForceTable::default();
+            for d in &model.digits {
+                for tendon in &d.tendons {
+                    target[d.digit.index()][tendon.kind.index()] = 10.0 * unit();
+                }
+            }
+            app.world_mut()
+                .get_mut::<TendonForces>(hand)
+                .unwrap()
+                .target = target;
+        }
+        // The root moves on a circle and turns, as an actor's hand would.
+        *app.world_mut().get_mut::<Transform>(hand).unwrap() =
+            Transform::from_xyz(0.2 * t.cos(), 0.1 * (2.0 * t).sin(), 0.2 * t.sin())
+                .with_rotation(Quat::from_rotation_y(t) * Quat::from_rotation_x(0.5 * t));
+        let start = Instant::now();
+        app.update();
+        times.push(start.elapsed().as_secs_f64() * 1e6);
+    }
+    let steps = app.world().get::<HandStats>(hand).unwrap().steps;
+    let total: f64 = times.iter().sum();
+    let mean = total / times.len() as f64;
+    let mut sorted = times.clone();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[sorted.len() / 2];
+    let p95 = sorted[(0.95 * sorted.len() as f64).ceil() as usize - 1];
+    let max = sorted[sorted.len() - 1];
+    println!(
+        "{UPDATES} updates, {steps} hand steps: µs per update mean {mean:.0}, median {median:.0}, p95 {p95:.0}, max {max:.0}; real-time factor {:.2}",
+        steps as f64 * 0.01 / (total * 1e-6)
+    );
+}
