@@ -9,28 +9,20 @@
 
 use std::time::{Duration, Instant};
 
-use bevy::asset::AssetPlugin;
-use bevy::mesh::MeshPlugin;
 use bevy::prelude::*;
-use bevy::time::TimeUpdateStrategy;
-use bevy_hand::plugin::skin_surface;
 use bevy_hand::prelude::*;
 use bevy_hand::skeleton::ForceTable;
+
+// The headless App the tests use.
+#[path = "../tests/common/app.rs"]
+mod headless;
+
+use headless::{headless_app, wait_for_skins};
 
 const UPDATES: usize = 500;
 
 fn main() {
-    let mut app = App::new();
-    app.add_plugins((
-        MinimalPlugins,
-        TransformPlugin,
-        AssetPlugin::default(),
-        MeshPlugin,
-        HandPlugin::default(),
-    ))
-    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
-        10,
-    )));
+    let mut app = headless_app(Duration::from_millis(10), true);
     let hand = app
         .world_mut()
         .spawn((
@@ -40,13 +32,7 @@ fn main() {
             TendonForces::default().with_transition(0.1),
         ))
         .id();
-    // The rest skin builds on the async pool: wait for it without stepping.
-    app.world_mut().resource_mut::<HandSettings>().enabled = false;
-    while skin_surface(app.world(), hand).is_none() {
-        app.update();
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    app.world_mut().resource_mut::<HandSettings>().enabled = true;
+    wait_for_skins(&mut app, &[hand]);
 
     let model = HandModel::generic();
     // xorshift64*, seeded: every run is the same motion.

@@ -5,11 +5,14 @@
 
 use std::time::{Duration, Instant};
 
-use bevy::asset::AssetPlugin;
-use bevy::mesh::MeshPlugin;
 use bevy::prelude::*;
-use bevy::time::TimeUpdateStrategy;
 use bevy_hand::prelude::*;
+
+// The headless App the tests use.
+#[path = "../tests/common/app.rs"]
+mod headless;
+
+use headless::{headless_app, wait_for_skins};
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -20,17 +23,7 @@ fn main() {
     println!("| triangles | vertices | build (s) | skin µs/step | upload µs/step |");
     println!("|---|---|---|---|---|");
     for triangles in [2_000usize, 20_000, 100_000] {
-        let mut app = App::new();
-        app.add_plugins((
-            MinimalPlugins,
-            TransformPlugin,
-            AssetPlugin::default(),
-            MeshPlugin,
-            HandPlugin::default(),
-        ))
-        .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
-            10,
-        )));
+        let mut app = headless_app(Duration::from_millis(10), true);
         let hand = app
             .world_mut()
             .spawn((
@@ -47,12 +40,7 @@ fn main() {
             .id();
         // The rest skin builds on the async compute pool; the hand waits without stepping.
         let start = Instant::now();
-        app.world_mut().resource_mut::<HandSettings>().enabled = false;
-        while bevy_hand::plugin::skin_surface(app.world(), hand).is_none() {
-            app.update();
-            std::thread::sleep(Duration::from_millis(1));
-        }
-        app.world_mut().resource_mut::<HandSettings>().enabled = true;
+        wait_for_skins(&mut app, &[hand]);
         let build = start.elapsed().as_secs_f64();
         let (mut skin, mut upload) = (Vec::new(), Vec::new());
         for frame in 0..200 {

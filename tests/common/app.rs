@@ -1,4 +1,5 @@
-//! Headless Apps for the plugin tests.
+//! Headless Apps for the plugin tests, and for the measuring examples (`#[path]`-included).
+#![allow(dead_code)]
 
 use std::time::Duration;
 
