@@ -1,7 +1,7 @@
 //! Runs a scenario file headless and reports speed and error.
 //!
 //! ```sh
-//! cargo run --release --example simulate -- assets/scenarios/fist_release.ron [--csv out.csv]
+//! cargo run --release --example simulate -- assets/scenarios/fist_release.ron [--csv out.csv] [--schedule swept]
 //! ```
 //!
 //! A scenario (RON) sets the model, the settings and timed keyframes of tendon forces or
@@ -18,7 +18,7 @@ use bevy_hand::anatomy::{Digit, HandModel, Side};
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{ForceTable, Preset};
 use bevy_hand::skin::SkinConfig;
-use bevy_hand::tissue::{Integrator, TissueConfig, TissueStepOptions};
+use bevy_hand::tissue::{CollisionSchedule, Integrator, TissueConfig, TissueStepOptions};
 use serde::Deserialize;
 
 /// One timed change of the tendon forces.
@@ -42,6 +42,8 @@ struct Keyframe {
 #[serde(deny_unknown_fields, default)]
 struct Settings {
     integrator: Integrator,
+    /// How collision and deformation are scheduled in a tissue step.
+    schedule: CollisionSchedule,
     /// Integration substeps per collision substep; 0 = automatic.
     substeps: u32,
     /// Tissue resolution level (1 = the paper's ~700 nodes).
@@ -62,6 +64,7 @@ impl Default for Settings {
     fn default() -> Self {
         Self {
             integrator: Integrator::default(),
+            schedule: CollisionSchedule::default(),
             substeps: 0,
             resolution: 1,
             tissue: true,
@@ -252,22 +255,34 @@ impl StageSeries {
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let (mut paths, mut csv_path) = (Vec::new(), None);
+    let (mut paths, mut csv_path, mut schedule) = (Vec::new(), None, None);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--csv" => csv_path = args.next(),
+            "--schedule" => {
+                schedule = Some(match args.next().as_deref() {
+                    Some("global") => CollisionSchedule::Global,
+                    Some("swept") => CollisionSchedule::Swept,
+                    other => fail(format!("--schedule takes global or swept, not {other:?}")),
+                })
+            }
             other if other.starts_with("--") => fail(format!("unknown argument {other:?}")),
             path => paths.push(path.to_string()),
         }
     }
     if paths.is_empty() {
-        fail("usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE]".into());
+        fail(
+            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept]"
+                .into(),
+        );
     }
     if paths.len() > 1 && csv_path.is_some() {
         fail("--csv takes one scenario".into());
     }
-    let summaries: Vec<serde_json::Value> =
-        paths.iter().map(|p| run(p, csv_path.as_deref())).collect();
+    let summaries: Vec<serde_json::Value> = paths
+        .iter()
+        .map(|p| run(p, csv_path.as_deref(), schedule))
+        .collect();
     if summaries.len() > 1 {
         print_table(&summaries);
     }
@@ -301,7 +316,11 @@ fn print_table(summaries: &[serde_json::Value]) {
 }
 
 /// Runs one scenario, prints its JSON summary line and returns it.
-fn run(path: &str, csv_path: Option<&str>) -> serde_json::Value {
+fn run(
+    path: &str,
+    csv_path: Option<&str>,
+    schedule: Option<CollisionSchedule>,
+) -> serde_json::Value {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| fail(format!("{path}: {e}")));
     let scenario: Scenario = ron::from_str(&text).unwrap_or_else(|e| fail(format!("{path}:{e}")));
     if !(scenario.dt.is_finite() && scenario.dt > 0.0) {
@@ -349,6 +368,7 @@ fn run(path: &str, csv_path: Option<&str>) -> serde_json::Value {
     let options = TissueStepOptions {
         integrator: s.integrator,
         substeps: s.substeps,
+        schedule: schedule.unwrap_or(s.schedule),
         ..Default::default()
     };
     let (nodes, springs) = sim
@@ -478,6 +498,7 @@ fn run(path: &str, csv_path: Option<&str>) -> serde_json::Value {
         "steps": steps,
         "dt_s": scenario.dt,
         "integrator": s.integrator.name(),
+        "schedule": format!("{:?}", options.schedule),
         "us_per_step": times.json(Series::median),
         "us_per_step_mean": times.json(Series::mean),
         "us_per_step_p95": times.json(Series::p95),

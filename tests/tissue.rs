@@ -5,8 +5,8 @@ use bevy_hand::collision::Prism;
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{Preset, bone_layout};
 use bevy_hand::tissue::{
-    EllipsoidSpec, Integrator, IntegratorWorkspace, TissueConfig, TissueMaterial, TissueMesh,
-    TissueStepOptions, TissueSystem, substep,
+    CollisionSchedule, EllipsoidSpec, Integrator, IntegratorWorkspace, TissueConfig,
+    TissueMaterial, TissueMesh, TissueStepOptions, TissueSystem, substep,
 };
 use glam::DVec3;
 
@@ -333,4 +333,78 @@ fn replacing_a_mesh_in_contact_keeps_stepping() {
         .flat_map(|p| &p.mesh.positions)
         .all(|p| p.is_finite());
     assert!(finite);
+}
+
+#[test]
+fn under_the_swept_schedule_a_finger_that_touches_nothing_needs_no_collision_substeps() {
+    // The index's proximal and distal pulps alone (the middle one, between them, removed):
+    // the finger flexes fast, so the global schedule substeps by each bone's own motion,
+    // while the sweep finds that the two can never meet.
+    let mut config = TissueConfig {
+        palm: false,
+        ..Default::default()
+    };
+    config.digits = [false, true, false, false, false];
+    let mut counts = Vec::new();
+    for schedule in [CollisionSchedule::Global, CollisionSchedule::Swept] {
+        let mut rig = rig(&config);
+        let t = rig.tissue.as_mut().unwrap();
+        t.parts.truncate(3);
+        t.parts.remove(1);
+        t.collision.surfaces.truncate(3);
+        t.collision.surfaces.remove(1);
+        let mut target = Preset::Rest.forces();
+        target[Digit::Index.index()] = [0.0; 7];
+        target[Digit::Index.index()][1] = 8.0;
+        rig.drive.retarget(&target, 0.02).unwrap();
+        let options = TissueStepOptions {
+            schedule,
+            ..Default::default()
+        };
+        let mut most = 0;
+        for _ in 0..10 {
+            let (_, s) = rig.step(0.01, &options);
+            assert_eq!(s.contacts, 0);
+            most = most.max(s.collision_substeps);
+        }
+        counts.push(most);
+    }
+    println!(
+        "most collision substeps: global {}, swept {}",
+        counts[0], counts[1]
+    );
+    assert!(counts[0] > 4, "the finger moved fast: {counts:?}");
+    assert_eq!(
+        counts[1], 1,
+        "nothing moves relative to anything: {counts:?}"
+    );
+}
+
+#[test]
+fn the_swept_schedule_keeps_the_penetration_and_volume_bounds_in_fast_fists() {
+    let mut rig = rig(&TissueConfig::default());
+    let options = TissueStepOptions {
+        schedule: CollisionSchedule::Swept,
+        ..Default::default()
+    };
+    let (mut deepest, mut volume): (f64, f64) = (0.0, 0.0);
+    for cycle in 0..3 {
+        let preset = if cycle % 2 == 0 {
+            Preset::Fist
+        } else {
+            Preset::Extend
+        };
+        rig.drive.retarget(&preset.forces(), 0.05).unwrap();
+        for _ in 0..12 {
+            let (_, s) = rig.step(0.01, &options);
+            deepest = deepest.max(s.max_penetration_after);
+            volume = volume.max(s.max_volume_error);
+        }
+    }
+    println!(
+        "swept, fist/extend in 0.05 s: penetration {:.4} mm, volume error {volume:.2e}",
+        deepest * 1e3
+    );
+    assert!(deepest <= 0.05e-3, "penetration {deepest} m");
+    assert!(volume <= 1e-3, "volume error {volume}");
 }

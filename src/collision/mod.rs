@@ -13,6 +13,7 @@ mod narrow_phase;
 mod prism;
 mod resolve;
 mod surface;
+mod sweep;
 
 use glam::DVec3;
 
@@ -22,6 +23,7 @@ pub use narrow_phase::Detection;
 pub use prism::Prism;
 pub use resolve::Projection;
 pub use surface::ContactSurface;
+pub use sweep::{MAX_COLLISION_SUBSTEPS, SweptPair};
 
 /// Every collision surface of a hand, with the scratch of detection and resolution.
 #[derive(Default)]
@@ -34,14 +36,30 @@ pub struct Collision {
     boxes: Vec<(DVec3, DVec3)>,
     /// Surface pairs in contact after the last step.
     touching: Vec<(usize, usize)>,
+    /// The pairs the next detection tests, `a < b`.
+    active: Vec<(usize, usize)>,
+    /// Every pair is selected ([`select_all`](Collision::select_all)).
+    all_pairs: bool,
+    /// Most pushes out of the other surface's prisms for one node in one projection: 1 is
+    /// the paper's projection; more helps where the layer is sheared beside a joint.
+    pub push_out_tries: usize,
+    /// The pairs that can meet this step, from the sweep.
+    swept: Vec<SweptPair>,
+    /// Hand-frame boxes of the surfaces swept over the step (m).
+    swept_boxes: Vec<(DVec3, DVec3)>,
+    /// Scratch: one surface's pose in another's frame at each sweep sample.
+    relative: Vec<crate::skeleton::BonePose>,
 }
 
 impl Collision {
     /// Collision between `surfaces`.
     pub fn new(surfaces: Vec<ContactSurface>) -> Self {
-        Self {
+        let mut collision = Self {
             surfaces,
+            push_out_tries: 1,
             ..Default::default()
-        }
+        };
+        collision.select_all();
+        collision
     }
 }

@@ -22,52 +22,70 @@ pub struct Detection {
 }
 
 impl Collision {
-    /// Finds every surface node inside another surface at `poses`, from the hand-frame nodes
-    /// of the last [`sync`](super::ContactSurface::sync); the contacts are kept for
-    /// [`resolve`](Collision::resolve).
+    /// Finds every surface node inside another surface at `poses`, among the selected pairs
+    /// ([`select_all`](Collision::select_all), [`select_due`](Collision::select_due)), from
+    /// the hand-frame nodes of the last [`sync`](super::ContactSurface::sync); the contacts
+    /// are kept for [`resolve`](Collision::resolve).
     pub fn detect(&mut self, poses: &[BonePose]) -> Detection {
         self.contacts.clear();
         self.boxes.clear();
         self.boxes
             .extend(self.surfaces.iter().map(|s| s.world_box(&s.pose(poses))));
         let mut found = Detection::default();
-        let count = self.surfaces.len();
-        for b in 0..count {
-            let pb = self.surfaces[b].pose(poses);
-            let bb = self.boxes[b];
-            let inv = pb.rotation.inverse();
-            for a in 0..count {
-                if a == b {
-                    continue;
-                }
-                let ba = self.boxes[a];
-                if ba.0.cmpgt(bb.1).any() || bb.0.cmpgt(ba.1).any() {
-                    continue;
-                }
-                if a < b {
-                    found.pairs += 1;
-                }
-                // Nodes of a inside the prisms of b, tested in b's frame.
-                let (surface_a, surface_b) = (&self.surfaces[a], &self.surfaces[b]);
-                for (i, &w) in surface_a.world.iter().enumerate() {
-                    let local = inv * (w - pb.translation);
-                    // A node on the surface (within 1 nm) touches but does not penetrate.
-                    if let Some((depth, _)) = surface_b.layer.penetration(local)
-                        && depth > TOUCHING
-                    {
-                        found.deepest = found.deepest.max(depth);
-                        self.contacts.push(Contact {
-                            surface: a,
-                            node: i,
-                            other: b,
-                            position: w,
-                            normal: surface_a.world_normals[i],
-                        });
+        if self.all_pairs {
+            // Every ordered pair, in the order the contacts have always been found in: the
+            // resolution sums over them, and the global schedule stays bit for bit as it was.
+            let count = self.surfaces.len();
+            for b in 0..count {
+                for a in 0..count {
+                    let (ba, bb) = (self.boxes[a], self.boxes[b]);
+                    if a == b || ba.0.cmpgt(bb.1).any() || bb.0.cmpgt(ba.1).any() {
+                        continue;
                     }
+                    if a < b {
+                        found.pairs += 1;
+                    }
+                    self.nodes_inside(a, b, poses, &mut found);
                 }
             }
+            found.contacts = self.contacts.len();
+            return found;
+        }
+        for k in 0..self.active.len() {
+            let (a, b) = self.active[k];
+            let (ba, bb) = (self.boxes[a], self.boxes[b]);
+            if ba.0.cmpgt(bb.1).any() || bb.0.cmpgt(ba.1).any() {
+                continue;
+            }
+            found.pairs += 1;
+            self.nodes_inside(a, b, poses, &mut found);
+            self.nodes_inside(b, a, poses, &mut found);
         }
         found.contacts = self.contacts.len();
         found
+    }
+
+    /// Records the nodes of surface `a` inside the prisms of surface `b`, tested in `b`'s
+    /// frame.
+    fn nodes_inside(&mut self, a: usize, b: usize, poses: &[BonePose], found: &mut Detection) {
+        let pb = self.surfaces[b].pose(poses);
+        let inv = pb.rotation.inverse();
+        let (surface_a, surface_b) = (&self.surfaces[a], &self.surfaces[b]);
+        for (i, &w) in surface_a.world.iter().enumerate() {
+            let local = inv * (w - pb.translation);
+            // A node on the surface (within 1 nm) touches but does not penetrate.
+            if let Some((depth, _)) = surface_b.layer.penetration(local)
+                && depth > TOUCHING
+            {
+                found.deepest = found.deepest.max(depth);
+                self.contacts.push(Contact {
+                    surface: a,
+                    node: i,
+                    other: b,
+                    position: w,
+                    normal: surface_a.world_normals[i],
+                });
+            }
+        }
     }
 }

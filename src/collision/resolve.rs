@@ -85,15 +85,22 @@ impl Collision {
             c.position
         };
         let other_pose = self.surfaces[c.other].pose(poses);
-        let local = other_pose.rotation.inverse() * (target - other_pose.translation);
-        if let Some((depth, other_normal)) = self.surfaces[c.other].layer.penetration(local) {
-            target += other_pose.rotation * other_normal * depth;
+        let inverse = other_pose.rotation.inverse();
+        // Out along the normal of the prism it is deepest in; where the layer is sheared (a
+        // dent beside a joint) that can land it in the next prism, so repeat a few times.
+        for _ in 0..self.push_out_tries.max(1) {
+            let local = inverse * (target - other_pose.translation);
+            match self.surfaces[c.other].layer.penetration(local) {
+                Some((depth, other_normal)) if depth > 0.0 => {
+                    target += other_pose.rotation * other_normal * depth;
+                }
+                _ => break,
+            }
         }
         // The other surface's outward normal here: the plane normal, oriented away from it.
         let outward = if c.surface == first { -normal } else { normal };
         let surface = &mut self.surfaces[c.surface];
         let pose = surface.pose(poses);
-        let inverse = other_pose.rotation.inverse();
         surface.resting.with[c.node] = c.other as u32;
         surface.resting.plane[c.node] = (
             inverse * (target - other_pose.translation),

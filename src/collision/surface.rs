@@ -19,7 +19,7 @@ pub struct ContactSurface {
     /// Unit vertex normals in the bone frame, from `layer_positions`.
     normals: Vec<DVec3>,
     /// Surface positions (bone frame, m) the normals and the layer were last computed from.
-    layer_positions: Vec<DVec3>,
+    pub(crate) layer_positions: Vec<DVec3>,
     /// Node positions this substep (hand frame, m).
     pub(crate) world: Vec<DVec3>,
     /// Node normals this substep (hand frame).
@@ -61,7 +61,7 @@ impl ContactSurface {
             bone,
             layer,
             normals,
-            layer_positions: Vec::new(),
+            layer_positions: positions[..surface].to_vec(),
             world: Vec::new(),
             world_normals: Vec::new(),
             resting: RestingContacts::new(surface),

@@ -2,7 +2,7 @@
 
 use bevy::prelude::*;
 
-use crate::tissue::Integrator;
+use crate::tissue::{CollisionSchedule, Integrator};
 
 /// Simulation settings shared by every hand. Edit it at run time (the viewer's panel does).
 #[derive(Resource, Clone, Debug, PartialEq, Reflect)]
@@ -24,6 +24,8 @@ pub struct HandSettings {
     /// Tissue integration substeps per collision substep, or 0 to choose them from the
     /// stiffest-mode estimate so the integrator is stable at any δ.
     pub tissue_substeps: u32,
+    /// How a tissue step schedules collision and deformation.
+    pub tissue_schedule: CollisionSchedule,
     /// Step hands in parallel on Bevy's compute pool (the default); `false` steps them one
     /// after another. The results are the same bit for bit either way.
     pub parallel: bool,
@@ -39,6 +41,7 @@ impl Default for HandSettings {
             solver_max_iterations: 50,
             integrator: Integrator::default(),
             tissue_substeps: 0,
+            tissue_schedule: CollisionSchedule::Global,
             parallel: true,
         }
     }

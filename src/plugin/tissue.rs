@@ -156,6 +156,7 @@ pub(crate) fn step_tissue(
     let options = TissueStepOptions {
         integrator: settings.integrator,
         substeps: settings.tissue_substeps,
+        schedule: settings.tissue_schedule,
         ..default()
     };
     let step =

@@ -30,6 +30,34 @@ impl Default for TissueConfig {
     }
 }
 
+/// How a step schedules collision and deformation between the bones' poses at its start
+/// and end.
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    Hash,
+    serde::Serialize,
+    serde::Deserialize,
+    bevy_reflect::Reflect,
+)]
+pub enum CollisionSchedule {
+    /// Every surface pair at every substep, substeps from each bone's own rigid motion, each
+    /// bone interpolated on its own, every awake mesh integrated at every substep. The
+    /// default: the held-fist rest test and the hard cases were tuned on it.
+    #[default]
+    Global,
+    /// Only the pairs whose swept boxes meet, each at substeps from the nodes' motion
+    /// *relative* to the other surface, bones interpolated joint by joint, and a mesh
+    /// integrated once a step unless contact projections dent it by more than its layer
+    /// thickness first. 3–13× faster on the scenario suite within its penetration and volume
+    /// bounds, but a held fist does not yet come fully to rest under it (see the README).
+    Swept,
+}
+
 /// How each step is integrated.
 #[derive(Clone, Copy, Debug, PartialEq, bevy_reflect::Reflect)]
 pub struct TissueStepOptions {
@@ -48,6 +76,8 @@ pub struct TissueStepOptions {
     pub collision_passes: u32,
     /// A mesh sleeps when no node moves faster than this relative to its bone (m/s).
     pub sleep_speed: f64,
+    /// How collision and deformation are scheduled within a step.
+    pub schedule: CollisionSchedule,
 }
 
 impl Default for TissueStepOptions {
@@ -59,6 +89,7 @@ impl Default for TissueStepOptions {
             volume_passes: 3,
             collision_passes: 16,
             sleep_speed: 1e-4,
+            schedule: CollisionSchedule::Global,
         }
     }
 }

@@ -11,7 +11,7 @@ mod system;
 mod validate;
 mod volume;
 
-pub use config::{TissueConfig, TissueStepOptions, TissueStepStats};
+pub use config::{CollisionSchedule, TissueConfig, TissueStepOptions, TissueStepStats};
 pub use integrate::{Integrator, IntegratorWorkspace, substep};
 pub use mesh::{
     EllipsoidSpec, INNER_SHELL_SCALE, Spring, TissueMaterial, TissueMesh, enclosed_volume,

@@ -24,6 +24,12 @@ pub struct TissuePart {
     pub(crate) start: Vec<DVec3>,
     /// Largest node displacement in the bone frame over the last step (m).
     pub last_displacement: f64,
+    /// Fraction of the current step the mesh has been integrated to.
+    pub(crate) integrated_to: f64,
+    /// Largest move of a node by a contact projection since the mesh was last integrated (m).
+    pub(crate) dent: f64,
+    /// Farthest push of a node by the last resolution (m).
+    pub(crate) pushed: f64,
     /// Scratch: the surface nodes the volume projection may move.
     movable: Vec<bool>,
 }
@@ -37,6 +43,9 @@ impl TissuePart {
             pinned: mesh.attached.clone(),
             start: Vec::new(),
             last_displacement: 0.0,
+            integrated_to: 0.0,
+            dent: 0.0,
+            pushed: 0.0,
             movable: Vec::new(),
             mesh,
         }

@@ -9,16 +9,33 @@ use crate::collision::{Collision, ContactSurface, Hold};
 use crate::geometry::{mirror_points_z, reverse_winding};
 use crate::skeleton::{BoneId, BonePose, pose_of};
 
-use super::config::{TissueConfig, TissueStepOptions, TissueStepStats};
-use super::integrate::{IntegratorWorkspace, substep};
+use super::config::{CollisionSchedule, TissueConfig, TissueStepOptions, TissueStepStats};
+use super::integrate::{Integrator, IntegratorWorkspace, substep};
 use super::mesh::TissueMesh;
 use super::part::TissuePart;
 use super::shapes::tissue_shapes;
 use super::springs::{spring_forces, stiffest_mode};
 use super::volume::VolumeWorkspace;
 
-/// Most collision substeps per step: enough for a joint to swing its full range in one step.
-pub const MAX_COLLISION_SUBSTEPS: u32 = 256;
+pub use crate::collision::MAX_COLLISION_SUBSTEPS;
+
+/// Pushes out of the other surface's prisms per projection under the swept schedule: one
+/// left single nodes 0.03–0.25 mm deep in sheared layers beside a joint on the suite.
+const SWEPT_PUSH_OUT_TRIES: usize = 8;
+
+/// Sweep samples per step: the relative path of a node is measured on this many chords.
+const SWEEP_SAMPLES: usize = 4;
+
+/// The index of `id`'s parent bone in `layout`: a phalanx hangs from the bone before it in
+/// its digit, a metacarpal and a fixed bone from the hand frame.
+fn parent_index(layout: &[BoneId], id: BoneId) -> Option<usize> {
+    let parent = match id {
+        BoneId::Phalanx(d, 0) => BoneId::Metacarpal(d),
+        BoneId::Phalanx(d, s) => BoneId::Phalanx(d, s - 1),
+        _ => return None,
+    };
+    layout.iter().position(|&b| b == parent)
+}
 
 /// Every soft-tissue mesh of a hand, and their collision surfaces.
 pub struct TissueSystem {
@@ -26,11 +43,17 @@ pub struct TissueSystem {
     pub parts: Vec<TissuePart>,
     /// Their collision surfaces, one per part in the same order.
     pub collision: Collision,
-    integrator_ws: IntegratorWorkspace,
-    volume_ws: VolumeWorkspace,
-    mode_scratch: Vec<(f64, f64)>,
+    /// Each bone's parent in the same layout, `None` for a bone on the hand frame.
+    parents: Vec<Option<usize>>,
+    scratch: DeformScratch,
     /// Bone poses of the current collision substep, reused.
     interpolated: Vec<BonePose>,
+    /// Bone poses at the sweep's sample times, reused.
+    sweep_samples: Vec<Vec<BonePose>>,
+    /// Per part, how far its nodes may deform this step (m), for the sweep.
+    margins: Vec<f64>,
+    /// Per part, whether it is in a pair selected this substep.
+    selected: Vec<bool>,
     /// Spring forces of one part, for the contact release test (N).
     forces: Vec<DVec3>,
 }
@@ -40,6 +63,46 @@ fn interpolate(a: &BonePose, b: &BonePose, s: f64) -> BonePose {
         rotation: DQuat::slerp(a.rotation, b.rotation, s),
         translation: a.translation.lerp(b.translation, s),
     }
+}
+
+/// Reused buffers of the deformation stage.
+#[derive(Default)]
+struct DeformScratch {
+    integrator: IntegratorWorkspace,
+    volume: VolumeWorkspace,
+    modes: Vec<(f64, f64)>,
+}
+
+/// Integrates one mesh over `h` (s) with its pinned nodes held, in as many substeps as the
+/// integrator needs to be stable, and restores its volume.
+fn integrate(
+    part: &mut TissuePart,
+    h: f64,
+    options: &TissueStepOptions,
+    scratch: &mut DeformScratch,
+    stats: &mut TissueStepStats,
+) {
+    let steps = if options.substeps > 0 {
+        options.substeps
+    } else if options.integrator == Integrator::ImplicitEuler {
+        1
+    } else {
+        let (w2, g) = stiffest_mode(&part.mesh, &mut scratch.modes);
+        let stable = options.integrator.stable_step(w2, g);
+        ((h / stable).ceil() as u32).max(1)
+    };
+    stats.integration_substeps = stats.integration_substeps.max(steps);
+    let hs = h / steps as f64;
+    for _ in 0..steps {
+        substep(
+            &mut part.mesh,
+            &part.pinned,
+            options.integrator,
+            hs,
+            &mut scratch.integrator,
+        );
+    }
+    part.restore_free_volume(options, h, &mut scratch.volume);
 }
 
 fn mirror(mesh: &mut TissueMesh) {
@@ -69,10 +132,12 @@ impl TissueSystem {
         Self {
             parts,
             collision: Collision::new(surfaces),
-            integrator_ws: IntegratorWorkspace::default(),
-            volume_ws: VolumeWorkspace::default(),
-            mode_scratch: Vec::new(),
+            parents: layout.iter().map(|id| parent_index(layout, *id)).collect(),
+            scratch: DeformScratch::default(),
             interpolated: Vec::new(),
+            sweep_samples: Vec::new(),
+            margins: Vec::new(),
+            selected: Vec::new(),
             forces: Vec::new(),
         }
     }
@@ -114,17 +179,22 @@ impl TissueSystem {
     /// One step of `dt` (s) from the bone poses `previous` to `poses` (hand frame, in
     /// [`crate::skeleton::bone_layout`] order). The stages:
     ///
-    /// 1. [`collision substeps`](Self::collision_substeps): enough that no surface node moves
-    ///    more than its layer thickness in one;
-    /// 2. per substep, at the bone poses interpolated to it: **collide** (hold resting
-    ///    contacts, detect, project onto separating planes) and **deform** (integrate the
-    ///    springs of awake meshes with contact nodes pinned, restore the volume, sleep);
-    /// 3. **separate**: a last detect-and-project at the final poses, so the step ends
-    ///    without interpenetration;
-    /// 4. measure the displacement bound for the next step and the volume error, and list the
+    /// 1. **sweep** ([`Collision::sweep`]): the surface pairs that can meet during the step,
+    ///    each with enough collision substeps that none of its nodes moves more than the other
+    ///    surface's layer thickness *relative to it* between two; the step takes the largest;
+    /// 2. per substep, at the bone poses interpolated joint by joint: **collide** the pairs due
+    ///    at it (hold resting contacts, detect, project onto separating planes); a mesh the
+    ///    projections have dented by more than its layer thickness since it was last
+    ///    integrated **deforms** up to that time;
+    /// 3. **deform** every awake mesh up to the step's end, once: integrate its springs with
+    ///    its contact nodes pinned, restore its volume, let it sleep once at rest;
+    /// 4. **separate**: a last detect-and-project of every pair at the final poses, so the step
+    ///    ends without interpenetration;
+    /// 5. measure the displacement bound for the next step and the volume error, and list the
     ///    mesh pairs in contact ([`Collision::touching_pairs`]).
     ///
-    /// Tissue follows its bone rigidly for free: each mesh lives in its bone's frame.
+    /// Tissue follows its bone rigidly for free: each mesh lives in its bone's frame, and a
+    /// mesh that touches nothing sleeps. So the cost follows contact, not finger speed.
     pub fn step(
         &mut self,
         previous: &[BonePose],
@@ -133,34 +203,53 @@ impl TissueSystem {
         options: &TissueStepOptions,
     ) -> TissueStepStats {
         let mut stats = TissueStepStats::default();
-        let substeps = self.collision_substeps(previous, poses);
-        stats.collision_substeps = substeps;
-        let h = dt / substeps as f64;
         for part in &mut self.parts {
             part.reattach();
             part.start.clone_from(&part.mesh.positions);
+            part.integrated_to = 0.0;
+            part.dent = 0.0;
         }
+        let swept = options.schedule == CollisionSchedule::Swept;
+        self.collision.push_out_tries = if swept { SWEPT_PUSH_OUT_TRIES } else { 1 };
+        let start = Instant::now();
+        let substeps = if swept {
+            self.collision_substeps(previous, poses)
+        } else {
+            self.rigid_substeps(previous, poses)
+        };
+        stats.collision_substeps = substeps;
+        stats.collision_us += start.elapsed().as_secs_f64() * 1e6;
         let mut interpolated = std::mem::take(&mut self.interpolated);
-        interpolated.clear();
-        interpolated.extend_from_slice(poses);
         for s in 1..=substeps {
             let t = s as f64 / substeps as f64;
-            for (k, p) in interpolated.iter_mut().enumerate() {
-                *p = match previous.get(k) {
-                    Some(a) => interpolate(a, &poses[k], t),
-                    None => poses[k],
-                };
-            }
+            self.interpolate(previous, poses, t, swept, &mut interpolated);
             let start = Instant::now();
-            self.collide(&interpolated, options, &mut stats);
+            if swept {
+                self.collision.select_due(s, substeps);
+            } else {
+                self.collision.select_all();
+            }
+            self.collide(&interpolated, options, !swept, &mut stats);
             stats.collision_us += start.elapsed().as_secs_f64() * 1e6;
             let start = Instant::now();
-            self.deform(h, options, &mut stats);
+            if !swept {
+                let h = dt / substeps as f64;
+                self.deform(t, dt, Some(h), options, &mut stats);
+            } else if s < substeps {
+                self.deform_dented(t, dt, options, &mut stats);
+            }
             stats.deformation_us += start.elapsed().as_secs_f64() * 1e6;
         }
         self.interpolated = interpolated;
+        if swept {
+            let start = Instant::now();
+            self.deform(1.0, dt, None, options, &mut stats);
+            stats.deformation_us += start.elapsed().as_secs_f64() * 1e6;
+        }
+        let start = Instant::now();
         stats.max_penetration_after = self.separate(poses, options);
         self.collision.update_touching();
+        stats.collision_us += start.elapsed().as_secs_f64() * 1e6;
         for part in &mut self.parts {
             part.last_displacement = part
                 .mesh
@@ -178,10 +267,79 @@ impl TissueSystem {
         stats
     }
 
-    /// Collision substeps for a step from `previous` to `poses`: so that no surface node moves
-    /// more than its layer thickness in one, counting its bone's rigid motion and, for an awake
-    /// mesh, the last step's deformation.
-    pub fn collision_substeps(&self, previous: &[BonePose], poses: &[BonePose]) -> u32 {
+    /// The bone poses at fraction `t` of a step from `previous` to `poses`, into `out`. With
+    /// `by_joint` each bone's pose relative to its parent is interpolated (rotation by slerp,
+    /// offset linearly), so a joint turns about its centre and two bones that share a joint
+    /// never part or overlap in between, however far the joint swings; without it each
+    /// bone's hand-frame pose is.
+    fn interpolate(
+        &self,
+        previous: &[BonePose],
+        poses: &[BonePose],
+        t: f64,
+        by_joint: bool,
+        out: &mut Vec<BonePose>,
+    ) {
+        out.clear();
+        for (k, end) in poses.iter().enumerate() {
+            let Some(begin) = previous.get(k) else {
+                out.push(*end);
+                continue;
+            };
+            let parent = self.parents.get(k).copied().flatten().filter(|_| by_joint);
+            let pose = match parent {
+                Some(p) if p < k && p < previous.len() => {
+                    let local = |parent: &BonePose, child: &BonePose| {
+                        let inv = parent.rotation.inverse();
+                        BonePose {
+                            rotation: inv * child.rotation,
+                            translation: inv * (child.translation - parent.translation),
+                        }
+                    };
+                    let l = interpolate(&local(&previous[p], begin), &local(&poses[p], end), t);
+                    let parent = out[p];
+                    BonePose {
+                        rotation: parent.rotation * l.rotation,
+                        translation: parent.translation + parent.rotation * l.translation,
+                    }
+                }
+                _ => interpolate(begin, end, t),
+            };
+            out.push(pose);
+        }
+    }
+
+    /// Collision substeps for a step from `previous` to `poses`, from the sweep of the surface
+    /// pairs ([`Collision::sweep`]): so that no surface node moves more than a layer thickness
+    /// relative to a surface it can reach in one, counting the bones' motion and, for an
+    /// awake mesh, the last step's deformation.
+    pub fn collision_substeps(&mut self, previous: &[BonePose], poses: &[BonePose]) -> u32 {
+        let mut samples = std::mem::take(&mut self.sweep_samples);
+        samples.resize_with(SWEEP_SAMPLES + 1, Vec::new);
+        for (k, sample) in samples.iter_mut().enumerate() {
+            self.interpolate(
+                previous,
+                poses,
+                k as f64 / SWEEP_SAMPLES as f64,
+                true,
+                sample,
+            );
+        }
+        self.margins.clear();
+        self.margins.extend(self.parts.iter().map(|p| {
+            // Deformation this step is bounded by the last step's: tissue moves smoothly at
+            // the scale of a step, its fast modes only jitter in place.
+            if p.sleeping { 0.0 } else { p.last_displacement }
+        }));
+        let substeps = self.collision.sweep(&samples, &self.margins);
+        self.sweep_samples = samples;
+        substeps
+    }
+
+    /// Collision substeps of the [`CollisionSchedule::Global`] schedule: so that no surface
+    /// node moves more than its layer thickness in one, counting its bone's rigid motion and,
+    /// for an awake mesh, the last step's deformation.
+    pub fn rigid_substeps(&self, previous: &[BonePose], poses: &[BonePose]) -> u32 {
         let mut ratio: f64 = 1.0;
         for (part, surface) in self.parts.iter().zip(&self.collision.surfaces) {
             let (a, b) = (pose_of(previous, part.bone), pose_of(poses, part.bone));
@@ -189,8 +347,6 @@ impl TissueSystem {
             let reach = layer.bounds.0.length().max(layer.bounds.1.length());
             let angle = (a.rotation.inverse() * b.rotation).to_axis_angle().1.abs();
             let rigid = (b.translation - a.translation).length() + angle * reach;
-            // Deformation this step is bounded by the last step's: tissue moves smoothly at the
-            // scale of a step, its fast modes only jitter in place.
             let deform = if part.sleeping {
                 0.0
             } else {
@@ -201,27 +357,45 @@ impl TissueSystem {
         (ratio.ceil() as u32).clamp(1, MAX_COLLISION_SUBSTEPS)
     }
 
-    /// Stage: the meshes' surfaces at `poses`, for collision.
-    fn sync(&mut self, poses: &[BonePose]) {
-        for (part, surface) in self.parts.iter().zip(&mut self.collision.surfaces) {
+    /// Stage: the meshes' surfaces at `poses`, for collision: those in a selected pair or
+    /// resting on another (`all`: every one).
+    fn sync(&mut self, poses: &[BonePose], all: bool) {
+        for (i, (part, surface)) in self
+            .parts
+            .iter()
+            .zip(&mut self.collision.surfaces)
+            .enumerate()
+        {
+            if !all && !surface.has_resting_contacts() && !self.selected[i] {
+                continue;
+            }
             let m = &part.mesh;
             surface.sync(&m.positions[..m.surface_count], &m.triangles, poses);
         }
     }
 
-    /// Stage: collision at one substep's `poses`. Pins the attached nodes, keeps the resting
-    /// contacts that still hold, then detects and projects until nothing penetrates.
+    /// Stage: collision at one substep's `poses`, of the selected pairs. Pins the attached
+    /// nodes, keeps the resting contacts that still hold, then detects and projects until
+    /// nothing penetrates.
     fn collide(
         &mut self,
         poses: &[BonePose],
         options: &TissueStepOptions,
+        sync_all: bool,
         stats: &mut TissueStepStats,
     ) {
         for part in &mut self.parts {
             part.pinned.clone_from(&part.mesh.attached);
         }
-        self.sync(poses);
+        self.selected.clear();
+        let count = self.parts.len();
+        self.selected
+            .extend((0..count).map(|i| self.collision.is_selected(i)));
+        self.sync(poses, sync_all);
         self.hold_contacts(poses);
+        if !self.selected.iter().any(|&s| s) {
+            return;
+        }
         for pass in 0..options.collision_passes.max(1) {
             let found = self.collision.detect(poses);
             if pass == 0 {
@@ -269,8 +443,13 @@ impl TissueSystem {
     /// Projects the detected contacts and moves, stops and pins their nodes.
     fn resolve(&mut self, poses: &[BonePose]) {
         self.collision.resolve(poses);
+        for part in &mut self.parts {
+            part.pushed = 0.0;
+        }
         for p in self.collision.projections() {
             let part = &mut self.parts[p.surface];
+            let moved = part.mesh.positions[p.node].distance(p.local);
+            part.pushed = part.pushed.max(moved);
             part.mesh.positions[p.node] = p.local;
             part.mesh.velocities[p.node] = DVec3::ZERO;
             part.pinned[p.node] = true;
@@ -278,34 +457,55 @@ impl TissueSystem {
                 part.sleeping = false;
             }
         }
+        // A node may be pushed again at every pass: the dent grows by the farthest push.
+        for part in &mut self.parts {
+            part.dent += part.pushed;
+        }
     }
 
-    /// Stage: deformation over one collision substep of `h` (s): integrate every awake mesh
-    /// with its pinned nodes held, restore its volume, and let it sleep once at rest.
-    fn deform(&mut self, h: f64, options: &TissueStepOptions, stats: &mut TissueStepStats) {
-        for part in &mut self.parts {
-            if part.sleeping {
+    /// Stage, between substeps: integrates up to fraction `t` of the step of `dt` (s) each
+    /// awake mesh the projections have dented by more than its layer thickness since it was
+    /// last integrated, so its springs answer the push before the next substep pushes again.
+    fn deform_dented(
+        &mut self,
+        t: f64,
+        dt: f64,
+        options: &TissueStepOptions,
+        stats: &mut TissueStepStats,
+    ) {
+        for (part, surface) in self.parts.iter_mut().zip(&self.collision.surfaces) {
+            if part.sleeping || part.dent <= surface.layer.thickness {
                 continue;
             }
-            let steps = if options.substeps > 0 {
-                options.substeps
-            } else {
-                let (w2, g) = stiffest_mode(&part.mesh, &mut self.mode_scratch);
-                let stable = options.integrator.stable_step(w2, g);
-                ((h / stable).ceil() as u32).max(1)
-            };
-            stats.integration_substeps = stats.integration_substeps.max(steps);
-            let hs = h / steps as f64;
-            for _ in 0..steps {
-                substep(
-                    &mut part.mesh,
-                    &part.pinned,
-                    options.integrator,
-                    hs,
-                    &mut self.integrator_ws,
-                );
+            let h = (t - part.integrated_to) * dt;
+            integrate(part, h, options, &mut self.scratch, stats);
+            part.integrated_to = t;
+            part.dent = 0.0;
+        }
+    }
+
+    /// Stage: deformation up to fraction `t` of the step of `dt` (s), or by exactly `fixed`
+    /// (s): integrate every awake mesh with its pinned nodes held, restore its volume, and
+    /// let it sleep once at rest.
+    fn deform(
+        &mut self,
+        t: f64,
+        dt: f64,
+        fixed: Option<f64>,
+        options: &TissueStepOptions,
+        stats: &mut TissueStepStats,
+    ) {
+        for part in &mut self.parts {
+            if part.sleeping {
+                // At rest there is nothing to integrate: its time passes.
+                part.integrated_to = t;
+                continue;
             }
-            part.restore_free_volume(options, h, &mut self.volume_ws);
+            let h = fixed.unwrap_or((t - part.integrated_to) * dt);
+            if h > 0.0 {
+                integrate(part, h, options, &mut self.scratch, stats);
+            }
+            part.integrated_to = t;
             stats.nodes_integrated += part.mesh.node_count();
             // Resting contacts are held by `hold_contacts`, so a mesh pressed against
             // another may sleep too: it wakes when a contact moves it or lets it go. It
@@ -325,7 +525,8 @@ impl TissueSystem {
     /// once more at the final `poses` so the step ends without interpenetration. Returns the
     /// deepest penetration left (m).
     fn separate(&mut self, poses: &[BonePose], options: &TissueStepOptions) -> f64 {
-        self.sync(poses);
+        self.collision.select_all();
+        self.sync(poses, true);
         let mut after = 0.0;
         for _ in 0..options.collision_passes.max(1) {
             let found = self.collision.detect(poses);
@@ -337,9 +538,9 @@ impl TissueSystem {
             // This projection answers the contact projection, not an integration step: it
             // changes no velocity.
             for part in self.parts.iter_mut().filter(|p| !p.sleeping) {
-                part.restore_free_volume(options, 0.0, &mut self.volume_ws);
+                part.restore_free_volume(options, 0.0, &mut self.scratch.volume);
             }
-            self.sync(poses);
+            self.sync(poses, true);
             after = self.collision.detect(poses).deepest;
         }
         for _ in 0..options.collision_passes.max(1) {
@@ -348,7 +549,7 @@ impl TissueSystem {
             }
             // Last projections without volume correction: contacts win over volume.
             self.resolve(poses);
-            self.sync(poses);
+            self.sync(poses, true);
             after = self.collision.detect(poses).deepest;
         }
         after
