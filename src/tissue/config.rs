@@ -53,8 +53,9 @@ pub enum CollisionSchedule {
     /// Only the pairs whose swept boxes meet, each at substeps from the nodes' motion
     /// *relative* to the other surface, bones interpolated joint by joint, and a mesh
     /// integrated once a step unless contact projections dent it by more than its layer
-    /// thickness first. 3–13× faster on the scenario suite within its penetration and volume
-    /// bounds, but a held fist does not yet come fully to rest under it (see the README).
+    /// thickness first. A 3.4–9.5× lower mean step on the scenario suite, but the saturated
+    /// random run breaks the penetration and volume bounds and a held fist does not yet come
+    /// fully to rest under it (see the README).
     Swept,
 }
 
