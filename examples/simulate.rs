@@ -381,6 +381,7 @@ fn run(
     let mut next_key = 0;
     let mut times = StageSeries::default();
     let (mut max_collision_substeps, mut max_integration_substeps) = (0u32, 0u32);
+    let (mut max_cg, mut solves, mut cg_total) = (0u32, 0u64, 0u64);
     let (mut max_pen, mut max_vol, mut max_violation): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let mut nan = false;
     let mut csv = String::new();
@@ -425,6 +426,9 @@ fn run(
         times.skin.push(skin_us);
         max_collision_substeps = max_collision_substeps.max(stats.collision_substeps);
         max_integration_substeps = max_integration_substeps.max(stats.integration_substeps);
+        max_cg = max_cg.max(stats.solver_iterations);
+        solves += stats.solves as u64;
+        cg_total += stats.solver_iterations_total;
         max_pen = max_pen.max(stats.max_penetration_after);
         max_vol = max_vol.max(stats.max_volume_error);
         for d in &model.digits {
@@ -507,6 +511,10 @@ fn run(
         "realtime_factor": steps as f64 * scenario.dt / (times.total.sum() * 1e-6).max(1e-12),
         "collision_substeps": max_collision_substeps,
         "integration_substeps": max_integration_substeps,
+        // Mesh integrations per step, and the conjugate-gradient iterations of one (implicit).
+        "solves_per_step_mean": solves as f64 / steps.max(1) as f64,
+        "cg_iterations_mean": cg_total as f64 / solves.max(1) as f64,
+        "cg_iterations_max": max_cg,
         "max_penetration_mm": max_pen * 1e3,
         "max_volume_error": max_vol,
         "max_limit_violation_rad": max_violation.max(0.0),

@@ -20,7 +20,8 @@ fn in_tetrahedron(p: DVec3, t: [DVec3; 4]) -> bool {
         .length_squared()
         .max((t[2] - t[0]).length_squared())
         .max((t[3] - t[0]).length_squared());
-    if total.abs() <= 1e-12 * scale.powf(1.5) {
+    // scale^1.5, without `powf` (a tenth of a collision pass's time in profiles).
+    if total.abs() <= 1e-12 * scale * scale.sqrt() {
         return false;
     }
     let b = [

@@ -115,6 +115,12 @@ pub struct TissueStepStats {
     pub collision_substeps: u32,
     /// Integration substeps per collision substep (the largest over meshes).
     pub integration_substeps: u32,
+    /// Most conjugate-gradient iterations of one implicit solve.
+    pub solver_iterations: u32,
+    /// Implicit (or explicit) integration substeps taken, over all meshes.
+    pub solves: u32,
+    /// Conjugate-gradient iterations over all solves.
+    pub solver_iterations_total: u64,
     /// Microseconds in collision.
     pub collision_us: f64,
     /// Microseconds in deformation and volume restoration.

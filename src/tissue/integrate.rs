@@ -6,7 +6,7 @@
 use glam::DVec3;
 
 use super::mesh::TissueMesh;
-use super::springs::{spring_forces, stiffness_damping_product};
+use super::springs::{SpringFrame, spring_forces, spring_frames, stiffness_damping_product};
 
 /// How the tissue springs are integrated.
 #[derive(
@@ -104,6 +104,7 @@ pub struct IntegratorWorkspace {
     p: Vec<DVec3>,
     ap: Vec<DVec3>,
     dv: Vec<DVec3>,
+    frames: Vec<SpringFrame>,
     /// Conjugate-gradient iterations used by the last implicit substep.
     pub cg_iterations: u32,
 }
@@ -210,14 +211,8 @@ fn implicit(mesh: &mut TissueMesh, pinned: &[bool], h: f64, ws: &mut IntegratorW
     }
     // rhs = h·f(x, v) − h²·K·v
     spring_forces(mesh, &mesh.positions, &mesh.velocities, &mut ws.f);
-    stiffness_damping_product(
-        mesh,
-        &mesh.positions,
-        h * h,
-        0.0,
-        &mesh.velocities,
-        &mut ws.x1,
-    );
+    spring_frames(mesh, &mesh.positions, &mut ws.frames);
+    stiffness_damping_product(mesh, &ws.frames, h * h, 0.0, &mesh.velocities, &mut ws.x1);
     for i in 0..n {
         ws.r[i] = if pinned[i] {
             DVec3::ZERO
@@ -226,8 +221,8 @@ fn implicit(mesh: &mut TissueMesh, pinned: &[bool], h: f64, ws: &mut IntegratorW
         };
     }
     // Solve (M + h·C + h²·K)·Δv = rhs on the free nodes by conjugate gradients, from Δv = 0.
-    let apply = |mesh: &TissueMesh, x: &[DVec3], out: &mut [DVec3]| {
-        stiffness_damping_product(mesh, &mesh.positions, h * h, h, x, out);
+    let apply = |mesh: &TissueMesh, frames: &[SpringFrame], x: &[DVec3], out: &mut [DVec3]| {
+        stiffness_damping_product(mesh, frames, h * h, h, x, out);
         for i in 0..n {
             out[i] = if pinned[i] {
                 DVec3::ZERO
@@ -244,7 +239,7 @@ fn implicit(mesh: &mut TissueMesh, pinned: &[bool], h: f64, ws: &mut IntegratorW
     ws.cg_iterations = 0;
     while rr > tol && rr > 0.0 && ws.cg_iterations < 100 {
         ws.cg_iterations += 1;
-        apply(mesh, &ws.p, &mut ws.ap);
+        apply(mesh, &ws.frames, &ws.p, &mut ws.ap);
         let pap = dot(&ws.p, &ws.ap);
         if pap <= 0.0 {
             break;

@@ -30,6 +30,10 @@ pub struct TissuePart {
     pub(crate) dent: f64,
     /// Farthest push of a node by the last resolution (m).
     pub(crate) pushed: f64,
+    /// Spring forces on its nodes for the contact release test (N, bone frame).
+    pub(crate) hold_forces: Vec<DVec3>,
+    /// `hold_forces` are those of the current state.
+    pub(crate) hold_forces_fresh: bool,
     /// Scratch: the surface nodes the volume projection may move.
     movable: Vec<bool>,
 }
@@ -46,6 +50,8 @@ impl TissuePart {
             integrated_to: 0.0,
             dent: 0.0,
             pushed: 0.0,
+            hold_forces: Vec::new(),
+            hold_forces_fresh: false,
             movable: Vec::new(),
             mesh,
         }

@@ -23,29 +23,43 @@ pub fn spring_forces(mesh: &TissueMesh, x: &[DVec3], v: &[DVec3], f: &mut [DVec3
     }
 }
 
+/// One spring's direction at the state a Jacobian is taken at: its unit vector and the
+/// factor of its transverse stiffness, or `None` for coincident nodes.
+pub type SpringFrame = Option<(DVec3, f64)>;
+
+/// The [`SpringFrame`] of every spring of `mesh` at `x`, into `frames`: the geometry of the
+/// stiffness matrix, computed once per solve instead of once per product.
+pub fn spring_frames(mesh: &TissueMesh, x: &[DVec3], frames: &mut Vec<SpringFrame>) {
+    frames.clear();
+    frames.extend(mesh.springs.iter().map(|s| {
+        let d = x[s.b as usize] - x[s.a as usize];
+        let l = d.length();
+        // Coincident nodes: no direction to push along.
+        (l >= 1e-12).then(|| (d / l, (1.0 - s.rest_length / l).max(0.0)))
+    }));
+}
+
 /// `out = (k_scale·K + c_scale·C)·dx`, where K = −∂f/∂x is the stiffness matrix made positive
 /// semi-definite (the transverse term is clamped at zero for compressed springs) and
-/// C = −∂f/∂v the damping matrix. Used by the implicit integrator.
+/// C = −∂f/∂v the damping matrix, at the state `frames` were taken at ([`spring_frames`]).
+/// Used by the implicit integrator.
 pub fn stiffness_damping_product(
     mesh: &TissueMesh,
-    x: &[DVec3],
+    frames: &[SpringFrame],
     k_scale: f64,
     c_scale: f64,
     dx: &[DVec3],
     out: &mut [DVec3],
 ) {
     out.fill(DVec3::ZERO);
-    for s in &mesh.springs {
-        let (a, b) = (s.a as usize, s.b as usize);
-        let d = x[b] - x[a];
-        let l = d.length();
-        if l < 1e-12 {
+    for (s, frame) in mesh.springs.iter().zip(frames) {
+        let Some((u, transverse_factor)) = *frame else {
             continue;
-        }
-        let u = d / l;
+        };
+        let (a, b) = (s.a as usize, s.b as usize);
         let rel = dx[b] - dx[a];
         let along = u * u.dot(rel);
-        let transverse = (1.0 - s.rest_length / l).max(0.0) * (rel - along);
+        let transverse = transverse_factor * (rel - along);
         let y = (along + transverse) * (s.stiffness * k_scale) + along * (s.damping * c_scale);
         out[a] -= y;
         out[b] += y;

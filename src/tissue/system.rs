@@ -54,8 +54,6 @@ pub struct TissueSystem {
     margins: Vec<f64>,
     /// Per part, whether it is in a pair selected this substep.
     selected: Vec<bool>,
-    /// Spring forces of one part, for the contact release test (N).
-    forces: Vec<DVec3>,
 }
 
 fn interpolate(a: &BonePose, b: &BonePose, s: f64) -> BonePose {
@@ -101,8 +99,14 @@ fn integrate(
             hs,
             &mut scratch.integrator,
         );
+        stats.solver_iterations = stats
+            .solver_iterations
+            .max(scratch.integrator.cg_iterations);
+        stats.solves += 1;
+        stats.solver_iterations_total += scratch.integrator.cg_iterations as u64;
     }
     part.restore_free_volume(options, h, &mut scratch.volume);
+    part.hold_forces_fresh = false;
 }
 
 fn mirror(mesh: &mut TissueMesh) {
@@ -138,7 +142,6 @@ impl TissueSystem {
             sweep_samples: Vec::new(),
             margins: Vec::new(),
             selected: Vec::new(),
-            forces: Vec::new(),
         }
     }
 
@@ -208,6 +211,7 @@ impl TissueSystem {
             part.start.clone_from(&part.mesh.positions);
             part.integrated_to = 0.0;
             part.dent = 0.0;
+            part.hold_forces_fresh = false;
         }
         let swept = options.schedule == CollisionSchedule::Swept;
         self.collision.push_out_tries = if swept { SWEPT_PUSH_OUT_TRIES } else { 1 };
@@ -229,7 +233,7 @@ impl TissueSystem {
             } else {
                 self.collision.select_all();
             }
-            self.collide(&interpolated, options, !swept, &mut stats);
+            self.collide(&interpolated, options, swept, &mut stats);
             stats.collision_us += start.elapsed().as_secs_f64() * 1e6;
             let start = Instant::now();
             if !swept {
@@ -381,7 +385,7 @@ impl TissueSystem {
         &mut self,
         poses: &[BonePose],
         options: &TissueStepOptions,
-        sync_all: bool,
+        swept: bool,
         stats: &mut TissueStepStats,
     ) {
         for part in &mut self.parts {
@@ -391,8 +395,9 @@ impl TissueSystem {
         let count = self.parts.len();
         self.selected
             .extend((0..count).map(|i| self.collision.is_selected(i)));
-        self.sync(poses, sync_all);
-        self.hold_contacts(poses);
+        // The swept schedule syncs only the surfaces it tests and reuses spring forces.
+        self.sync(poses, !swept);
+        self.hold_contacts(poses, swept);
         if !self.selected.iter().any(|&s| s) {
             return;
         }
@@ -412,12 +417,13 @@ impl TissueSystem {
 
     /// Applies the collision's verdict on each resting contact: a held node is pinned and
     /// stopped, a released one wakes its mesh.
-    fn hold_contacts(&mut self, poses: &[BonePose]) {
+    ///
+    /// With `reuse_forces` a mesh's spring forces are computed once between integrations:
+    /// between them only projections move its nodes, and the test only asks which way the
+    /// springs press.
+    fn hold_contacts(&mut self, poses: &[BonePose], reuse_forces: bool) {
         let Self {
-            parts,
-            collision,
-            forces,
-            ..
+            parts, collision, ..
         } = self;
         for (a, part) in parts.iter_mut().enumerate() {
             if !collision.surfaces[a].has_resting_contacts() {
@@ -426,9 +432,12 @@ impl TissueSystem {
             // A sleeping mesh's springs are at rest: only an awake one can pull a node off.
             let forces = (!part.sleeping).then(|| {
                 let m = &part.mesh;
-                forces.resize(m.node_count(), DVec3::ZERO);
-                spring_forces(m, &m.positions, &m.velocities, forces);
-                &forces[..]
+                if !reuse_forces || !part.hold_forces_fresh {
+                    part.hold_forces.resize(m.node_count(), DVec3::ZERO);
+                    spring_forces(m, &m.positions, &m.velocities, &mut part.hold_forces);
+                    part.hold_forces_fresh = true;
+                }
+                &part.hold_forces[..]
             });
             collision.hold(a, poses, forces, |i, verdict| match verdict {
                 Hold::Held => {
