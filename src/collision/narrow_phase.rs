@@ -2,6 +2,8 @@
 //! phase is a box test between surfaces in the hand frame; the narrow phase asks the other
 //! surface's prism tree, in its bone frame, for each node.
 
+use glam::DVec3;
+
 use crate::skeleton::BonePose;
 
 use super::Collision;
@@ -9,6 +11,10 @@ use super::contact::Contact;
 
 /// Depth (m) below which a node on another surface counts as touching, not penetrating.
 const TOUCHING: f64 = 1e-9;
+
+/// Slack (m) of the box test before the tree query: far above the point-in-prism test's
+/// rounding (about 1e-15 m), so skipping a node outside the box never drops a contact.
+const BOX_SLACK: f64 = 1e-9;
 
 /// What one detection pass found.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -71,7 +77,13 @@ impl Collision {
         let pb = self.surfaces[b].pose(poses);
         let inv = pb.rotation.inverse();
         let (surface_a, surface_b) = (&self.surfaces[a], &self.surfaces[b]);
+        // Nodes outside b's hand-frame box cannot be in its prisms: skip the tree query.
+        let (lo, hi) = self.boxes[b];
+        let (lo, hi) = (lo - DVec3::splat(BOX_SLACK), hi + DVec3::splat(BOX_SLACK));
         for (i, &w) in surface_a.world.iter().enumerate() {
+            if w.cmplt(lo).any() || w.cmpgt(hi).any() {
+                continue;
+            }
             let local = inv * (w - pb.translation);
             // A node on the surface (within 1 nm) touches but does not penetrate.
             if let Some((depth, _)) = surface_b.layer.penetration(local)
