@@ -27,9 +27,12 @@ use bevy_hand::tissue::{Integrator, TissueConfig, TissueStepOptions};
 use glam::DVec3;
 use indicatif::{ProgressBar, ProgressStyle};
 
+#[path = "../common/font.rs"]
+mod font;
 mod plot;
 
-use plot::{plot_cost, plot_speed_vs_error, register_font};
+use font::register_font;
+use plot::{plot_cost, plot_speed_vs_error};
 
 const DT: f64 = 0.01;
 

@@ -21,21 +21,6 @@ fn pareto(points: &[(f64, f64)]) -> Vec<usize> {
     front
 }
 
-pub fn register_font() -> Result<(), String> {
-    let paths = [
-        "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-        "/usr/share/fonts/TTF/DejaVuSans.ttf",
-    ];
-    for p in paths {
-        if let Ok(bytes) = std::fs::read(p) {
-            let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-            return plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
-                .map_err(|_| format!("{p}: not a usable font"));
-        }
-    }
-    Err("no DejaVu Sans found: apt-get install -y fonts-dejavu-core".into())
-}
-
 pub fn plot_speed_vs_error(rows: &[Row], path: &str) -> Result<(), Box<dyn std::error::Error>> {
     let root = BitMapBackend::new(path, (1400, 650)).into_drawing_area();
     root.fill(&WHITE)?;
