@@ -40,6 +40,8 @@ pub struct Collision {
     active: Vec<(usize, usize)>,
     /// Every pair is selected ([`select_all`](Collision::select_all)).
     all_pairs: bool,
+    /// Per surface, whether it takes part in a selected pair.
+    selected: Vec<bool>,
     /// Most pushes out of the other surface's prisms for one node in one projection: 1 is
     /// the paper's projection; more helps where the layer is sheared beside a joint.
     pub push_out_tries: usize,
@@ -62,4 +64,9 @@ impl Collision {
         collision.select_all();
         collision
     }
+}
+
+/// Whether two boxes (corners, m) overlap.
+pub(crate) fn overlap(a: (DVec3, DVec3), b: (DVec3, DVec3)) -> bool {
+    !(a.0.cmpgt(b.1).any() || b.0.cmpgt(a.1).any())
 }

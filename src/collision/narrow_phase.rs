@@ -6,8 +6,8 @@ use glam::DVec3;
 
 use crate::skeleton::BonePose;
 
-use super::Collision;
 use super::contact::Contact;
+use super::{Collision, overlap};
 
 /// Depth (m) below which a node on another surface counts as touching, not penetrating.
 const TOUCHING: f64 = 1e-9;
@@ -44,8 +44,7 @@ impl Collision {
             let count = self.surfaces.len();
             for b in 0..count {
                 for a in 0..count {
-                    let (ba, bb) = (self.boxes[a], self.boxes[b]);
-                    if a == b || ba.0.cmpgt(bb.1).any() || bb.0.cmpgt(ba.1).any() {
+                    if a == b || !overlap(self.boxes[a], self.boxes[b]) {
                         continue;
                     }
                     if a < b {
@@ -59,8 +58,7 @@ impl Collision {
         }
         for k in 0..self.active.len() {
             let (a, b) = self.active[k];
-            let (ba, bb) = (self.boxes[a], self.boxes[b]);
-            if ba.0.cmpgt(bb.1).any() || bb.0.cmpgt(ba.1).any() {
+            if !overlap(self.boxes[a], self.boxes[b]) {
                 continue;
             }
             found.pairs += 1;

@@ -7,7 +7,7 @@ use glam::DVec3;
 
 use crate::skeleton::BonePose;
 
-use super::Collision;
+use super::{Collision, overlap};
 
 /// Most collision substeps per step: enough for a joint to swing its full range in one step.
 pub const MAX_COLLISION_SUBSTEPS: u32 = 256;
@@ -15,8 +15,9 @@ pub const MAX_COLLISION_SUBSTEPS: u32 = 256;
 /// How far (in layer thicknesses) a node may move relative to another surface between two
 /// collision substeps. A full thickness lets a node reach the bottom of the layer in one
 /// substep, and on the suite (`cargo run --release --example simulate --
-/// assets/scenarios/*.ron`) that left up to 0.13 mm of penetration where the layer is sheared
-/// beside a joint; half a thickness keeps every scenario under 0.01 mm.
+/// assets/scenarios/*.ron --schedule swept`) left up to 0.25 mm of penetration where the
+/// layer is sheared beside a joint; half a thickness left none on five of its eight
+/// scenarios (the README has the figures of the three others).
 const STEP_PER_LAYER: f64 = 0.5;
 
 /// Path length over chord, allowed for one segment between two sweep samples: a segment turns
@@ -33,10 +34,6 @@ pub struct SweptPair {
     pub b: usize,
     /// Collision samples the pair needs this step.
     pub substeps: u32,
-}
-
-fn overlap(a: (DVec3, DVec3), b: (DVec3, DVec3)) -> bool {
-    !(a.0.cmpgt(b.1).any() || b.0.cmpgt(a.1).any())
 }
 
 fn grow(a: (DVec3, DVec3), m: f64) -> (DVec3, DVec3) {
@@ -140,6 +137,19 @@ impl Collision {
                 self.active.push((p.a, p.b));
             }
         }
+        self.mark_selected();
+    }
+
+    /// Refreshes the per-surface flags of [`is_selected`](Self::is_selected).
+    fn mark_selected(&mut self) {
+        self.selected.clear();
+        self.selected.resize(self.surfaces.len(), self.all_pairs);
+        if !self.all_pairs {
+            for &(a, b) in &self.active {
+                self.selected[a] = true;
+                self.selected[b] = true;
+            }
+        }
     }
 
     /// Selects every pair of surfaces, for a full detection.
@@ -152,6 +162,7 @@ impl Collision {
                 self.active.push((a, b));
             }
         }
+        self.mark_selected();
     }
 
     /// The pairs the last [`sweep`](Self::sweep) kept.
@@ -159,8 +170,14 @@ impl Collision {
         &self.swept
     }
 
+    /// Whether any surface takes part in a selected pair (or, after
+    /// [`select_all`](Self::select_all), whether there is any surface).
+    pub fn any_selected(&self) -> bool {
+        self.selected.contains(&true)
+    }
+
     /// Whether surface `i` takes part in a selected pair.
     pub fn is_selected(&self, i: usize) -> bool {
-        self.active.iter().any(|&(a, b)| a == i || b == i)
+        self.selected.get(i).copied().unwrap_or(false)
     }
 }

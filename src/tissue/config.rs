@@ -53,9 +53,9 @@ pub enum CollisionSchedule {
     /// Only the pairs whose swept boxes meet, each at substeps from the nodes' motion
     /// *relative* to the other surface, bones interpolated joint by joint, and a mesh
     /// integrated once a step unless contact projections dent it by more than its layer
-    /// thickness first. A 3.4–9.5× lower mean step on the scenario suite, but the saturated
-    /// random run breaks the penetration and volume bounds and a held fist does not yet come
-    /// fully to rest under it (see the README).
+    /// thickness first. A 2.3–9.0× lower mean step than `Global` on the scenario suite, but
+    /// three of its scenarios break the penetration or volume bound and a held fist does not
+    /// yet come fully to rest under it (see the README).
     Swept,
 }
 

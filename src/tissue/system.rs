@@ -52,8 +52,6 @@ pub struct TissueSystem {
     sweep_samples: Vec<Vec<BonePose>>,
     /// Per part, how far its nodes may deform this step (m), for the sweep.
     margins: Vec<f64>,
-    /// Per part, whether it is in a pair selected this substep.
-    selected: Vec<bool>,
 }
 
 fn interpolate(a: &BonePose, b: &BonePose, s: f64) -> BonePose {
@@ -141,7 +139,6 @@ impl TissueSystem {
             interpolated: Vec::new(),
             sweep_samples: Vec::new(),
             margins: Vec::new(),
-            selected: Vec::new(),
         }
     }
 
@@ -364,13 +361,13 @@ impl TissueSystem {
     /// Stage: the meshes' surfaces at `poses`, for collision: those in a selected pair or
     /// resting on another (`all`: every one).
     fn sync(&mut self, poses: &[BonePose], all: bool) {
-        for (i, (part, surface)) in self
-            .parts
-            .iter()
-            .zip(&mut self.collision.surfaces)
-            .enumerate()
-        {
-            if !all && !surface.has_resting_contacts() && !self.selected[i] {
+        let collision = &mut self.collision;
+        for (i, part) in self.parts.iter().enumerate() {
+            let wanted = all || collision.is_selected(i);
+            let Some(surface) = collision.surfaces.get_mut(i) else {
+                break;
+            };
+            if !wanted && !surface.has_resting_contacts() {
                 continue;
             }
             let m = &part.mesh;
@@ -391,14 +388,10 @@ impl TissueSystem {
         for part in &mut self.parts {
             part.pinned.clone_from(&part.mesh.attached);
         }
-        self.selected.clear();
-        let count = self.parts.len();
-        self.selected
-            .extend((0..count).map(|i| self.collision.is_selected(i)));
         // The swept schedule syncs only the surfaces it tests and reuses spring forces.
         self.sync(poses, !swept);
         self.hold_contacts(poses, swept);
-        if !self.selected.iter().any(|&s| s) {
+        if !self.collision.any_selected() {
             return;
         }
         for pass in 0..options.collision_passes.max(1) {
