@@ -1,7 +1,7 @@
 //! Runs a scenario file headless and reports speed and error.
 //!
 //! ```sh
-//! cargo run --release --example simulate -- assets/scenarios/fist_release.ron [--csv out.csv] [--schedule swept]
+//! cargo run --release --example simulate -- assets/scenarios/fist_release.ron [--csv out.csv] [--schedule swept] [--contacts frictional]
 //! ```
 //!
 //! A scenario (RON) sets the model, the settings and timed keyframes of tendon forces or
@@ -18,7 +18,9 @@ use bevy_hand::anatomy::{Digit, HandModel, Side};
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{ForceTable, Preset};
 use bevy_hand::skin::SkinConfig;
-use bevy_hand::tissue::{CollisionSchedule, Integrator, TissueConfig, TissueStepOptions};
+use bevy_hand::tissue::{
+    CollisionSchedule, ContactModel, Integrator, TissueConfig, TissueStepOptions,
+};
 use serde::Deserialize;
 
 /// One timed change of the tendon forces.
@@ -44,6 +46,8 @@ struct Settings {
     integrator: Integrator,
     /// How collision and deformation are scheduled in a tissue step.
     schedule: CollisionSchedule,
+    /// How resting contacts hold their nodes.
+    contact_model: ContactModel,
     /// Integration substeps per collision substep; 0 = automatic.
     substeps: u32,
     /// Tissue resolution level (1 = the paper's ~700 nodes).
@@ -65,6 +69,7 @@ impl Default for Settings {
         Self {
             integrator: Integrator::default(),
             schedule: CollisionSchedule::default(),
+            contact_model: ContactModel::default(),
             substeps: 0,
             resolution: 1,
             tissue: true,
@@ -255,7 +260,7 @@ impl StageSeries {
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let (mut paths, mut csv_path, mut schedule) = (Vec::new(), None, None);
+    let (mut paths, mut csv_path, mut schedule, mut contacts) = (Vec::new(), None, None, None);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--csv" => csv_path = args.next(),
@@ -266,13 +271,22 @@ fn main() {
                     other => fail(format!("--schedule takes global or swept, not {other:?}")),
                 })
             }
+            "--contacts" => {
+                contacts = Some(match args.next().as_deref() {
+                    Some("pinned") => ContactModel::Pinned,
+                    Some("frictional") => ContactModel::Frictional,
+                    other => fail(format!(
+                        "--contacts takes pinned or frictional, not {other:?}"
+                    )),
+                })
+            }
             other if other.starts_with("--") => fail(format!("unknown argument {other:?}")),
             path => paths.push(path.to_string()),
         }
     }
     if paths.is_empty() {
         fail(
-            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept]"
+            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept] [--contacts pinned|frictional]"
                 .into(),
         );
     }
@@ -281,7 +295,7 @@ fn main() {
     }
     let summaries: Vec<serde_json::Value> = paths
         .iter()
-        .map(|p| run(p, csv_path.as_deref(), schedule))
+        .map(|p| run(p, csv_path.as_deref(), schedule, contacts))
         .collect();
     if summaries.len() > 1 {
         print_table(&summaries);
@@ -320,6 +334,7 @@ fn run(
     path: &str,
     csv_path: Option<&str>,
     schedule: Option<CollisionSchedule>,
+    contacts: Option<ContactModel>,
 ) -> serde_json::Value {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| fail(format!("{path}: {e}")));
     let scenario: Scenario = ron::from_str(&text).unwrap_or_else(|e| fail(format!("{path}:{e}")));
@@ -369,6 +384,7 @@ fn run(
         integrator: s.integrator,
         substeps: s.substeps,
         schedule: schedule.unwrap_or(s.schedule),
+        contact_model: contacts.unwrap_or(s.contact_model),
         ..Default::default()
     };
     let (nodes, springs) = sim
@@ -383,9 +399,10 @@ fn run(
     let (mut max_collision_substeps, mut max_integration_substeps) = (0u32, 0u32);
     let (mut max_cg, mut solves, mut cg_total) = (0u32, 0u64, 0u64);
     let (mut max_pen, mut max_vol, mut max_violation): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let mut max_force: f64 = 0.0;
     let mut nan = false;
     let mut csv = String::new();
-    csv.push_str("step,time_s,total_us,equilibrium_us,collision_us,deformation_us,skin_us,collision_substeps,integration_substeps,contacts,penetration_mm,volume_error");
+    csv.push_str("step,time_s,total_us,equilibrium_us,collision_us,deformation_us,skin_us,collision_substeps,integration_substeps,contacts,penetration_mm,volume_error,contact_force_n");
     for d in &model.digits {
         for dof in &d.dofs {
             let _ = write!(
@@ -431,6 +448,7 @@ fn run(
         cg_total += stats.solver_iterations_total;
         max_pen = max_pen.max(stats.max_penetration_after);
         max_vol = max_vol.max(stats.max_volume_error);
+        max_force = max_force.max(stats.max_contact_force);
         for d in &model.digits {
             for dof in &d.dofs {
                 let a = angles[d.digit.index()][dof.kind.index()];
@@ -452,14 +470,15 @@ fn run(
         if csv_path.is_some() {
             let _ = write!(
                 csv,
-                "{step},{time:.4},{total:.2},{eq_us:.2},{:.2},{:.2},{skin_us:.2},{},{},{},{:.5},{:.3e}",
+                "{step},{time:.4},{total:.2},{eq_us:.2},{:.2},{:.2},{skin_us:.2},{},{},{},{:.5},{:.3e},{:.4}",
                 stats.collision_us,
                 stats.deformation_us,
                 stats.collision_substeps,
                 stats.integration_substeps,
                 stats.contacts,
                 stats.max_penetration_after * 1e3,
-                stats.max_volume_error
+                stats.max_volume_error,
+                stats.max_contact_force
             );
             for d in &model.digits {
                 for dof in &d.dofs {
@@ -503,6 +522,7 @@ fn run(
         "dt_s": scenario.dt,
         "integrator": s.integrator.name(),
         "schedule": format!("{:?}", options.schedule),
+        "contact_model": format!("{:?}", options.contact_model),
         "us_per_step": times.json(Series::median),
         "us_per_step_mean": times.json(Series::mean),
         "us_per_step_p95": times.json(Series::p95),
@@ -516,6 +536,7 @@ fn run(
         "cg_iterations_mean": cg_total as f64 / solves.max(1) as f64,
         "cg_iterations_max": max_cg,
         "max_penetration_mm": max_pen * 1e3,
+        "max_mesh_contact_force_n": max_force,
         "max_volume_error": max_vol,
         "max_limit_violation_rad": max_violation.max(0.0),
         "nan_detected": nan,

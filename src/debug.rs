@@ -21,7 +21,8 @@ pub struct HandGizmos {
     pub tissue_springs: bool,
     /// The inner edges of the collision prisms (the outer ones are the wireframe).
     pub tissue_prisms: bool,
-    /// Nodes held on a contact plane this step.
+    /// Nodes resting on another surface this step, with an arrow for the force each took
+    /// (5 mm per N).
     pub tissue_contacts: bool,
 }
 
@@ -144,14 +145,21 @@ fn draw_tissue(
                 }
             }
             if settings.tissue_contacts {
-                for (i, (&pinned, &attached)) in part.pinned.iter().zip(&m.attached).enumerate() {
-                    if pinned && !attached && i < m.surface_count {
-                        gizmos.sphere(
-                            Isometry3d::from_translation(to_world(m.positions[i])),
-                            0.0008,
-                            Color::srgb(1.0, 0.1, 0.1),
-                        );
-                    }
+                for (i, c) in part.constraints.iter().enumerate() {
+                    let crate::tissue::NodeConstraint::Contact { stick, .. } = *c else {
+                        continue;
+                    };
+                    let p = m.positions[i];
+                    // Red: held (pinned or by static friction); orange: sliding.
+                    let color = if stick {
+                        Color::srgb(1.0, 0.1, 0.1)
+                    } else {
+                        Color::srgb(1.0, 0.6, 0.1)
+                    };
+                    gizmos.sphere(Isometry3d::from_translation(to_world(p)), 0.0008, color);
+                    // The force the contact took in the last integration, 5 mm per newton.
+                    let f = part.contact_forces.get(i).copied().unwrap_or_default();
+                    gizmos.arrow(to_world(p), to_world(p + f * 0.005), color);
                 }
             }
         }

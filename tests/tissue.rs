@@ -5,8 +5,8 @@ use bevy_hand::collision::Prism;
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{Preset, bone_layout};
 use bevy_hand::tissue::{
-    CollisionSchedule, EllipsoidSpec, Integrator, IntegratorWorkspace, TissueConfig,
-    TissueMaterial, TissueMesh, TissueStepOptions, TissueSystem, substep,
+    CollisionSchedule, EllipsoidSpec, Integrator, IntegratorWorkspace, NodeConstraint,
+    TissueConfig, TissueMaterial, TissueMesh, TissueStepOptions, TissueSystem, substep,
 };
 use glam::DVec3;
 
@@ -189,11 +189,22 @@ fn test_mesh() -> TissueMesh {
 
 fn run(integrator: Integrator, h: f64, t_end: f64) -> Vec<DVec3> {
     let mut mesh = test_mesh();
-    let pinned = mesh.attached.clone();
+    let constraints: Vec<NodeConstraint> = mesh
+        .attached
+        .iter()
+        .map(|&a| {
+            if a {
+                NodeConstraint::Fixed
+            } else {
+                NodeConstraint::Free
+            }
+        })
+        .collect();
     let mut ws = IntegratorWorkspace::default();
+    let mut forces = vec![DVec3::ZERO; mesh.node_count()];
     let steps = (t_end / h).round() as usize;
     for _ in 0..steps {
-        substep(&mut mesh, &pinned, integrator, h, &mut ws);
+        substep(&mut mesh, &constraints, integrator, h, &mut ws, &mut forces);
     }
     mesh.positions
 }
@@ -249,8 +260,8 @@ fn a_held_fist_comes_to_rest_and_its_meshes_sleep() {
     let pressed = t
         .parts
         .iter()
-        .flat_map(|p| p.pinned.iter().zip(&p.mesh.attached))
-        .filter(|(p, a)| **p && !**a)
+        .flat_map(|p| &p.constraints)
+        .filter(|c| c.is_contact())
         .count();
     let asleep = t.parts.iter().filter(|p| p.sleeping).count();
     println!(

@@ -1,15 +1,20 @@
-//! Collision between soft-tissue surfaces (paper §3.3): two-layer prisms with a
-//! bounding-volume tree per surface, detection, resolution by projection onto a separating
-//! plane, and the resting contacts that persist between steps.
+//! Collision between soft-tissue surfaces (paper §3.3) and against the scene's rigid objects:
+//! two-layer prisms with a bounding-volume tree per surface, detection, resolution by
+//! projection onto a separating plane, the resting contacts that persist between steps and
+//! how they hold (the paper's pins, or Coulomb [`Friction`]), and [`ContactObject`]s (parry
+//! shapes, kinematic).
 //!
 //! It knows surfaces (nodes, triangles, the bone each rides on), not tissue: the tissue step
-//! calls it in named stages — [`ContactSurface::sync`] the nodes, [`Collision::hold`] the
-//! resting contacts, [`Collision::detect`], [`Collision::resolve`] — and applies the
-//! [`Projection`]s and [`Hold`] verdicts to its own meshes.
+//! calls it in named stages — [`ContactSurface::sync`] the nodes, [`Collision::hold_pinned`]
+//! or [`Collision::hold_frictional`] the resting contacts, [`Collision::detect`],
+//! [`Collision::resolve`] — and applies the [`Projection`]s and [`Hold`] verdicts to its own
+//! meshes as node constraints.
 
 mod contact;
+mod friction;
 mod layer;
 mod narrow_phase;
+mod object;
 mod prism;
 mod resolve;
 mod surface;
@@ -18,8 +23,10 @@ mod sweep;
 use glam::DVec3;
 
 pub use contact::{CONTACT_MARGIN, CONTACT_SLIP, Contact, Hold};
+pub use friction::Friction;
 pub use layer::CollisionLayer;
 pub use narrow_phase::Detection;
+pub use object::{ContactObject, ObjectError, Touch, validate_pose};
 pub use prism::Prism;
 pub use resolve::Projection;
 pub use surface::ContactSurface;
@@ -51,6 +58,8 @@ pub struct Collision {
     swept_boxes: Vec<(DVec3, DVec3)>,
     /// Scratch: one surface's pose in another's frame at each sweep sample.
     relative: Vec<crate::skeleton::BonePose>,
+    /// Rigid objects of the scene the tissue touches.
+    pub objects: Vec<ContactObject>,
 }
 
 impl Collision {

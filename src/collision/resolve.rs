@@ -10,8 +10,8 @@ use super::contact::Contact;
 /// A node moved less than this (m) by a contact projection does not wake its mesh.
 const WAKE_DISTANCE: f64 = 1e-7;
 
-/// Where resolution puts one node: the caller moves it there, stops it and pins it for the
-/// rest of the step.
+/// Where resolution puts one node: the caller moves it there, stops it and holds it on the
+/// other surface (sticking) for the rest of the step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Projection {
     /// The surface.
@@ -20,6 +20,8 @@ pub struct Projection {
     pub node: usize,
     /// Its new position in its bone frame (m).
     pub local: DVec3,
+    /// The other surface's outward unit normal there, in the node's bone frame.
+    pub normal: DVec3,
     /// The projection moved it far enough to wake its mesh.
     pub wakes: bool,
 }
@@ -101,8 +103,9 @@ impl Collision {
         let outward = if c.surface == first { -normal } else { normal };
         let surface = &mut self.surfaces[c.surface];
         let pose = surface.pose(poses);
-        surface.resting.with[c.node] = c.other as u32;
-        surface.resting.plane[c.node] = (
+        surface.resting.start(
+            c.node,
+            c.other,
             inverse * (target - other_pose.translation),
             inverse * outward,
         );
@@ -112,6 +115,7 @@ impl Collision {
             surface: c.surface,
             node: c.node,
             local: pose.rotation.inverse() * (target - pose.translation),
+            normal: pose.rotation.inverse() * outward,
             wakes,
         });
     }

@@ -7,6 +7,7 @@ use crate::geometry::vertex_normals;
 use crate::skeleton::{BonePose, pose_of};
 
 use super::contact::{NO_CONTACT, RestingContacts};
+use super::friction::Friction;
 use super::layer::CollisionLayer;
 
 /// The collision state of one surface.
@@ -26,6 +27,11 @@ pub struct ContactSurface {
     pub(crate) world_normals: Vec<DVec3>,
     /// What each node rests on between steps.
     pub(crate) resting: RestingContacts,
+    /// Its Coulomb friction.
+    pub friction: Friction,
+    /// What each node rests on among the scene's objects: `with` is an object index, the
+    /// plane its anchor and normal in the object's frame.
+    pub(crate) on_objects: RestingContacts,
 }
 
 /// Smallest distance from a surface node to the node under it (m): `positions[i]` against
@@ -65,6 +71,8 @@ impl ContactSurface {
             world: Vec::new(),
             world_normals: Vec::new(),
             resting: RestingContacts::new(surface),
+            friction: Friction::default(),
+            on_objects: RestingContacts::new(surface),
         }
     }
 
@@ -94,6 +102,7 @@ impl ContactSurface {
         if self.resting.len() != positions.len() {
             // A mesh replaced through the public field starts with no contact memory.
             self.resting = RestingContacts::new(positions.len());
+            self.on_objects = RestingContacts::new(positions.len());
         }
         self.world.clear();
         self.world_normals.clear();
@@ -101,6 +110,16 @@ impl ContactSurface {
             .extend(positions.iter().map(|&p| pose.transform_point(p)));
         self.world_normals
             .extend(self.normals.iter().map(|&v| pose.rotation * v));
+    }
+
+    /// The scene object node `i` rests on, if any ([`crate::tissue::TissueSystem::objects`]
+    /// index).
+    pub fn resting_object(&self, i: usize) -> Option<usize> {
+        self.on_objects
+            .with
+            .get(i)
+            .filter(|&&k| k != NO_CONTACT)
+            .map(|&k| k as usize)
     }
 
     /// Whether any node rests on another surface.

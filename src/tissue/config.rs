@@ -59,6 +59,33 @@ pub enum CollisionSchedule {
     Swept,
 }
 
+/// How a node resting on another surface is held.
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    Hash,
+    serde::Serialize,
+    serde::Deserialize,
+    bevy_reflect::Reflect,
+)]
+pub enum ContactModel {
+    /// The paper's: held where it is in all three coordinates for the step, let go when its
+    /// springs pull it off or the other surface has slid [`crate::collision::CONTACT_SLIP`]
+    /// under it. The default: the suite's penetration and volume bounds were met with it.
+    #[default]
+    Pinned,
+    /// Coulomb friction (`Friction` of each surface): a sticking node follows the point of
+    /// the other surface it rests on, a sliding one is constrained along the contact normal
+    /// only, with kinetic friction; let go when its contact force would pull. The
+    /// constraints are enforced inside the implicit solve. Experimental: on the scenario
+    /// suite it leaves penetrations of up to 0.5 mm (README).
+    Frictional,
+}
+
 /// How each step is integrated.
 #[derive(Clone, Copy, Debug, PartialEq, bevy_reflect::Reflect)]
 pub struct TissueStepOptions {
@@ -79,6 +106,8 @@ pub struct TissueStepOptions {
     pub sleep_speed: f64,
     /// How collision and deformation are scheduled within a step.
     pub schedule: CollisionSchedule,
+    /// How resting contacts hold their nodes.
+    pub contact_model: ContactModel,
 }
 
 impl Default for TissueStepOptions {
@@ -91,6 +120,7 @@ impl Default for TissueStepOptions {
             collision_passes: 16,
             sleep_speed: 1e-4,
             schedule: CollisionSchedule::Global,
+            contact_model: ContactModel::Pinned,
         }
     }
 }
@@ -121,6 +151,11 @@ pub struct TissueStepStats {
     pub solves: u32,
     /// Conjugate-gradient iterations over all solves.
     pub solver_iterations_total: u64,
+    /// Tissue nodes resting on the scene's objects after the step.
+    pub object_contacts: usize,
+    /// Largest net contact force on one mesh in its last integration (N): the sum of the
+    /// forces its contact constraints took.
+    pub max_contact_force: f64,
     /// Microseconds in collision.
     pub collision_us: f64,
     /// Microseconds in deformation and volume restoration.

@@ -5,6 +5,7 @@
 
 use glam::DVec3;
 
+use super::constraint::NodeConstraint;
 use super::mesh::TissueMesh;
 use super::springs::{SpringFrame, spring_forces, spring_frames, stiffness_damping_product};
 
@@ -104,6 +105,7 @@ pub struct IntegratorWorkspace {
     p: Vec<DVec3>,
     ap: Vec<DVec3>,
     dv: Vec<DVec3>,
+    b: Vec<DVec3>,
     frames: Vec<SpringFrame>,
     /// Conjugate-gradient iterations used by the last implicit substep.
     pub cg_iterations: u32,
@@ -114,67 +116,108 @@ fn resize(v: &mut Vec<DVec3>, n: usize) {
     v.resize(n, DVec3::ZERO);
 }
 
-/// Acceleration (m/s²) from forces; zero on pinned nodes.
-fn accel(mesh: &TissueMesh, pinned: &[bool], f: &mut [DVec3]) {
+/// Acceleration (m/s²) from forces (N), filtered to each node's free directions, with the
+/// kinetic friction of sliding contacts added.
+fn accel(mesh: &TissueMesh, constraints: &[NodeConstraint], f: &mut [DVec3]) {
     for (i, a) in f.iter_mut().enumerate() {
-        *a = if pinned[i] || mesh.masses[i] <= 0.0 {
+        let c = &constraints[i];
+        *a = if mesh.masses[i] <= 0.0 {
             DVec3::ZERO
         } else {
-            *a / mesh.masses[i]
+            c.filter((*a + c.applied_force()) / mesh.masses[i])
         };
     }
 }
 
-/// Advances `mesh` by `h` (s). Nodes with `pinned[i]` (attached, or held on a contact plane)
-/// keep their position and get zero velocity.
+/// The force (N) each contact constraint exerted over an explicit step of `h` (s) that took
+/// node velocities from `v0` to the mesh's: m·Δv/h less the spring force `f` at the start.
+/// Zero on nodes not in contact.
+fn explicit_contact_forces(
+    mesh: &TissueMesh,
+    constraints: &[NodeConstraint],
+    v0: &[DVec3],
+    f: &[DVec3],
+    h: f64,
+    forces: &mut [DVec3],
+) {
+    for i in 0..forces.len() {
+        forces[i] = if constraints[i].is_contact() {
+            (mesh.velocities[i] - v0[i]) * (mesh.masses[i] / h) - f[i]
+        } else {
+            DVec3::ZERO
+        };
+    }
+}
+
+/// Advances `mesh` by `h` (s) under `constraints`: a fixed node keeps its position, a contact
+/// node reaches its anchor (sticking) or its contact plane (sliding). Writes into `forces`
+/// the force (N, bone frame) each contact constraint took, reaction plus friction, zero
+/// elsewhere.
 pub fn substep(
     mesh: &mut TissueMesh,
-    pinned: &[bool],
+    constraints: &[NodeConstraint],
     integrator: Integrator,
+    h: f64,
+    ws: &mut IntegratorWorkspace,
+    forces: &mut [DVec3],
+) {
+    let n = mesh.node_count();
+    resize(&mut ws.f, n);
+    if integrator == Integrator::ImplicitEuler {
+        implicit(mesh, constraints, h, ws, forces);
+        return;
+    }
+    // The start state, for the constraint forces.
+    resize(&mut ws.v1, n);
+    ws.v1.copy_from_slice(&mesh.velocities);
+    resize(&mut ws.b, n);
+    spring_forces(mesh, &mesh.positions, &mesh.velocities, &mut ws.b);
+    match integrator {
+        Integrator::SymplecticEuler => {
+            ws.f.copy_from_slice(&ws.b);
+            accel(mesh, constraints, &mut ws.f);
+            for i in 0..n {
+                mesh.velocities[i] += ws.f[i] * h;
+            }
+        }
+        Integrator::PaperPredictorCorrector => {
+            ws.f.copy_from_slice(&ws.b);
+            accel(mesh, constraints, &mut ws.f);
+            resize(&mut ws.x1, n);
+            let mut predicted = std::mem::take(&mut ws.dv);
+            resize(&mut predicted, n);
+            for i in 0..n {
+                ws.x1[i] = mesh.positions[i] + mesh.velocities[i] * h;
+                predicted[i] = mesh.velocities[i] + ws.f[i] * h;
+            }
+            spring_forces(mesh, &ws.x1, &predicted, &mut ws.f);
+            ws.dv = predicted;
+            accel(mesh, constraints, &mut ws.f);
+            for i in 0..n {
+                mesh.velocities[i] += ws.f[i] * h;
+            }
+        }
+        _ => rk4(mesh, constraints, h, ws),
+    }
+    if integrator != Integrator::Rk4 {
+        for i in 0..n {
+            let v = constraints[i].constrain_velocity(mesh.positions[i], mesh.velocities[i], h);
+            mesh.velocities[i] = v;
+            mesh.positions[i] += v * h;
+        }
+    }
+    explicit_contact_forces(mesh, constraints, &ws.v1, &ws.b, h, forces);
+}
+
+fn rk4(
+    mesh: &mut TissueMesh,
+    constraints: &[NodeConstraint],
     h: f64,
     ws: &mut IntegratorWorkspace,
 ) {
     let n = mesh.node_count();
-    resize(&mut ws.f, n);
-    match integrator {
-        Integrator::SymplecticEuler => {
-            spring_forces(mesh, &mesh.positions, &mesh.velocities, &mut ws.f);
-            accel(mesh, pinned, &mut ws.f);
-            for i in 0..n {
-                mesh.velocities[i] += ws.f[i] * h;
-                mesh.positions[i] += mesh.velocities[i] * h;
-            }
-        }
-        Integrator::PaperPredictorCorrector => {
-            spring_forces(mesh, &mesh.positions, &mesh.velocities, &mut ws.f);
-            accel(mesh, pinned, &mut ws.f);
-            resize(&mut ws.x1, n);
-            resize(&mut ws.v1, n);
-            for i in 0..n {
-                ws.x1[i] = mesh.positions[i] + mesh.velocities[i] * h;
-                ws.v1[i] = mesh.velocities[i] + ws.f[i] * h;
-            }
-            spring_forces(mesh, &ws.x1, &ws.v1, &mut ws.f);
-            accel(mesh, pinned, &mut ws.f);
-            for i in 0..n {
-                mesh.velocities[i] += ws.f[i] * h;
-                mesh.positions[i] += mesh.velocities[i] * h;
-            }
-        }
-        Integrator::Rk4 => rk4(mesh, pinned, h, ws),
-        Integrator::ImplicitEuler => implicit(mesh, pinned, h, ws),
-    }
-    for i in 0..n {
-        if pinned[i] {
-            mesh.velocities[i] = DVec3::ZERO;
-        }
-    }
-}
-
-fn rk4(mesh: &mut TissueMesh, pinned: &[bool], h: f64, ws: &mut IntegratorWorkspace) {
-    let n = mesh.node_count();
     resize(&mut ws.x1, n);
-    resize(&mut ws.v1, n);
+    resize(&mut ws.r, n);
     for k in 0..4 {
         resize(&mut ws.kx[k], n);
         resize(&mut ws.kv[k], n);
@@ -188,49 +231,79 @@ fn rk4(mesh: &mut TissueMesh, pinned: &[bool], h: f64, ws: &mut IntegratorWorksp
                 (ws.kx[stage - 1][i], ws.kv[stage - 1][i])
             };
             ws.x1[i] = mesh.positions[i] + dx * (h * scale[stage]);
-            ws.v1[i] = mesh.velocities[i] + dv * (h * scale[stage]);
+            // `r` holds the stage velocities.
+            ws.r[i] = mesh.velocities[i] + dv * (h * scale[stage]);
         }
-        spring_forces(mesh, &ws.x1, &ws.v1, &mut ws.f);
-        accel(mesh, pinned, &mut ws.f);
+        spring_forces(mesh, &ws.x1, &ws.r, &mut ws.f);
+        accel(mesh, constraints, &mut ws.f);
         for i in 0..n {
-            ws.kx[stage][i] = if pinned[i] { DVec3::ZERO } else { ws.v1[i] };
+            // A constrained node moves as its constraint prescribes at every stage.
+            ws.kx[stage][i] = constraints[i].constrain_velocity(mesh.positions[i], ws.r[i], h);
             ws.kv[stage][i] = ws.f[i];
         }
     }
     for i in 0..n {
         let k = |a: &[Vec<DVec3>; 4]| (a[0][i] + a[1][i] * 2.0 + a[2][i] * 2.0 + a[3][i]) / 6.0;
+        let v = mesh.velocities[i] + k(&ws.kv) * h;
+        // From the start position: the constrained part is the prescribed velocity.
+        mesh.velocities[i] = constraints[i].constrain_velocity(mesh.positions[i], v, h);
         mesh.positions[i] += k(&ws.kx) * h;
-        mesh.velocities[i] += k(&ws.kv) * h;
     }
 }
 
-fn implicit(mesh: &mut TissueMesh, pinned: &[bool], h: f64, ws: &mut IntegratorWorkspace) {
+/// `out = (M + h·C + h²·K)·x`, the implicit system's matrix, at the state of `frames`.
+fn system_product(
+    mesh: &TissueMesh,
+    frames: &[SpringFrame],
+    h: f64,
+    x: &[DVec3],
+    out: &mut [DVec3],
+) {
+    stiffness_damping_product(mesh, frames, h * h, h, x, out);
+    for i in 0..out.len() {
+        out[i] += x[i] * mesh.masses[i];
+    }
+}
+
+/// Linearised backward Euler with the constraints enforced inside the solve: Baraff &
+/// Witkin's modified conjugate gradient, which starts from the prescribed velocity change of
+/// the constrained nodes and filters the residual and every search direction to the free
+/// directions. The constraint forces are the residual of the unfiltered system.
+fn implicit(
+    mesh: &mut TissueMesh,
+    constraints: &[NodeConstraint],
+    h: f64,
+    ws: &mut IntegratorWorkspace,
+    forces: &mut [DVec3],
+) {
     let n = mesh.node_count();
-    for v in [&mut ws.r, &mut ws.p, &mut ws.ap, &mut ws.dv, &mut ws.x1] {
+    for v in [
+        &mut ws.r, &mut ws.p, &mut ws.ap, &mut ws.dv, &mut ws.x1, &mut ws.b,
+    ] {
         resize(v, n);
     }
-    // rhs = h·f(x, v) − h²·K·v
+    // b = h·f(x, v) − h²·K·v, the spring part of the right-hand side.
     spring_forces(mesh, &mesh.positions, &mesh.velocities, &mut ws.f);
     spring_frames(mesh, &mesh.positions, &mut ws.frames);
     stiffness_damping_product(mesh, &ws.frames, h * h, 0.0, &mesh.velocities, &mut ws.x1);
+    let mut prescribed = false;
     for i in 0..n {
-        ws.r[i] = if pinned[i] {
-            DVec3::ZERO
-        } else {
-            ws.f[i] * h - ws.x1[i]
-        };
+        ws.b[i] = ws.f[i] * h - ws.x1[i];
+        let c = &constraints[i];
+        ws.dv[i] =
+            c.constrain_velocity(mesh.positions[i], mesh.velocities[i], h) - mesh.velocities[i];
+        prescribed |= ws.dv[i] != DVec3::ZERO;
     }
-    // Solve (M + h·C + h²·K)·Δv = rhs on the free nodes by conjugate gradients, from Δv = 0.
-    let apply = |mesh: &TissueMesh, frames: &[SpringFrame], x: &[DVec3], out: &mut [DVec3]| {
-        stiffness_damping_product(mesh, frames, h * h, h, x, out);
-        for i in 0..n {
-            out[i] = if pinned[i] {
-                DVec3::ZERO
-            } else {
-                out[i] + x[i] * mesh.masses[i]
-            };
-        }
-    };
+    // r = S·(b + h·f_friction − A·Δv₀).
+    if prescribed {
+        system_product(mesh, &ws.frames, h, &ws.dv, &mut ws.ap);
+    } else {
+        ws.ap.fill(DVec3::ZERO);
+    }
+    for i in 0..n {
+        let c = &constraints[i];
+        ws.r[i] = c.filter(ws.b[i] + c.applied_force() * h - ws.ap[i]);
+    }
     ws.p.copy_from_slice(&ws.r);
     let dot = |a: &[DVec3], b: &[DVec3]| a.iter().zip(b).map(|(x, y)| x.dot(*y)).sum::<f64>();
     let mut rr = dot(&ws.r, &ws.r);
@@ -239,7 +312,10 @@ fn implicit(mesh: &mut TissueMesh, pinned: &[bool], h: f64, ws: &mut IntegratorW
     ws.cg_iterations = 0;
     while rr > tol && rr > 0.0 && ws.cg_iterations < 100 {
         ws.cg_iterations += 1;
-        apply(mesh, &ws.frames, &ws.p, &mut ws.ap);
+        system_product(mesh, &ws.frames, h, &ws.p, &mut ws.ap);
+        for i in 0..n {
+            ws.ap[i] = constraints[i].filter(ws.ap[i]);
+        }
         let pap = dot(&ws.p, &ws.ap);
         if pap <= 0.0 {
             break;
@@ -256,7 +332,17 @@ fn implicit(mesh: &mut TissueMesh, pinned: &[bool], h: f64, ws: &mut IntegratorW
             ws.p[i] = ws.r[i] + ws.p[i] * beta;
         }
     }
+    let contacts = constraints.iter().any(NodeConstraint::is_contact);
+    if contacts {
+        // The constraint impulse is what the unfiltered system lacks: A·Δv − b.
+        system_product(mesh, &ws.frames, h, &ws.dv, &mut ws.ap);
+    }
     for i in 0..n {
+        forces[i] = if contacts && constraints[i].is_contact() {
+            (ws.ap[i] - ws.b[i]) / h
+        } else {
+            DVec3::ZERO
+        };
         mesh.velocities[i] += ws.dv[i];
         mesh.positions[i] += mesh.velocities[i] * h;
     }

@@ -2,8 +2,10 @@
 //! integrators and incompressibility. Plain Rust, no ECS.
 
 mod config;
+mod constraint;
 mod integrate;
 mod mesh;
+mod objects;
 mod part;
 mod shapes;
 mod springs;
@@ -11,13 +13,17 @@ mod system;
 mod validate;
 mod volume;
 
-pub use config::{CollisionSchedule, TissueConfig, TissueStepOptions, TissueStepStats};
+pub use config::{
+    CollisionSchedule, ContactModel, TissueConfig, TissueStepOptions, TissueStepStats,
+};
+pub use constraint::NodeConstraint;
 pub use integrate::{Integrator, IntegratorWorkspace, substep};
 pub use mesh::{
     EllipsoidSpec, INNER_SHELL_SCALE, Spring, TissueMaterial, TissueMesh, enclosed_volume,
 };
 pub use part::TissuePart;
 pub use shapes::{TissueShape, tissue_shapes};
+pub use springs::spring_forces;
 pub use system::{MAX_COLLISION_SUBSTEPS, TissueSystem};
 pub use validate::{MAX_RESOLUTION, TissueError};
 pub use volume::{VolumeWorkspace, restore_volume, restore_volume_and_velocity};

@@ -5,8 +5,9 @@ use glam::DVec3;
 use crate::skeleton::BoneId;
 
 use super::TissueStepOptions;
+use super::constraint::NodeConstraint;
 use super::mesh::TissueMesh;
-use super::volume::{VolumeWorkspace, restore_volume_and_velocity};
+use super::volume::{VolumeWorkspace, projection_pressure, restore_volume_and_velocity};
 
 /// One mesh and the bone it rides on.
 pub struct TissuePart {
@@ -18,8 +19,11 @@ pub struct TissuePart {
     pub mesh: TissueMesh,
     /// Skips integration while nothing touches it and it is at rest.
     pub sleeping: bool,
-    /// Nodes held this step: attached, or on a contact plane.
-    pub pinned: Vec<bool>,
+    /// How each node is held this substep: attached, or resting on another surface.
+    pub constraints: Vec<NodeConstraint>,
+    /// The force each contact took in the mesh's last integration (N, bone frame), zero on
+    /// nodes not in contact: the reaction along the contact normal plus friction.
+    pub contact_forces: Vec<DVec3>,
     /// Positions at the start of the step, for the displacement bound (m).
     pub(crate) start: Vec<DVec3>,
     /// Largest node displacement in the bone frame over the last step (m).
@@ -30,7 +34,7 @@ pub struct TissuePart {
     pub(crate) dent: f64,
     /// Farthest push of a node by the last resolution (m).
     pub(crate) pushed: f64,
-    /// Spring forces on its nodes for the contact release test (N, bone frame).
+    /// Spring forces on its nodes for the pinned contacts' release test (N, bone frame).
     pub(crate) hold_forces: Vec<DVec3>,
     /// `hold_forces` are those of the current state.
     pub(crate) hold_forces_fresh: bool,
@@ -40,11 +44,12 @@ pub struct TissuePart {
 
 impl TissuePart {
     pub(crate) fn new(bone: Option<usize>, id: Option<BoneId>, mesh: TissueMesh) -> Self {
-        Self {
+        let mut part = Self {
             bone,
             id,
             sleeping: true,
-            pinned: mesh.attached.clone(),
+            constraints: Vec::new(),
+            contact_forces: vec![DVec3::ZERO; mesh.node_count()],
             start: Vec::new(),
             last_displacement: 0.0,
             integrated_to: 0.0,
@@ -54,7 +59,9 @@ impl TissuePart {
             hold_forces_fresh: false,
             movable: Vec::new(),
             mesh,
-        }
+        };
+        part.attach_only();
+        part
     }
 
     /// Projects the volume back to V₀ moving only the free surface nodes (not attached, not
@@ -68,7 +75,7 @@ impl TissuePart {
     ) {
         self.movable.clear();
         self.movable
-            .extend((0..self.mesh.surface_count).map(|i| !self.pinned[i]));
+            .extend((0..self.mesh.surface_count).map(|i| self.constraints[i].is_free()));
         restore_volume_and_velocity(
             &mut self.mesh,
             &self.movable,
@@ -77,6 +84,48 @@ impl TissuePart {
             h,
             ws,
         );
+        if h > 0.0 && self.constraints.iter().any(NodeConstraint::is_contact) {
+            self.add_pressure_to_contacts(h, ws);
+        }
+    }
+
+    /// The volume projection holds the tissue's incompressibility as a position constraint,
+    /// with no force of its own: a contact patch carries the pressure it stands for
+    /// ([`projection_pressure`]), p·∂V/∂xᵢ on each contact node, besides the springs.
+    fn add_pressure_to_contacts(&mut self, h: f64, ws: &mut VolumeWorkspace) {
+        let p = projection_pressure(&self.mesh, &self.movable, h, ws);
+        if p == 0.0 {
+            return;
+        }
+        // `projection_pressure` left ∂V/∂xᵢ in the workspace's gradient.
+        let gradient = ws.gradient();
+        let count = self.mesh.surface_count;
+        for (i, g) in gradient.iter().enumerate().take(count) {
+            if self.constraints[i].is_contact() {
+                // The contact pushes back against the pressure pushing the node out.
+                self.contact_forces[i] -= *g * p;
+            }
+        }
+    }
+
+    /// The net force its contacts exerted on it in its last integration (N, bone frame).
+    pub fn net_contact_force(&self) -> DVec3 {
+        self.contact_forces.iter().sum()
+    }
+
+    /// Resets the constraints to the attachment alone: every contact is decided afresh.
+    pub(crate) fn attach_only(&mut self) {
+        // The mesh may have been replaced since the last step.
+        self.contact_forces
+            .resize(self.mesh.node_count(), DVec3::ZERO);
+        self.constraints.clear();
+        self.constraints.extend(self.mesh.attached.iter().map(|&a| {
+            if a {
+                NodeConstraint::Fixed
+            } else {
+                NodeConstraint::Free
+            }
+        }));
     }
 
     /// Re-asserts the attachment: a contact may have pushed an attached node last step.

@@ -9,7 +9,10 @@ use crate::collision::{Collision, ContactSurface, Hold};
 use crate::geometry::{mirror_points_z, reverse_winding};
 use crate::skeleton::{BoneId, BonePose, pose_of};
 
-use super::config::{CollisionSchedule, TissueConfig, TissueStepOptions, TissueStepStats};
+use super::config::{
+    CollisionSchedule, ContactModel, TissueConfig, TissueStepOptions, TissueStepStats,
+};
+use super::constraint::NodeConstraint;
 use super::integrate::{Integrator, IntegratorWorkspace, substep};
 use super::mesh::TissueMesh;
 use super::part::TissuePart;
@@ -69,7 +72,7 @@ struct DeformScratch {
     modes: Vec<(f64, f64)>,
 }
 
-/// Integrates one mesh over `h` (s) with its pinned nodes held, in as many substeps as the
+/// Integrates one mesh over `h` (s) under its node constraints, in as many substeps as the
 /// integrator needs to be stable, and restores its volume.
 fn integrate(
     part: &mut TissuePart,
@@ -92,10 +95,11 @@ fn integrate(
     for _ in 0..steps {
         substep(
             &mut part.mesh,
-            &part.pinned,
+            &part.constraints,
             options.integrator,
             hs,
             &mut scratch.integrator,
+            &mut part.contact_forces,
         );
         stats.solver_iterations = stats
             .solver_iterations
@@ -187,7 +191,7 @@ impl TissueSystem {
     ///    projections have dented by more than its layer thickness since it was last
     ///    integrated **deforms** up to that time;
     /// 3. **deform** every awake mesh up to the step's end, once: integrate its springs with
-    ///    its contact nodes pinned, restore its volume, let it sleep once at rest;
+    ///    its contact nodes constrained to the surfaces they rest on, restore its volume, let it sleep once at rest;
     /// 4. **separate**: a last detect-and-project of every pair at the final poses, so the step
     ///    ends without interpenetration;
     /// 5. measure the displacement bound for the next step and the volume error, and list the
@@ -218,6 +222,7 @@ impl TissueSystem {
         } else {
             self.rigid_substeps(previous, poses)
         };
+        let substeps = substeps.max(self.object_substeps());
         stats.collision_substeps = substeps;
         stats.collision_us += start.elapsed().as_secs_f64() * 1e6;
         let mut interpolated = std::mem::take(&mut self.interpolated);
@@ -230,7 +235,7 @@ impl TissueSystem {
             } else {
                 self.collision.select_all();
             }
-            self.collide(&interpolated, options, swept, &mut stats);
+            self.collide(&interpolated, (t, dt, substeps), options, swept, &mut stats);
             stats.collision_us += start.elapsed().as_secs_f64() * 1e6;
             let start = Instant::now();
             if !swept {
@@ -260,6 +265,13 @@ impl TissueSystem {
                 .map(|(a, b)| a.distance(*b))
                 .fold(0.0, f64::max);
         }
+        self.object_loads(poses);
+        stats.object_contacts = self.collision.objects.iter().map(|o| o.contacts).sum();
+        stats.max_contact_force = self
+            .parts
+            .iter()
+            .map(|p| p.net_contact_force().length())
+            .fold(0.0, f64::max);
         stats.max_volume_error = self
             .parts
             .iter()
@@ -378,22 +390,42 @@ impl TissueSystem {
     /// Stage: collision at one substep's `poses`, of the selected pairs. Pins the attached
     /// nodes, keeps the resting contacts that still hold, then detects and projects until
     /// nothing penetrates.
+    #[allow(clippy::too_many_arguments)]
     fn collide(
         &mut self,
         poses: &[BonePose],
+        (t, dt, substeps): (f64, f64, u32),
         options: &TissueStepOptions,
         swept: bool,
         stats: &mut TissueStepStats,
     ) {
         for part in &mut self.parts {
-            part.pinned.clone_from(&part.mesh.attached);
+            part.attach_only();
         }
         // The swept schedule syncs only the surfaces it tests and reuses spring forces.
         self.sync(poses, !swept);
-        self.hold_contacts(poses, swept);
-        if !self.collision.any_selected() {
-            return;
+        self.hold_contacts(poses, swept, options.contact_model);
+        if self.collision.any_selected() {
+            self.collide_tissue(poses, options, stats);
         }
+        // Objects last: a rigid object does not give, so its contacts win. The next
+        // integration ends a substep on (global schedule) or at the step's end (swept).
+        let ahead = if swept {
+            (1.0, (1.0 - t).max(1.0 / substeps as f64) * dt)
+        } else {
+            (t + 1.0 / substeps as f64, dt / substeps as f64)
+        };
+        let deepest = self.touch_objects(poses, t, Some(ahead));
+        stats.max_penetration_before = stats.max_penetration_before.max(deepest);
+    }
+
+    /// Detect-and-project passes between the selected tissue surface pairs.
+    fn collide_tissue(
+        &mut self,
+        poses: &[BonePose],
+        options: &TissueStepOptions,
+        stats: &mut TissueStepStats,
+    ) {
         for pass in 0..options.collision_passes.max(1) {
             let found = self.collision.detect(poses);
             if pass == 0 {
@@ -408,13 +440,13 @@ impl TissueSystem {
         }
     }
 
-    /// Applies the collision's verdict on each resting contact: a held node is pinned and
-    /// stopped, a released one wakes its mesh.
+    /// Applies the collision's verdict on each resting contact: a held node is constrained to
+    /// the other surface ([`ContactModel`]), a released one wakes its mesh.
     ///
-    /// With `reuse_forces` a mesh's spring forces are computed once between integrations:
-    /// between them only projections move its nodes, and the test only asks which way the
-    /// springs press.
-    fn hold_contacts(&mut self, poses: &[BonePose], reuse_forces: bool) {
+    /// With `reuse_forces` a pinned-contact mesh's spring forces are computed once between
+    /// integrations: between them only projections move its nodes, and the test only asks
+    /// which way the springs press.
+    fn hold_contacts(&mut self, poses: &[BonePose], reuse_forces: bool, model: ContactModel) {
         let Self {
             parts, collision, ..
         } = self;
@@ -422,23 +454,55 @@ impl TissueSystem {
             if !collision.surfaces[a].has_resting_contacts() {
                 continue;
             }
+            let TissuePart {
+                mesh,
+                constraints,
+                contact_forces,
+                hold_forces,
+                hold_forces_fresh,
+                sleeping,
+                ..
+            } = part;
             // A sleeping mesh's springs are at rest: only an awake one can pull a node off.
-            let forces = (!part.sleeping).then(|| {
-                let m = &part.mesh;
-                if !reuse_forces || !part.hold_forces_fresh {
-                    part.hold_forces.resize(m.node_count(), DVec3::ZERO);
-                    spring_forces(m, &m.positions, &m.velocities, &mut part.hold_forces);
-                    part.hold_forces_fresh = true;
+            let springs = (model == ContactModel::Pinned && !*sleeping).then(|| {
+                if !reuse_forces || !*hold_forces_fresh {
+                    hold_forces.resize(mesh.node_count(), DVec3::ZERO);
+                    spring_forces(mesh, &mesh.positions, &mesh.velocities, hold_forces);
+                    *hold_forces_fresh = true;
                 }
-                &part.hold_forces[..]
+                &hold_forces[..]
             });
-            collision.hold(a, poses, forces, |i, verdict| match verdict {
-                Hold::Held => {
-                    part.pinned[i] = true;
-                    part.mesh.velocities[i] = DVec3::ZERO;
+            let mut apply = |i: usize, verdict| match verdict {
+                Hold::Pinned => {
+                    constraints[i] = NodeConstraint::Contact {
+                        normal: DVec3::ZERO,
+                        anchor: mesh.positions[i],
+                        stick: true,
+                        friction: DVec3::ZERO,
+                    };
+                    mesh.velocities[i] = DVec3::ZERO;
                 }
-                Hold::Released => part.sleeping = false,
-            });
+                Hold::Held {
+                    normal,
+                    anchor,
+                    stick,
+                    friction,
+                } => {
+                    constraints[i] = NodeConstraint::Contact {
+                        normal,
+                        anchor,
+                        stick,
+                        friction,
+                    };
+                }
+                Hold::Released => *sleeping = false,
+            };
+            match model {
+                ContactModel::Frictional => {
+                    collision.hold_frictional(a, poses, contact_forces, &mut apply)
+                }
+                ContactModel::Pinned => collision.hold_pinned(a, poses, springs, &mut apply),
+            }
         }
     }
 
@@ -454,7 +518,12 @@ impl TissueSystem {
             part.pushed = part.pushed.max(moved);
             part.mesh.positions[p.node] = p.local;
             part.mesh.velocities[p.node] = DVec3::ZERO;
-            part.pinned[p.node] = true;
+            part.constraints[p.node] = NodeConstraint::Contact {
+                normal: p.normal,
+                anchor: p.local,
+                stick: true,
+                friction: DVec3::ZERO,
+            };
             if p.wakes {
                 part.sleeping = false;
             }
@@ -487,7 +556,7 @@ impl TissueSystem {
     }
 
     /// Stage: deformation up to fraction `t` of the step of `dt` (s), or by exactly `fixed`
-    /// (s): integrate every awake mesh with its pinned nodes held, restore its volume, and
+    /// (s): integrate every awake mesh under its node constraints, restore its volume, and
     /// let it sleep once at rest.
     fn deform(
         &mut self,
@@ -554,6 +623,28 @@ impl TissueSystem {
             self.sync(poses, true);
             after = self.collision.detect(poses).deepest;
         }
+        if !self.collision.objects.is_empty() {
+            // Off the objects last, then measure what is left.
+            self.touch_objects(poses, 1.0, None);
+            after = after.max(self.touch_objects(poses, 1.0, None));
+            self.sync(poses, true);
+        }
         after
+    }
+
+    /// Collision substeps for the objects' motion: none moves more than the thinnest layer
+    /// in one.
+    fn object_substeps(&self) -> u32 {
+        let travel = self.object_travel();
+        if travel <= 0.0 {
+            return 1;
+        }
+        let thinnest = self
+            .collision
+            .surfaces
+            .iter()
+            .map(|s| s.layer.thickness)
+            .fold(f64::INFINITY, f64::min);
+        ((travel / thinnest).ceil() as u32).clamp(1, MAX_COLLISION_SUBSTEPS)
     }
 }

@@ -14,6 +14,16 @@ pub struct VolumeWorkspace {
     normals: Vec<DVec3>,
     gradient: Vec<DVec3>,
     before: Vec<DVec3>,
+    /// How far the last [`restore_volume`] moved the free nodes along their normals, summed
+    /// over its passes (m).
+    pub(crate) shift: f64,
+}
+
+impl VolumeWorkspace {
+    /// ∂V/∂xᵢ as last computed (m²).
+    pub(crate) fn gradient(&self) -> &[DVec3] {
+        &self.gradient
+    }
 }
 
 /// Newton projections of the volume onto V₀ (always the rest volume, so error never
@@ -27,6 +37,7 @@ pub fn restore_volume(
     ws: &mut VolumeWorkspace,
 ) -> f64 {
     let v0 = mesh.rest_volume;
+    ws.shift = 0.0;
     for _ in 0..max_passes {
         let v = mesh.volume();
         if ((v - v0) / v0).abs() < tolerance {
@@ -50,6 +61,7 @@ pub fn restore_volume(
             break;
         }
         let delta = (v0 - v) / slope;
+        ws.shift += delta;
         for i in 0..mesh.surface_count {
             if movable[i] {
                 mesh.positions[i] += ws.normals[i] * delta;
@@ -57,6 +69,45 @@ pub fn restore_volume(
         }
     }
     mesh.volume_error()
+}
+
+/// The pressure (Pa) the last [`restore_volume`] stood for, over an integration step of `h`
+/// (s): its shift of the free nodes read as forces mᵢ·Δxᵢ/h² (the position-based reading of
+/// a constraint, as XPBD does), fitted in least squares to a pressure p acting as p·∂V/∂xᵢ.
+/// Zero when the volume was not corrected.
+pub(crate) fn projection_pressure(
+    mesh: &TissueMesh,
+    movable: &[bool],
+    h: f64,
+    ws: &mut VolumeWorkspace,
+) -> f64 {
+    if ws.shift == 0.0 || h <= 0.0 {
+        return 0.0;
+    }
+    volume_gradient(mesh, &mut ws.gradient);
+    mesh.surface_normals(&mut ws.normals);
+    let (mut work, mut norm) = (0.0, 0.0);
+    for i in 0..mesh.surface_count {
+        if movable[i] {
+            let f = ws.normals[i] * (mesh.masses[i] * ws.shift / (h * h));
+            work += f.dot(ws.gradient[i]);
+            norm += ws.gradient[i].length_squared();
+        }
+    }
+    if norm > 0.0 { work / norm } else { 0.0 }
+}
+
+/// ∂V/∂xᵢ for every surface node: (1/6) Σ over its triangles (i, j, k) of xⱼ × xₖ, the
+/// area-weighted outward normal (m²).
+pub(crate) fn volume_gradient(mesh: &TissueMesh, gradient: &mut Vec<DVec3>) {
+    gradient.clear();
+    gradient.resize(mesh.surface_count, DVec3::ZERO);
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+        gradient[t[0] as usize] += b.cross(c) / 6.0;
+        gradient[t[1] as usize] += c.cross(a) / 6.0;
+        gradient[t[2] as usize] += a.cross(b) / 6.0;
+    }
 }
 
 /// [`restore_volume`] after an integration step of `h` (s), with the velocities corrected by

@@ -1,0 +1,233 @@
+//! The tissue against the scene's rigid objects: a surface node found inside an object is put
+//! on its surface and held there by a contact constraint with Coulomb friction, let go when
+//! its contact force would pull, and the forces the contacts take are summed into the load
+//! the hand puts on each object.
+
+use glam::DVec3;
+
+use crate::collision::{CONTACT_MARGIN, Collision, ContactObject, ObjectError};
+use crate::skeleton::BonePose;
+
+use super::constraint::NodeConstraint;
+use super::system::TissueSystem;
+
+/// Marks a node resting on no object.
+const NO_OBJECT: u32 = u32::MAX;
+
+/// Depth (m) below which a node on an object's surface touches it rather than penetrates: the
+/// object is queried in f32 (parry), about 1e-8 m at hand scale.
+const TOUCHING: f64 = 1e-7;
+
+/// A point of an object moves at most this far from its origin for the substep count (m):
+/// the hand's size, so a half-space's infinite extent does not count.
+const REACH: f64 = 0.3;
+
+impl TissueSystem {
+    /// Adds a rigid object for the tissue to touch; returns its index.
+    pub fn add_object(&mut self, object: ContactObject) -> usize {
+        self.collision.objects.push(object);
+        self.collision.objects.len() - 1
+    }
+
+    /// The objects, in the order they were added.
+    pub fn objects(&self) -> &[ContactObject] {
+        &self.collision.objects
+    }
+
+    /// Moves object `k` to `pose` (hand frame) by the end of the next step. An unknown index
+    /// or a non-finite pose is an error and nothing moves.
+    pub fn move_object(&mut self, k: usize, pose: BonePose) -> Result<(), ObjectError> {
+        match self.collision.objects.get_mut(k) {
+            Some(object) => object.set_pose(pose),
+            None => Err(ObjectError::Pose {
+                field: "object index",
+                value: k as f64,
+            }),
+        }
+    }
+
+    /// Removes object `k` (later objects move down one index) and lets go of every contact
+    /// with it.
+    pub fn remove_object(&mut self, k: usize) -> Option<ContactObject> {
+        if k >= self.collision.objects.len() {
+            return None;
+        }
+        for (surface, part) in self.collision.surfaces.iter_mut().zip(&mut self.parts) {
+            for with in &mut surface.on_objects.with {
+                if *with == k as u32 {
+                    *with = NO_OBJECT;
+                    part.sleeping = false;
+                } else if *with != NO_OBJECT && *with > k as u32 {
+                    *with -= 1;
+                }
+            }
+        }
+        Some(self.collision.objects.remove(k))
+    }
+
+    /// Largest distance (m) an object moves over the step, for the collision substeps.
+    pub(crate) fn object_travel(&self) -> f64 {
+        self.collision
+            .objects
+            .iter()
+            .map(|o| o.travel(REACH))
+            .fold(0.0, f64::max)
+    }
+
+    /// Stage, at fraction `t` of the step with the bones at `poses`: every surface node inside
+    /// an object goes onto its surface and starts resting on it. With `hold = Some((t_end,
+    /// h))`, the next integration lasts `h` (s) and ends at fraction `t_end`, and every resting
+    /// node is constrained to the object (sticking or sliding, with Coulomb friction) at
+    /// where the object will be then, or let go: so a node on a moving object moves with it,
+    /// instead of standing still against its own neighbours while the object is projected
+    /// through it. Returns the deepest penetration found (m) and records the deepest push in
+    /// each part's dent.
+    pub(crate) fn touch_objects(
+        &mut self,
+        poses: &[BonePose],
+        t: f64,
+        hold: Option<(f64, f64)>,
+    ) -> f64 {
+        let mut deepest: f64 = 0.0;
+        let Collision {
+            surfaces, objects, ..
+        } = &mut self.collision;
+        if objects.is_empty() {
+            return 0.0;
+        }
+        for (surface, part) in surfaces.iter_mut().zip(&mut self.parts) {
+            let pose = surface.pose(poses);
+            let inverse = pose.rotation.inverse();
+            let count = part
+                .mesh
+                .surface_count
+                .min(surface.on_objects.len())
+                .min(part.constraints.len());
+            let mut pushed: f64 = 0.0;
+            for i in 0..count {
+                let w = pose.translation + pose.rotation * part.mesh.positions[i];
+                let on = surface.on_objects.with[i];
+                for (k, object) in objects.iter().enumerate() {
+                    // A node rests on one object at a time.
+                    if on != NO_OBJECT && on as usize != k {
+                        continue;
+                    }
+                    let resting = on as usize == k;
+                    let at = object.pose_at(t);
+                    let back = at.rotation.inverse();
+                    let ahead = hold.map_or(at, |(t_end, _)| object.pose_at(t_end));
+                    // Where a point of the object (object frame) will be, in the bone frame.
+                    let ahead_local = |q: DVec3| {
+                        inverse * (ahead.translation + ahead.rotation * q - pose.translation)
+                    };
+                    let hint = resting.then(|| at.rotation * surface.on_objects.plane[i].1);
+                    let Some(touch) = object.touch(&at, w, CONTACT_MARGIN, hint) else {
+                        if resting {
+                            surface.on_objects.with[i] = NO_OBJECT;
+                            part.sleeping = false;
+                        }
+                        continue;
+                    };
+                    let n_object = back * touch.normal;
+                    let n_own = inverse * touch.normal;
+                    if touch.distance < -TOUCHING {
+                        // Inside: onto the surface, anchored where it lands.
+                        deepest = deepest.max(-touch.distance);
+                        pushed = pushed.max(-touch.distance);
+                        let local = inverse * (touch.point - pose.translation);
+                        part.mesh.positions[i] = local;
+                        part.mesh.velocities[i] = DVec3::ZERO;
+                        part.sleeping = false;
+                        let anchor = back * (touch.point - at.translation);
+                        if resting {
+                            surface.on_objects.plane[i] = (anchor, n_object);
+                        } else {
+                            surface.on_objects.start(i, k, anchor, n_object);
+                        }
+                        if let Some((_, h)) = hold {
+                            let target = ahead_local(anchor);
+                            // It moves with the object from here.
+                            part.mesh.velocities[i] = (target - local) / h;
+                            part.constraints[i] = NodeConstraint::Contact {
+                                normal: n_own,
+                                anchor: target,
+                                stick: surface.on_objects.stick[i],
+                                friction: DVec3::ZERO,
+                            };
+                        }
+                    } else if resting && hold.is_some() {
+                        // Outside within the margin, or on the surface: it stays while it
+                        // presses.
+                        let force = part.contact_forces.get(i).copied().unwrap_or_default();
+                        if force.dot(n_own) < 0.0 {
+                            surface.on_objects.with[i] = NO_OBJECT;
+                            part.sleeping = false;
+                            break;
+                        }
+                        surface.on_objects.plane[i].1 = n_object;
+                        let q = back * (w - at.translation);
+                        let offset = q - surface.on_objects.plane[i].0;
+                        let slide = offset - n_object * offset.dot(n_object);
+                        let friction = surface.friction.combine(object.friction);
+                        let kinetic = surface.on_objects.friction_step(
+                            i,
+                            friction,
+                            back * (pose.rotation * force),
+                            slide,
+                        );
+                        let stick = surface.on_objects.stick[i];
+                        // Sticking, it follows its point of the object; sliding, only the
+                        // surface's normal binds it.
+                        let anchor = if stick {
+                            ahead_local(surface.on_objects.plane[i].0)
+                        } else {
+                            ahead_local(back * (touch.point - at.translation))
+                        };
+                        part.constraints[i] = NodeConstraint::Contact {
+                            normal: n_own,
+                            anchor,
+                            stick,
+                            friction: inverse * (at.rotation * kinetic),
+                        };
+                    }
+                    break;
+                }
+            }
+            part.dent += pushed;
+        }
+        deepest
+    }
+
+    /// Stage, at the end of the step at `poses`: the force and torque on each object, from the
+    /// forces its resting nodes took in their last integration; the objects' start poses for
+    /// the next step.
+    pub(crate) fn object_loads(&mut self, poses: &[BonePose]) {
+        let Collision {
+            surfaces, objects, ..
+        } = &mut self.collision;
+        for object in objects.iter_mut() {
+            object.force = DVec3::ZERO;
+            object.torque = DVec3::ZERO;
+            object.contacts = 0;
+        }
+        for (surface, part) in surfaces.iter().zip(&self.parts) {
+            let pose = surface.pose(poses);
+            for (i, &k) in surface.on_objects.with.iter().enumerate() {
+                let (Some(object), Some(f)) =
+                    (objects.get_mut(k as usize), part.contact_forces.get(i))
+                else {
+                    continue;
+                };
+                // The tissue pushes the object as hard as the object pushes the tissue.
+                let on_object = -(pose.rotation * *f);
+                let w = pose.translation + pose.rotation * part.mesh.positions[i];
+                object.force += on_object;
+                object.torque += (w - object.pose.translation).cross(on_object);
+                object.contacts += 1;
+            }
+        }
+        for object in objects.iter_mut() {
+            object.previous = object.pose;
+        }
+    }
+}

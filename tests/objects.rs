@@ -1,0 +1,179 @@
+//! Rigid objects in the scene against the tissue: bad shapes and poses are errors naming the
+//! field, an object pressed into a fingertip pad leaves no node inside it, one withdrawn lets
+//! every contact go, and one that touches nothing changes nothing.
+
+use bevy_hand::anatomy::{Digit, HandModel};
+use bevy_hand::collision::{ContactObject, Friction, ObjectError};
+use bevy_hand::simulation::HandSimulation;
+use bevy_hand::skeleton::{BoneId, BonePose, pose_of};
+use bevy_hand::tissue::{ContactModel, TissueConfig, TissueStepOptions};
+use glam::{DQuat, DVec3};
+use parry3d::math::Vector;
+use parry3d::shape::SharedShape;
+
+fn at(translation: DVec3) -> BonePose {
+    BonePose {
+        rotation: DQuat::IDENTITY,
+        translation,
+    }
+}
+
+#[test]
+fn degenerate_shapes_and_non_finite_poses_are_errors_that_name_the_field() {
+    let origin = at(DVec3::ZERO);
+    let cases: Vec<(SharedShape, &str)> = vec![
+        (SharedShape::ball(0.0), "ball.radius"),
+        (SharedShape::ball(f32::NAN), "ball.radius"),
+        (
+            SharedShape::cuboid(0.01, -0.01, 0.01),
+            "cuboid.half_extents.y",
+        ),
+        (SharedShape::cylinder(0.01, 0.0), "cylinder.radius"),
+        (
+            SharedShape::capsule(Vector::ZERO, Vector::X, -1.0),
+            "capsule.radius",
+        ),
+    ];
+    for (shape, field) in cases {
+        let e = ContactObject::new(shape, origin).err().expect("rejected");
+        assert!(e.to_string().contains(field), "{e} names {field}");
+    }
+    let segment = SharedShape::segment(Vector::ZERO, Vector::X);
+    assert!(matches!(
+        ContactObject::new(segment, origin),
+        Err(ObjectError::Unsupported(_))
+    ));
+    let nan = at(DVec3::new(0.0, f64::NAN, 0.0));
+    let e = ContactObject::new(SharedShape::ball(0.01), nan)
+        .err()
+        .expect("rejected");
+    assert!(e.to_string().contains("translation.y"), "{e}");
+    let mut ball = ContactObject::new(SharedShape::ball(0.01), origin).unwrap();
+    assert!(ball.set_pose(nan).is_err());
+    assert_eq!(
+        ball.pose(),
+        origin,
+        "a bad pose leaves the object where it was"
+    );
+    let bad = Friction {
+        static_coefficient: 0.5,
+        dynamic_coefficient: 0.9,
+    };
+    let e = ball.set_friction(bad).expect_err("kinetic above static");
+    assert!(e.to_string().contains("dynamic_coefficient"), "{e}");
+}
+
+/// An index finger with tissue on it alone, settled at rest, and the hand-frame position of
+/// its distal pad's most palmar node.
+fn index_finger() -> (HandSimulation, DVec3) {
+    let config = TissueConfig {
+        digits: [false, true, false, false, false],
+        palm: false,
+        ..Default::default()
+    };
+    let mut sim = HandSimulation::new(HandModel::generic(), Some(&config));
+    for _ in 0..10 {
+        sim.step(0.01, &TissueStepOptions::default());
+    }
+    let tissue = sim.tissue.as_ref().unwrap();
+    let pad = tissue
+        .parts
+        .iter()
+        .find(|p| p.id == Some(BoneId::Phalanx(Digit::Index, 2)))
+        .unwrap();
+    let pose = pose_of(&sim.poses, pad.bone);
+    let lowest = pad
+        .mesh
+        .positions
+        .iter()
+        .map(|&p| pose.transform_point(p))
+        .min_by(|a, b| a.y.total_cmp(&b.y))
+        .unwrap();
+    (sim, lowest)
+}
+
+#[test]
+fn a_plate_pressed_into_the_pad_leaves_no_node_inside_and_lets_go_when_withdrawn() {
+    for model in [ContactModel::Pinned, ContactModel::Frictional] {
+        let (mut sim, lowest) = index_finger();
+        let options = TissueStepOptions {
+            contact_model: model,
+            ..Default::default()
+        };
+        let half = [0.008f32, 0.0025, 0.012];
+        let plate = |rise: f64| {
+            at(DVec3::new(
+                lowest.x,
+                lowest.y - half[1] as f64 - 0.5e-3 + rise,
+                lowest.z,
+            ))
+        };
+        let shape = SharedShape::cuboid(half[0], half[1], half[2]);
+        let tissue = sim.tissue.as_mut().unwrap();
+        let k = tissue.add_object(ContactObject::new(shape, plate(0.0)).unwrap());
+        // Up 2.5 mm at 5 mm/s (2 mm into the pad), then back down 4 mm.
+        let (mut deepest, mut most_contacts): (f64, usize) = (0.0, 0);
+        for step in 1..=130 {
+            let rise = if step <= 50 {
+                step as f64 * 0.05e-3
+            } else {
+                (2.5e-3 - (step - 50) as f64 * 0.05e-3).max(-1.5e-3)
+            };
+            sim.tissue
+                .as_mut()
+                .unwrap()
+                .move_object(k, plate(rise))
+                .unwrap();
+            let (_, stats) = sim.step(0.01, &options);
+            deepest = deepest.max(stats.max_penetration_after);
+            most_contacts = most_contacts.max(stats.object_contacts);
+            let t = sim.tissue.as_ref().unwrap();
+            assert!(
+                t.parts
+                    .iter()
+                    .all(|p| p.mesh.positions.iter().all(|x| x.is_finite())),
+                "no NaN"
+            );
+        }
+        let t = sim.tissue.as_ref().unwrap();
+        println!(
+            "{model:?}: up to {most_contacts} nodes on the plate, deepest left {:.4} mm, {} after withdrawal",
+            deepest * 1e3,
+            t.objects()[k].contacts
+        );
+        // The paper's resolution has about 40 nodes a pulp: 2 mm in reaches several.
+        assert!(
+            most_contacts >= 4,
+            "the plate pressed the pad: {most_contacts} nodes"
+        );
+        assert!(deepest <= 0.05e-3, "penetration {deepest} m");
+        assert_eq!(
+            t.objects()[k].contacts,
+            0,
+            "a withdrawn plate holds nothing"
+        );
+    }
+}
+
+#[test]
+fn an_object_that_touches_nothing_changes_nothing() {
+    let run = |with_object: bool| {
+        let (mut sim, _) = index_finger();
+        if with_object {
+            let far = ContactObject::new(SharedShape::ball(0.02), at(DVec3::new(0.0, 0.5, 0.0)));
+            sim.tissue.as_mut().unwrap().add_object(far.unwrap());
+        }
+        sim.drive
+            .retarget(&bevy_hand::skeleton::Preset::Fist.forces(), 0.2)
+            .unwrap();
+        for _ in 0..30 {
+            sim.step(0.01, &TissueStepOptions::default());
+        }
+        let t = sim.tissue.unwrap();
+        t.parts
+            .iter()
+            .flat_map(|p| p.mesh.positions.clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run(false), run(true));
+}
