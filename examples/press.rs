@@ -1,38 +1,67 @@
-//! The index fingertip pad pressed by a rigid plate: normal force and contact area against
-//! the pulp's compression, the experiment of Serina et al. (1997) and Pawluk & Howe (1999).
-//! The finger is held still (its bones do not feel the plate) and a flat plate under the
-//! distal pad rises at a constant slow speed; every few steps the plate's force, the pad's
-//! compression (plate travel since first touch) and the contact area (the surface area of
-//! the nodes resting on the plate) are printed, and written as CSV with `--csv`.
+//! The index fingertip pad pressed by a rigid flat surface: normal force and contact area
+//! against the pulp's compression, the experiment of Serina et al. (1997) and Pawluk & Howe
+//! (1999). The finger is held still (its bones do not feel the surface yet) and a half-space
+//! tilted at the loading angle (30° by default, as in Pawluk & Howe's 20–40°) rises into the
+//! distal pad at a constant slow speed. Every step gives the surface's normal force, the
+//! pad's compression (travel since first touch) and the contact area (the surface area of
+//! the nodes resting on it). Two tissue variants run: the paper's (the inner shell free) and
+//! one with the inner shell held by the bone.
 //!
 //! ```sh
-//! cargo run --release --example press [-- --resolution 3 --speed 1 --friction 0.8 --verbose --csv docs/perf/press.csv]
+//! cargo run --release --example press -- [--resolution 3] [--speed 1] [--angle 30] \
+//!     [--friction 0.8] [--verbose] [--csv docs/perf/press.csv] [--plot docs/images/press.png]
 //! ```
 //!
-//! `--verbose` prints, every tenth step, the pad's contact constraints split into those that
-//! push and those that pull. Experimental: the force this prints is not yet credible (see the
-//! README, "Objects").
+//! `--verbose` prints, every tenth step, the pad's contact constraints that push and pull.
+
+#[path = "common/font.rs"]
+mod font;
 
 use bevy_hand::anatomy::{Digit, HandModel};
-use bevy_hand::collision::ContactObject;
+use bevy_hand::collision::{ContactObject, Friction};
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{BoneId, BonePose, pose_of};
-use bevy_hand::tissue::{ContactModel, TissueConfig, TissueStepOptions, TissueSystem};
+use bevy_hand::tissue::{NodeConstraint, TissueConfig, TissueStepOptions, TissueSystem};
 use glam::{DQuat, DVec3};
 use parry3d::shape::SharedShape;
-
-/// Plate half extents (m): 16 mm along the finger, 24 mm across, 5 mm thick.
-const PLATE: [f32; 3] = [0.008, 0.0025, 0.012];
+use plotters::prelude::*;
 
 fn fail(message: String) -> ! {
     eprintln!("press: {message}");
     std::process::exit(2);
 }
 
-/// Area (m²) of the surface nodes of `part` resting on object `k`: a third of each
-/// surrounding triangle's area per node.
+/// What one run is asked to do.
+struct Settings {
+    resolution: usize,
+    /// Surface speed (m/s).
+    speed: f64,
+    /// Loading angle (degrees).
+    angle: f64,
+    friction: Option<f64>,
+    verbose: bool,
+}
+
+/// One step's reading.
+struct Reading {
+    /// Pulp compression (m).
+    compression: f64,
+    /// Normal force on the surface (N).
+    force: f64,
+    /// Contact area (m²).
+    area: f64,
+    contacts: usize,
+    /// Deepest penetration left after the step (m).
+    penetration: f64,
+    /// Wall time of the step (µs).
+    us: f64,
+}
+
+/// Area (m²) of the surface nodes of `part` held on object `k` in the last integration: a
+/// third of each surrounding triangle's area per node.
 fn contact_area(tissue: &TissueSystem, part: usize, k: usize) -> f64 {
     let mesh = &tissue.parts[part].mesh;
+    let constraints = &tissue.parts[part].constraints;
     let surface = &tissue.collision.surfaces[part];
     let mut area = 0.0;
     for t in &mesh.triangles {
@@ -40,7 +69,7 @@ fn contact_area(tissue: &TissueSystem, part: usize, k: usize) -> f64 {
         let (pa, pb, pc) = (mesh.positions[a], mesh.positions[b], mesh.positions[c]);
         let third = 0.5 * (pb - pa).cross(pc - pa).length() / 3.0;
         for i in [a, b, c] {
-            if surface.resting_object(i) == Some(k) {
+            if surface.resting_object(i) == Some(k) && constraints[i].is_contact() {
                 area += third;
             }
         }
@@ -48,29 +77,27 @@ fn contact_area(tissue: &TissueSystem, part: usize, k: usize) -> f64 {
     area
 }
 
-fn main() {
-    let mut args = std::env::args().skip(1);
-    let (mut resolution, mut speed, mut csv_path) = (3usize, 1.0f64, None);
-    let mut model_kind = ContactModel::Frictional;
-    let mut mu: Option<f64> = None;
-    let mut verbose = false;
-    while let Some(a) = args.next() {
-        let mut value = || {
-            args.next()
-                .unwrap_or_else(|| fail(format!("{a} takes a value")))
-        };
-        match a.as_str() {
-            "--resolution" => resolution = value().parse().unwrap_or_else(|e| fail(format!("{e}"))),
-            "--speed" => speed = value().parse().unwrap_or_else(|e| fail(format!("{e}"))),
-            "--csv" => csv_path = Some(value()),
-            "--pinned" => model_kind = ContactModel::Pinned,
-            "--verbose" => verbose = true,
-            "--friction" => mu = Some(value().parse().unwrap_or_else(|e| fail(format!("{e}")))),
-            other => fail(format!("unknown argument {other:?}")),
+/// The pad's contact constraints that pushed and pulled in the last integration (N).
+fn push_and_pull(tissue: &TissueSystem, pad: usize) -> (f64, f64) {
+    let part = &tissue.parts[pad];
+    let (mut push, mut pull) = (0.0, 0.0);
+    for (c, f) in part.constraints.iter().zip(&part.contact_forces) {
+        if let NodeConstraint::Contact { normal, .. } = c {
+            let g = f.dot(*normal);
+            if g >= 0.0 {
+                push += g;
+            } else {
+                pull += g;
+            }
         }
     }
+    (push, pull)
+}
+
+/// Presses the pad of a hand whose inner tissue shells are held by the bone or not.
+fn run(settings: &Settings, inner_on_bone: bool) -> (usize, Vec<Reading>) {
     let config = TissueConfig {
-        resolution,
+        resolution: settings.resolution,
         digits: [false, true, false, false, false],
         palm: false,
         ..Default::default()
@@ -78,12 +105,17 @@ fn main() {
     let mut sim = HandSimulation::new(HandModel::generic(), None);
     sim.set_tissue(Some(&config))
         .unwrap_or_else(|e| fail(format!("tissue: {e}")));
-    let options = TissueStepOptions {
-        contact_model: model_kind,
-        ..Default::default()
-    };
+    if inner_on_bone {
+        for part in &mut sim.tissue.as_mut().expect("tissue").parts {
+            let m = &mut part.mesh;
+            for i in m.surface_count..m.node_count() {
+                m.attached[i] = true;
+            }
+        }
+    }
+    let options = TissueStepOptions::default();
     let dt = 0.01;
-    // Let the finger settle at rest first.
+    // The finger settles at rest first.
     for _ in 0..20 {
         sim.step(dt, &options);
     }
@@ -93,112 +125,235 @@ fn main() {
         .iter()
         .position(|p| p.id == Some(BoneId::Phalanx(Digit::Index, 2)))
         .unwrap_or_else(|| fail("no index distal pad".into()));
+    let nodes = tissue.parts[pad].mesh.node_count();
     let pose = pose_of(&sim.poses, tissue.parts[pad].bone);
-    // The pad's most palmar node (hand frame −Y is palmar).
+    // The surface's outward normal, turned from the dorsal +Y towards the wrist: the
+    // surface rises distally and meets the distal pad alone.
+    let tilt = DQuat::from_rotation_z(settings.angle.to_radians());
+    let normal = tilt * DVec3::Y;
     let lowest = tissue.parts[pad]
         .mesh
         .positions
         .iter()
         .map(|&p| pose.transform_point(p))
-        .min_by(|a, b| a.y.total_cmp(&b.y))
+        .min_by(|a, b| a.dot(normal).total_cmp(&b.dot(normal)))
         .expect("nodes");
     let start_gap = 0.5e-3;
-    let plate_pose = |travel: f64| BonePose {
-        rotation: DQuat::IDENTITY,
-        translation: DVec3::new(
-            lowest.x,
-            lowest.y - start_gap - PLATE[1] as f64 + travel,
-            lowest.z,
-        ),
+    let surface_at = |travel: f64| BonePose {
+        rotation: tilt,
+        translation: lowest + normal * (travel - start_gap),
     };
-    let shape = SharedShape::cuboid(PLATE[0], PLATE[1], PLATE[2]);
-    let mut plate =
-        ContactObject::new(shape, plate_pose(0.0)).unwrap_or_else(|e| fail(format!("plate: {e}")));
-    if let Some(mu) = mu {
-        // Against the skin's own coefficients the contact takes the mean: give both.
-        plate
-            .set_friction(bevy_hand::collision::Friction {
+    let shape = SharedShape::halfspace(parry3d::math::Vector::Y);
+    let mut surface = ContactObject::new(shape, surface_at(0.0))
+        .unwrap_or_else(|e| fail(format!("surface: {e}")));
+    if let Some(mu) = settings.friction {
+        surface
+            .set_friction(Friction {
                 static_coefficient: mu,
                 dynamic_coefficient: mu,
             })
-            .unwrap_or_else(|e| fail(format!("plate: {e}")));
+            .unwrap_or_else(|e| fail(format!("surface: {e}")));
     }
-    let tissue = sim.tissue.as_mut().expect("tissue");
-    let k = tissue.add_object(plate);
-    println!(
-        "# index pad, resolution {resolution}, {} nodes, plate rising at {speed} mm/s, δ = {} ms, {:?} contacts",
-        tissue.parts[pad].mesh.node_count(),
-        dt * 1e3,
-        model_kind
-    );
-    println!("compression_mm,force_n,area_mm2,contact_nodes,penetration_mm,step_us");
-    let mut csv = String::from("compression_mm,force_n,area_mm2,contact_nodes,penetration_mm\n");
+    let k = sim.tissue.as_mut().expect("tissue").add_object(surface);
     let travel_end = start_gap + 4.0e-3;
-    let steps = (travel_end / (speed * 1e-3) / dt).ceil() as usize;
+    let steps = (travel_end / settings.speed / dt).ceil() as usize;
     let mut touched: Option<f64> = None;
-    let mut worst_penetration: f64 = 0.0;
+    let mut readings = Vec::with_capacity(steps);
     for step in 1..=steps {
-        let travel = (step as f64 * dt * speed * 1e-3).min(travel_end);
+        let travel = (step as f64 * dt * settings.speed).min(travel_end);
         let tissue = sim.tissue.as_mut().expect("tissue");
         tissue
-            .move_object(k, plate_pose(travel))
+            .move_object(k, surface_at(travel))
             .unwrap_or_else(|e| fail(format!("{e}")));
         let start = std::time::Instant::now();
         let (_, stats) = sim.step(dt, &options);
         let us = start.elapsed().as_secs_f64() * 1e6;
-        worst_penetration = worst_penetration.max(stats.max_penetration_after);
         let tissue = sim.tissue.as_ref().expect("tissue");
         let object = &tissue.objects()[k];
         if object.contacts > 0 && touched.is_none() {
             touched = Some(travel);
         }
-        let compression = touched.map_or(0.0, |t0| travel - t0);
-        // The plate is pushed down (−Y) by the pad.
-        let force = -object.force.y;
-        let area = contact_area(tissue, pad, k);
-        let line = format!(
-            "{:.3},{:.4},{:.2},{},{:.4}",
-            compression * 1e3,
-            force,
-            area * 1e6,
-            object.contacts,
-            stats.max_penetration_after * 1e3
+        let reading = Reading {
+            compression: touched.map_or(0.0, |t0| travel - t0),
+            // The pad pushes the surface back along its normal.
+            force: -object.force.dot(normal),
+            area: contact_area(tissue, pad, k),
+            contacts: object.contacts,
+            penetration: stats.max_penetration_after,
+            us,
+        };
+        if settings.verbose && step % 10 == 0 {
+            let (push, pull) = push_and_pull(tissue, pad);
+            println!(
+                "#   {:.2} mm: contacts push {push:.4} N, pull {pull:.4} N",
+                reading.compression * 1e3
+            );
+        }
+        readings.push(reading);
+    }
+    (nodes, readings)
+}
+
+/// Force and contact area against compression, both variants.
+fn plot(path: &str, runs: &[(&str, Vec<Reading>)]) -> Result<(), Box<dyn std::error::Error>> {
+    font::register_font()?;
+    let root = BitMapBackend::new(path, (1400, 600)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (left, right) = root.split_horizontally(700);
+    let colours = [RGBColor(40, 110, 200), RGBColor(230, 120, 30)];
+    type Pick = fn(&Reading) -> f64;
+    let panels: [(_, &str, &str, Pick); 2] = [
+        (left, "Normal force", "force (N)", |r| r.force),
+        (right, "Contact area", "area (mm²)", |r| r.area * 1e6),
+    ];
+    for (area, caption, y_desc, pick) in panels {
+        let top = runs
+            .iter()
+            .flat_map(|(_, rs)| rs.iter().map(pick))
+            .fold(0.1f64, f64::max)
+            * 1.1;
+        let bottom = runs
+            .iter()
+            .flat_map(|(_, rs)| rs.iter().map(pick))
+            .fold(0.0f64, f64::min);
+        let mut chart = ChartBuilder::on(&area)
+            .caption(
+                format!("{caption} against pulp compression"),
+                ("sans-serif", 22),
+            )
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0f64..4.0, bottom..top)?;
+        chart
+            .configure_mesh()
+            .x_desc("compression (mm)")
+            .y_desc(y_desc)
+            .label_style(("sans-serif", 15))
+            .draw()?;
+        for (i, (label, readings)) in runs.iter().enumerate() {
+            let colour = colours[i % colours.len()];
+            chart
+                .draw_series(LineSeries::new(
+                    readings
+                        .iter()
+                        .filter(|r| r.compression > 0.0)
+                        .map(|r| (r.compression * 1e3, pick(r))),
+                    colour.stroke_width(2),
+                ))?
+                .label(*label)
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 14, y)], colour.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 15))
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+fn mean(v: impl Iterator<Item = f64>) -> f64 {
+    let (s, n) = v.fold((0.0, 0), |(s, n), x| (s + x, n + 1));
+    s / n.max(1) as f64
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let mut settings = Settings {
+        resolution: 3,
+        speed: 1e-3,
+        angle: 30.0,
+        friction: None,
+        verbose: false,
+    };
+    let (mut csv_path, mut plot_path) = (None, None);
+    while let Some(a) = args.next() {
+        let mut value = || {
+            args.next()
+                .unwrap_or_else(|| fail(format!("{a} takes a value")))
+        };
+        let number = |v: String| -> f64 { v.parse().unwrap_or_else(|e| fail(format!("{v}: {e}"))) };
+        match a.as_str() {
+            "--resolution" => settings.resolution = number(value()) as usize,
+            "--speed" => settings.speed = number(value()) * 1e-3,
+            "--angle" => settings.angle = number(value()),
+            "--friction" => settings.friction = Some(number(value())),
+            "--verbose" => settings.verbose = true,
+            "--csv" => csv_path = Some(value()),
+            "--plot" => plot_path = Some(value()),
+            other => fail(format!("unknown argument {other:?}")),
+        }
+    }
+    if !(settings.speed.is_finite() && settings.speed > 0.0) {
+        fail(format!(
+            "--speed must be > 0 mm/s, got {}",
+            settings.speed * 1e3
+        ));
+    }
+    let mut runs = Vec::new();
+    let mut csv = String::from(
+        "variant,compression_mm,force_n,area_mm2,contact_nodes,penetration_mm,step_us\n",
+    );
+    for (label, inner_on_bone) in [
+        ("paper's pulp (inner shell free)", false),
+        ("inner shell held by the bone", true),
+    ] {
+        let (nodes, readings) = run(&settings, inner_on_bone);
+        println!(
+            "# {label}: resolution {}, {nodes} pad nodes, surface at {}° rising {} mm/s, δ = 10 ms",
+            settings.resolution,
+            settings.angle,
+            settings.speed * 1e3
         );
-        csv.push_str(&line);
-        csv.push('\n');
-        if step % 10 == 0 {
-            println!("{line},{us:.0}");
-            if verbose {
-                let part = &tissue.parts[pad];
-                let (mut pos, mut neg, mut nneg, mut nstick) = (0.0, 0.0, 0, 0);
-                for (i, c) in part.constraints.iter().enumerate() {
-                    if let bevy_hand::tissue::NodeConstraint::Contact { normal, stick, .. } = c {
-                        let g = part.contact_forces[i].dot(*normal);
-                        if g >= 0.0 {
-                            pos += g
-                        } else {
-                            neg += g;
-                            nneg += 1
-                        }
-                        if *stick {
-                            nstick += 1
-                        }
-                    }
-                }
+        println!("| compression mm | force N | area mm² | contact nodes |");
+        println!("|---|---|---|---|");
+        for target in [0.5e-3, 1.0e-3, 1.5e-3, 2.0e-3, 2.5e-3, 3.0e-3, 3.5e-3] {
+            if let Some(r) = readings.iter().find(|r| r.compression >= target) {
                 println!(
-                    "#   contact constraints: push {pos:.4} N, pull {neg:.4} N ({nneg} pulling), {nstick} sticking, asleep {}",
-                    part.sleeping
+                    "| {:.2} | {:.3} | {:.1} | {} |",
+                    r.compression * 1e3,
+                    r.force,
+                    r.area * 1e6,
+                    r.contacts
                 );
             }
         }
+        let deepest = readings.iter().map(|r| r.penetration).fold(0.0, f64::max);
+        let mut us: Vec<f64> = readings.iter().map(|r| r.us).collect();
+        us.sort_by(f64::total_cmp);
+        println!(
+            "# deepest penetration after any step {:.4} mm; µs per step: mean {:.0}, p95 {:.0}, max {:.0}",
+            deepest * 1e3,
+            mean(us.iter().copied()),
+            us[us.len() * 95 / 100],
+            us[us.len() - 1]
+        );
+        for r in &readings {
+            csv.push_str(&format!(
+                "{inner_on_bone},{:.4},{:.5},{:.3},{},{:.5},{:.0}\n",
+                r.compression * 1e3,
+                r.force,
+                r.area * 1e6,
+                r.contacts,
+                r.penetration * 1e3,
+                r.us
+            ));
+        }
+        runs.push((label, readings));
     }
-    println!(
-        "# deepest penetration after any step: {:.4} mm",
-        worst_penetration * 1e3
-    );
     if let Some(p) = csv_path
         && let Err(e) = std::fs::write(&p, csv)
     {
         fail(format!("{p}: {e}"));
+    }
+    if let Some(p) = plot_path {
+        plot(&p, &runs).unwrap_or_else(|e| fail(format!("{p}: {e}")));
+        println!("wrote {p}");
     }
 }

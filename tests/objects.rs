@@ -113,6 +113,7 @@ fn a_plate_pressed_into_the_pad_leaves_no_node_inside_and_lets_go_when_withdrawn
         let k = tissue.add_object(ContactObject::new(shape, plate(0.0)).unwrap());
         // Up 2.5 mm at 5 mm/s (2 mm into the pad), then back down 4 mm.
         let (mut deepest, mut most_contacts): (f64, usize) = (0.0, 0);
+        let mut pulling: f64 = 0.0;
         for step in 1..=130 {
             let rise = if step <= 50 {
                 step as f64 * 0.05e-3
@@ -134,6 +135,12 @@ fn a_plate_pressed_into_the_pad_leaves_no_node_inside_and_lets_go_when_withdrawn
                     .all(|p| p.mesh.positions.iter().all(|x| x.is_finite())),
                 "no NaN"
             );
+            // The active set: no contact that held through an integration pulls.
+            for p in &t.parts {
+                for (c, f) in p.constraints.iter().zip(&p.contact_forces) {
+                    pulling = pulling.max(if c.pulls(*f) { f.length() } else { 0.0 });
+                }
+            }
         }
         let t = sim.tissue.as_ref().unwrap();
         println!(

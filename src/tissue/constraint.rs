@@ -40,6 +40,18 @@ impl NodeConstraint {
         matches!(self, NodeConstraint::Contact { .. })
     }
 
+    /// A contact with a normal, so its force can be told to push or pull (the pinned
+    /// contacts of [`crate::tissue::ContactModel::Pinned`] have none).
+    pub fn has_normal(&self) -> bool {
+        matches!(self, NodeConstraint::Contact { normal, .. } if *normal != DVec3::ZERO)
+    }
+
+    /// Whether a contact that took `force` (N) pulls: its force points into the surface it
+    /// rests on.
+    pub fn pulls(&self, force: DVec3) -> bool {
+        matches!(self, NodeConstraint::Contact { normal, .. } if force.dot(*normal) < 0.0)
+    }
+
     /// The filter S of Baraff & Witkin: the part of `x` in the directions the node is free
     /// to move.
     pub fn filter(&self, x: DVec3) -> DVec3 {

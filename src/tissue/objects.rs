@@ -218,6 +218,14 @@ impl TissueSystem {
                 else {
                     continue;
                 };
+                // Only contacts that held in the integration carry force.
+                if !part
+                    .constraints
+                    .get(i)
+                    .is_some_and(NodeConstraint::is_contact)
+                {
+                    continue;
+                }
                 // The tissue pushes the object as hard as the object pushes the tissue.
                 let on_object = -(pose.rotation * *f);
                 let w = pose.translation + pose.rotation * part.mesh.positions[i];

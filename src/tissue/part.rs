@@ -110,7 +110,25 @@ impl TissuePart {
 
     /// The net force its contacts exerted on it in its last integration (N, bone frame).
     pub fn net_contact_force(&self) -> DVec3 {
-        self.contact_forces.iter().sum()
+        self.contact_forces
+            .iter()
+            .zip(&self.constraints)
+            .filter(|(_, c)| c.is_contact())
+            .map(|(f, _)| *f)
+            .sum()
+    }
+
+    /// Frees every contact whose last force pulled (the active set of the constrained
+    /// solve); their forces stay, so the collision lets them go too. Whether any was freed.
+    pub(crate) fn release_pulling_contacts(&mut self) -> bool {
+        let mut released = false;
+        for (c, f) in self.constraints.iter_mut().zip(&self.contact_forces) {
+            if c.pulls(*f) {
+                *c = NodeConstraint::Free;
+                released = true;
+            }
+        }
+        released
     }
 
     /// Resets the constraints to the attachment alone: every contact is decided afresh.

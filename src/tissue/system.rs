@@ -26,6 +26,9 @@ pub use crate::collision::MAX_COLLISION_SUBSTEPS;
 /// left single nodes 0.03–0.25 mm deep in sheared layers beside a joint on the suite.
 const SWEPT_PUSH_OUT_TRIES: usize = 8;
 
+/// Most re-solves of one substep after contacts that pulled let go.
+const ACTIVE_SET_PASSES: usize = 4;
+
 /// Sweep samples per step: the relative path of a node is measured on this many chords.
 const SWEEP_SAMPLES: usize = 4;
 
@@ -70,6 +73,8 @@ struct DeformScratch {
     integrator: IntegratorWorkspace,
     volume: VolumeWorkspace,
     modes: Vec<(f64, f64)>,
+    /// Positions and velocities before a substep the active set may solve again.
+    saved: (Vec<DVec3>, Vec<DVec3>),
 }
 
 /// Integrates one mesh over `h` (s) under its node constraints, in as many substeps as the
@@ -93,19 +98,33 @@ fn integrate(
     stats.integration_substeps = stats.integration_substeps.max(steps);
     let hs = h / steps as f64;
     for _ in 0..steps {
-        substep(
-            &mut part.mesh,
-            &part.constraints,
-            options.integrator,
-            hs,
-            &mut scratch.integrator,
-            &mut part.contact_forces,
-        );
-        stats.solver_iterations = stats
-            .solver_iterations
-            .max(scratch.integrator.cg_iterations);
-        stats.solves += 1;
-        stats.solver_iterations_total += scratch.integrator.cg_iterations as u64;
+        // Active set: a contact whose force would pull lets go, and the substep is solved
+        // again without it. Pinned contacts (no normal) keep the paper's release rule.
+        let active_set = part.constraints.iter().any(NodeConstraint::has_normal);
+        if active_set {
+            scratch.saved.0.clone_from(&part.mesh.positions);
+            scratch.saved.1.clone_from(&part.mesh.velocities);
+        }
+        for attempt in 0..=ACTIVE_SET_PASSES {
+            substep(
+                &mut part.mesh,
+                &part.constraints,
+                options.integrator,
+                hs,
+                &mut scratch.integrator,
+                &mut part.contact_forces,
+            );
+            stats.solver_iterations = stats
+                .solver_iterations
+                .max(scratch.integrator.cg_iterations);
+            stats.solves += 1;
+            stats.solver_iterations_total += scratch.integrator.cg_iterations as u64;
+            if !active_set || attempt == ACTIVE_SET_PASSES || !part.release_pulling_contacts() {
+                break;
+            }
+            part.mesh.positions.clone_from(&scratch.saved.0);
+            part.mesh.velocities.clone_from(&scratch.saved.1);
+        }
     }
     part.restore_free_volume(options, h, &mut scratch.volume);
     part.hold_forces_fresh = false;
@@ -436,7 +455,7 @@ impl TissueSystem {
             if found.contacts == 0 {
                 break;
             }
-            self.resolve(poses);
+            self.resolve(poses, options.contact_model);
         }
     }
 
@@ -507,7 +526,7 @@ impl TissueSystem {
     }
 
     /// Projects the detected contacts and moves, stops and pins their nodes.
-    fn resolve(&mut self, poses: &[BonePose]) {
+    fn resolve(&mut self, poses: &[BonePose], model: ContactModel) {
         self.collision.resolve(poses);
         for part in &mut self.parts {
             part.pushed = 0.0;
@@ -519,7 +538,11 @@ impl TissueSystem {
             part.mesh.positions[p.node] = p.local;
             part.mesh.velocities[p.node] = DVec3::ZERO;
             part.constraints[p.node] = NodeConstraint::Contact {
-                normal: p.normal,
+                // A pin has no normal: the paper's rule, not the active set, lets it go.
+                normal: match model {
+                    ContactModel::Pinned => DVec3::ZERO,
+                    ContactModel::Frictional => p.normal,
+                },
                 anchor: p.local,
                 stick: true,
                 friction: DVec3::ZERO,
@@ -605,7 +628,7 @@ impl TissueSystem {
             if found.contacts == 0 {
                 break;
             }
-            self.resolve(poses);
+            self.resolve(poses, options.contact_model);
             // This projection answers the contact projection, not an integration step: it
             // changes no velocity.
             for part in self.parts.iter_mut().filter(|p| !p.sleeping) {
@@ -619,7 +642,7 @@ impl TissueSystem {
                 break;
             }
             // Last projections without volume correction: contacts win over volume.
-            self.resolve(poses);
+            self.resolve(poses, options.contact_model);
             self.sync(poses, true);
             after = self.collision.detect(poses).deepest;
         }
