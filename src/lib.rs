@@ -76,15 +76,17 @@ pub mod tissue;
 /// The types most users need.
 pub mod prelude {
     pub use crate::anatomy::{Digit, DofKind, HandModel, Side, TendonKind};
+    pub use crate::collision::Friction;
     pub use crate::plugin::{
         Bone, Hand, HandClock, HandDrive, HandInputError, HandModelAsset, HandModelHandle,
-        HandPlugin, HandSettings, HandSkin, HandStats, HandStep, HandSystems, HandTimings,
-        HandTissue, JointAngles, Phalanx, Skin, SoftTissue, TendonForces, TissueContactEnded,
+        HandObject, HandObjectLoad, HandPlugin, HandSettings, HandSkin, HandStats, HandStep,
+        HandSystems, HandTimings, HandTissue, JointAngles, ObjectContactEnded,
+        ObjectContactStarted, Phalanx, Skin, SoftTissue, TendonForces, TissueContactEnded,
         TissueContactStarted,
     };
     pub use crate::skeleton::Preset;
     pub use crate::skin::SkinConfig;
-    pub use crate::tissue::{Integrator, TissueConfig};
+    pub use crate::tissue::{ContactModel, Integrator, TissueConfig};
 }
 #[cfg(feature = "debug")]
 pub mod debug;

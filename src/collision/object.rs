@@ -68,8 +68,11 @@ pub struct ContactObject {
     pub force: DVec3,
     /// Torque the hand exerted on it about its origin over the last step (N·m, hand frame).
     pub torque: DVec3,
-    /// Tissue nodes resting on it after the last step.
+    /// Tissue nodes whose contact with it held force in their last integration.
     pub contacts: usize,
+    /// Tissue nodes resting on it after the last step, holding force or not (a contact the
+    /// active set let go for one integration still rests while it stays on the surface).
+    pub resting: usize,
 }
 
 fn check_length(field: &'static str, value: f32) -> Result<(), ObjectError> {
@@ -183,6 +186,7 @@ impl ContactObject {
             force: DVec3::ZERO,
             torque: DVec3::ZERO,
             contacts: 0,
+            resting: 0,
         })
     }
 

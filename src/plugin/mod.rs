@@ -9,6 +9,7 @@ mod contacts;
 mod diagnostics;
 mod error;
 mod mesh;
+mod objects;
 #[cfg(feature = "render")]
 mod render;
 mod rig;
@@ -31,6 +32,9 @@ pub use contacts::{TissueContactEnded, TissueContactStarted};
 pub use diagnostics::HandDiagnostics;
 pub use error::{HandError, HandInputError};
 pub use mesh::{to_bevy_mesh, write_vertices};
+pub use objects::{
+    HandObject, HandObjectLoad, ObjectContactEnded, ObjectContactStarted, ObjectShape,
+};
 #[cfg(feature = "render")]
 pub use render::{HandMaterials, HandView};
 #[cfg(feature = "debug")]
@@ -50,7 +54,7 @@ pub use tissue::{HandTissue, SoftTissue, tissue_surface_positions};
 /// |---|---|
 /// | `Drive` | samples the tendon-force transition for this step (paper §2.3) |
 /// | `Equilibrium` | solves the joint angles, then forward kinematics places the bones (§2.2) |
-/// | `Tissue` | the tissue step: rigid follow (§3.2), collision (§3.3), deformation and incompressibility (§3.4), substepped together; then [`TissueContactStarted`] / [`TissueContactEnded`] messages |
+/// | `Tissue` | the scene's [`HandObject`]s into each hand's frame; the tissue step: rigid follow (§3.2), collision (§3.3), deformation and incompressibility (§3.4), substepped together; then [`TissueContactStarted`] / [`TissueContactEnded`] and [`ObjectContactStarted`] / [`ObjectContactEnded`] messages and each object's [`HandObjectLoad`] |
 /// | `Skin` | places the skin over the bones and the deformed tissue (§4) |
 /// | `Diagnostics` | publishes the step's timings and tissue statistics to Bevy's diagnostics |
 /// | `MeshUpload` | writes deformed tissue and skin vertices and normals into `Assets<Mesh>` in place |
@@ -136,6 +140,10 @@ impl Plugin for HandPlugin {
             .add_message::<HandInputError>()
             .add_message::<TissueContactStarted>()
             .add_message::<TissueContactEnded>()
+            .add_message::<ObjectContactStarted>()
+            .add_message::<ObjectContactEnded>()
+            .register_type::<HandObject>()
+            .register_type::<HandObjectLoad>()
             .register_type::<HandSettings>()
             .register_type::<HandTimings>()
             .register_type::<Hand>()
@@ -184,9 +192,11 @@ impl Plugin for HandPlugin {
                     .chain()
                     .in_set(HandSystems::Equilibrium),
                 (
+                    objects::sync_objects,
                     tissue::step_tissue,
                     tissue::place_tissue,
                     contacts::report_contacts,
+                    objects::report_object_loads,
                 )
                     .chain()
                     .in_set(HandSystems::Tissue),

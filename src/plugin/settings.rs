@@ -2,7 +2,7 @@
 
 use bevy::prelude::*;
 
-use crate::tissue::{CollisionSchedule, Integrator};
+use crate::tissue::{CollisionSchedule, ContactModel, Integrator};
 
 /// Simulation settings shared by every hand. Edit it at run time (the viewer's panel does).
 #[derive(Resource, Clone, Debug, PartialEq, Reflect)]
@@ -26,6 +26,8 @@ pub struct HandSettings {
     pub tissue_substeps: u32,
     /// How a tissue step schedules collision and deformation.
     pub tissue_schedule: CollisionSchedule,
+    /// How resting tissue contacts hold their nodes.
+    pub tissue_contact_model: ContactModel,
     /// Step hands in parallel on Bevy's compute pool (the default); `false` steps them one
     /// after another. The results are the same bit for bit either way.
     pub parallel: bool,
@@ -42,6 +44,7 @@ impl Default for HandSettings {
             integrator: Integrator::default(),
             tissue_substeps: 0,
             tissue_schedule: CollisionSchedule::Global,
+            tissue_contact_model: ContactModel::Pinned,
             parallel: true,
         }
     }

@@ -157,6 +157,7 @@ pub(crate) fn step_tissue(
         integrator: settings.integrator,
         substeps: settings.tissue_substeps,
         schedule: settings.tissue_schedule,
+        contact_model: settings.tissue_contact_model,
         ..default()
     };
     let step =

@@ -209,6 +209,7 @@ impl TissueSystem {
             object.force = DVec3::ZERO;
             object.torque = DVec3::ZERO;
             object.contacts = 0;
+            object.resting = 0;
         }
         for (surface, part) in surfaces.iter().zip(&self.parts) {
             let pose = surface.pose(poses);
@@ -218,6 +219,7 @@ impl TissueSystem {
                 else {
                     continue;
                 };
+                object.resting += 1;
                 // Only contacts that held in the integration carry force.
                 if !part
                     .constraints

@@ -1,0 +1,245 @@
+//! Objects of the scene in the app: any entity with a [`HandObject`] and a `GlobalTransform`
+//! is a rigid object every hand's tissue touches, moved by its transform (kinematic). Each
+//! step the hands' load on it lands in its [`HandObjectLoad`], and contact start and end are
+//! messages, like avian's `CollisionStart` / `CollisionEnd`.
+
+use bevy::prelude::*;
+use glam::{DQuat, DVec3};
+use parry3d::shape::SharedShape;
+
+use crate::collision::{ContactObject, Friction};
+use crate::skeleton::BonePose;
+
+use super::rig::HandRig;
+
+/// A parry3d shape, in the object entity's frame (m).
+#[derive(Clone)]
+pub struct ObjectShape(pub SharedShape);
+
+impl Default for ObjectShape {
+    /// A 20 mm ball.
+    fn default() -> Self {
+        Self(SharedShape::ball(0.01))
+    }
+}
+
+impl std::fmt::Debug for ObjectShape {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "ObjectShape({:?})", self.0.shape_type())
+    }
+}
+
+/// Put this on any entity with a `GlobalTransform` to make it an object the hands' tissue
+/// cannot enter. A degenerate shape is reported once as a warning and the object is left out.
+#[derive(Component, Clone, Debug, Default, Reflect)]
+#[reflect(Component)]
+pub struct HandObject {
+    /// The shape (m, in the entity's frame; the entity's scale is not applied).
+    #[reflect(ignore)]
+    pub shape: ObjectShape,
+    /// Its Coulomb friction against skin.
+    pub friction: Friction,
+}
+
+impl HandObject {
+    /// An object of `shape` with skin-like friction.
+    pub fn new(shape: SharedShape) -> Self {
+        Self {
+            shape: ObjectShape(shape),
+            friction: Friction::default(),
+        }
+    }
+}
+
+/// What the hands did to an object in the last step, world frame.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Reflect)]
+#[reflect(Component)]
+pub struct HandObjectLoad {
+    /// Force the hands exert on it (N).
+    pub force: Vec3,
+    /// Torque the hands exert on it about its origin (N·m).
+    pub torque: Vec3,
+    /// Tissue nodes resting on it.
+    pub contacts: usize,
+}
+
+/// A hand's tissue started touching an object this step: a node came to rest on it.
+#[derive(Message, Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ObjectContactStarted {
+    /// The hand.
+    pub hand: Entity,
+    /// The object entity.
+    pub object: Entity,
+}
+
+/// A hand's tissue stopped touching an object this step: no node rests on it any more.
+#[derive(Message, Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ObjectContactEnded {
+    /// The hand.
+    pub hand: Entity,
+    /// The object entity.
+    pub object: Entity,
+}
+
+/// Per hand, the object entities in the order of its tissue's objects, and whether each
+/// touched after the last step. Internal.
+#[derive(Component, Default)]
+pub(crate) struct ObjectLinks {
+    entities: Vec<Entity>,
+    touching: Vec<bool>,
+    /// Entities whose shape was rejected, so the warning is given once.
+    rejected: Vec<Entity>,
+}
+
+/// `child` (world frame) in `parent`'s frame, as a pose.
+fn relative_pose(parent: &GlobalTransform, child: &GlobalTransform) -> BonePose {
+    let (_, pr, pt) = parent.to_scale_rotation_translation();
+    let (_, cr, ct) = child.to_scale_rotation_translation();
+    let inverse = pr.inverse();
+    let rotation = (inverse * cr).normalize();
+    let translation = inverse * (ct - pt);
+    BonePose {
+        rotation: DQuat::from_xyzw(
+            rotation.x as f64,
+            rotation.y as f64,
+            rotation.z as f64,
+            rotation.w as f64,
+        )
+        .normalize(),
+        translation: DVec3::new(
+            translation.x as f64,
+            translation.y as f64,
+            translation.z as f64,
+        ),
+    }
+}
+
+/// Stage 3, before the tissue step: every hand's tissue takes the objects' poses in its frame;
+/// new objects are added, despawned ones removed.
+pub(crate) fn sync_objects(
+    mut commands: Commands,
+    mut hands: Query<(
+        Entity,
+        &mut HandRig,
+        &GlobalTransform,
+        Option<&mut ObjectLinks>,
+    )>,
+    objects: Query<(Entity, &HandObject, &GlobalTransform)>,
+) {
+    for (hand, mut rig, hand_transform, links) in &mut hands {
+        let Some(tissue) = rig.sim.tissue.as_mut() else {
+            continue;
+        };
+        let Some(mut links) = links else {
+            commands.entity(hand).insert(ObjectLinks::default());
+            continue;
+        };
+        // A rebuilt tissue has no objects: link them all again.
+        if links.entities.len() != tissue.objects().len() {
+            links.entities.clear();
+            links.touching.clear();
+        }
+        // Despawned objects (or ones that lost the component) leave, last first.
+        for k in (0..links.entities.len()).rev() {
+            if objects.get(links.entities[k]).is_err() {
+                tissue.remove_object(k);
+                links.entities.remove(k);
+                links.touching.remove(k);
+            }
+        }
+        for (entity, object, transform) in &objects {
+            let pose = relative_pose(hand_transform, transform);
+            match links.entities.iter().position(|&e| e == entity) {
+                Some(k) => {
+                    if let Err(e) = tissue.move_object(k, pose) {
+                        warn!("object {entity}: {e}; it stays where it was");
+                    }
+                }
+                None if links.rejected.contains(&entity) => {}
+                None => {
+                    let made = ContactObject::new(object.shape.0.clone(), pose)
+                        .and_then(|mut o| o.set_friction(object.friction).map(|_| o));
+                    match made {
+                        Ok(o) => {
+                            tissue.add_object(o);
+                            links.entities.push(entity);
+                            links.touching.push(false);
+                        }
+                        Err(e) => {
+                            warn!("object {entity}: {e}; left out");
+                            links.rejected.push(entity);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Stage 3, after the tissue step: the hands' loads on the objects, world frame, and contact
+/// start and end messages.
+pub(crate) fn report_object_loads(
+    mut hands: Query<(Entity, &HandRig, &GlobalTransform, &mut ObjectLinks)>,
+    mut loads: Query<(Entity, &HandObject, Option<&mut HandObjectLoad>)>,
+    mut commands: Commands,
+    mut started: MessageWriter<ObjectContactStarted>,
+    mut ended: MessageWriter<ObjectContactEnded>,
+) {
+    for (_, _, load) in &mut loads {
+        if let Some(mut load) = load {
+            *load = HandObjectLoad::default();
+        }
+    }
+    let mut fresh: Vec<(Entity, HandObjectLoad)> = Vec::new();
+    for (hand, rig, hand_transform, mut links) in &mut hands {
+        let Some(tissue) = rig.sim.tissue.as_ref() else {
+            continue;
+        };
+        let rotation = hand_transform.to_scale_rotation_translation().1;
+        let links = &mut *links;
+        for (k, object) in tissue.objects().iter().enumerate() {
+            let (Some(&entity), Some(touching)) =
+                (links.entities.get(k), links.touching.get_mut(k))
+            else {
+                continue;
+            };
+            let now = object.resting > 0;
+            if now && !*touching {
+                started.write(ObjectContactStarted {
+                    hand,
+                    object: entity,
+                });
+            } else if !now && *touching {
+                ended.write(ObjectContactEnded {
+                    hand,
+                    object: entity,
+                });
+            }
+            *touching = now;
+            let add = HandObjectLoad {
+                force: rotation * object.force.as_vec3(),
+                torque: rotation * object.torque.as_vec3(),
+                contacts: object.contacts,
+            };
+            match loads.get_mut(entity) {
+                Ok((_, _, Some(mut load))) => {
+                    load.force += add.force;
+                    load.torque += add.torque;
+                    load.contacts += add.contacts;
+                }
+                Ok((_, _, None)) => match fresh.iter_mut().find(|(e, _)| *e == entity) {
+                    Some((_, l)) => {
+                        l.force += add.force;
+                        l.torque += add.torque;
+                        l.contacts += add.contacts;
+                    }
+                    None => fresh.push((entity, add)),
+                },
+                Err(_) => {}
+            }
+        }
+    }
+    for (entity, load) in fresh {
+        commands.entity(entity).insert(load);
+    }
+}
