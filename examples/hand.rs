@@ -9,7 +9,8 @@
 //! Drag with the left mouse button to orbit, scroll to zoom. Options: `--preset NAME`,
 //! `--screenshot FILE`, `--frames N`, `--yaw RAD`, `--pitch RAD`, `--wireframe`,
 //! `--triangles N` (skin budget, default 2000), `--skin-opacity A` (0–1), `--no-skin`,
-//! `--no-tissue`, `--no-bones`.
+//! `--no-tissue`, `--no-bones`, `--object ball|cube|cylinder|plate` with `--object-at X,Y,Z`
+//! (mm, hand frame: X along the fingers, −Y palmar).
 
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
@@ -42,6 +43,9 @@ struct Options {
     skin: bool,
     tissue: bool,
     bones: bool,
+    /// A scene object placed from the start, and where (hand frame, m).
+    object: Option<bevy_hand::ui::PanelShape>,
+    object_at: Vec3,
 }
 
 fn options() -> Options {
@@ -79,6 +83,29 @@ fn options() -> Options {
             "--no-skin" => o.skin = false,
             "--no-tissue" => o.tissue = false,
             "--no-bones" => o.bones = false,
+            "--object" => {
+                let name = args.next().unwrap_or_default();
+                o.object = bevy_hand::ui::PanelShape::ALL
+                    .into_iter()
+                    .find(|s| s.name() == name);
+                if o.object.is_none() {
+                    eprintln!("unknown object {name:?}; use ball, cube, cylinder or plate");
+                    std::process::exit(2);
+                }
+            }
+            "--object-at" => {
+                let v: Vec<f32> = args
+                    .next()
+                    .unwrap_or_default()
+                    .split(',')
+                    .filter_map(|s| s.parse().ok())
+                    .collect();
+                if v.len() != 3 {
+                    eprintln!("--object-at takes x,y,z in mm (hand frame)");
+                    std::process::exit(2);
+                }
+                o.object_at = Vec3::new(v[0], v[1], v[2]) * 1e-3;
+            }
             other => {
                 eprintln!("unknown argument {other:?}");
                 std::process::exit(2);
@@ -137,7 +164,11 @@ fn setup(
     options: Res<Options>,
     mut gizmos: ResMut<bevy_hand::debug::HandGizmos>,
     mut view: ResMut<HandView>,
+    mut object: ResMut<bevy_hand::ui::PanelObject>,
 ) {
+    if let Some(shape) = options.object {
+        *object = bevy_hand::ui::PanelObject::new(shape, options.object_at);
+    }
     gizmos.tissue_wireframe = options.wireframe;
     view.skin = options.skin;
     view.tissue = options.tissue;

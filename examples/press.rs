@@ -100,19 +100,12 @@ fn run(settings: &Settings, inner_on_bone: bool) -> (usize, Vec<Reading>) {
         resolution: settings.resolution,
         digits: [false, true, false, false, false],
         palm: false,
+        inner_shell_attached: inner_on_bone,
         ..Default::default()
     };
     let mut sim = HandSimulation::new(HandModel::generic(), None);
     sim.set_tissue(Some(&config))
         .unwrap_or_else(|e| fail(format!("tissue: {e}")));
-    if inner_on_bone {
-        for part in &mut sim.tissue.as_mut().expect("tissue").parts {
-            let m = &mut part.mesh;
-            for i in m.surface_count..m.node_count() {
-                m.attached[i] = true;
-            }
-        }
-    }
     let options = TissueStepOptions::default();
     let dt = 0.01;
     // The finger settles at rest first.

@@ -15,8 +15,9 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use bevy_hand::anatomy::{Digit, HandModel, Side};
+use bevy_hand::collision::{ContactObject, Friction};
 use bevy_hand::simulation::HandSimulation;
-use bevy_hand::skeleton::{ForceTable, Preset};
+use bevy_hand::skeleton::{BonePose, ForceTable, Preset};
 use bevy_hand::skin::SkinConfig;
 use bevy_hand::tissue::{
     CollisionSchedule, ContactModel, Integrator, TissueConfig, TissueStepOptions,
@@ -56,6 +57,8 @@ struct Settings {
     tissue: bool,
     /// Tissue on the palm.
     palm: bool,
+    /// Every inner-shell node held by the bone.
+    inner_shell_attached: bool,
     /// Tissue per digit, thumb first.
     digits: [bool; 5],
     /// The skin on or off.
@@ -74,6 +77,7 @@ impl Default for Settings {
             resolution: 1,
             tissue: true,
             palm: true,
+            inner_shell_attached: false,
             digits: [true; 5],
             skin: true,
             skin_triangles: 2000,
@@ -179,6 +183,92 @@ struct Scenario {
     /// Random keyframes, added to the listed ones.
     #[serde(default)]
     random: Option<RandomForces>,
+    /// Rigid objects moved along paths, for the tissue to touch.
+    #[serde(default)]
+    objects: Vec<ObjectSpec>,
+}
+
+/// A rigid object of a scenario: a shape moved along a path in the hand frame.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectSpec {
+    shape: ShapeSpec,
+    /// `(time s, [x, y, z] m)` keyframes of its centre, linear in between, held before the
+    /// first and after the last.
+    path: Vec<(f64, [f64; 3])>,
+    /// `(static, kinetic)` friction coefficients; skin's by default.
+    #[serde(default)]
+    friction: Option<(f64, f64)>,
+}
+
+/// Shapes a scenario can give an object (m).
+#[derive(Deserialize, Clone, Copy)]
+enum ShapeSpec {
+    /// Radius.
+    Ball(f64),
+    /// Half extents.
+    Cuboid(f64, f64, f64),
+    /// Half height along Y, radius.
+    Capsule(f64, f64),
+    /// Half height along Y, radius.
+    Cylinder(f64, f64),
+    /// Outward normal: the solid is the other side of the plane through the centre.
+    HalfSpace(f64, f64, f64),
+}
+
+impl ShapeSpec {
+    fn shape(self) -> parry3d::shape::SharedShape {
+        use parry3d::shape::SharedShape;
+        let f = |v: f64| v as f32;
+        match self {
+            ShapeSpec::Ball(r) => SharedShape::ball(f(r)),
+            ShapeSpec::Cuboid(x, y, z) => SharedShape::cuboid(f(x), f(y), f(z)),
+            ShapeSpec::Capsule(h, r) => SharedShape::capsule_y(f(h), f(r)),
+            ShapeSpec::Cylinder(h, r) => SharedShape::cylinder(f(h), f(r)),
+            ShapeSpec::HalfSpace(x, y, z) => {
+                SharedShape::halfspace(parry3d::math::Vector::new(f(x), f(y), f(z)).normalize())
+            }
+        }
+    }
+}
+
+impl ObjectSpec {
+    /// Its centre at time `t` (s).
+    fn centre(&self, t: f64) -> glam::DVec3 {
+        let p = |k: usize| glam::DVec3::from_array(self.path[k].1);
+        let last = self.path.len() - 1;
+        if t <= self.path[0].0 {
+            return p(0);
+        }
+        for k in 0..last {
+            let (t0, t1) = (self.path[k].0, self.path[k + 1].0);
+            if t <= t1 {
+                let s = if t1 > t0 { (t - t0) / (t1 - t0) } else { 1.0 };
+                return p(k).lerp(p(k + 1), s);
+            }
+        }
+        p(last)
+    }
+
+    /// The path must be non-empty, finite and in time order.
+    fn validate(&self, index: usize) -> Result<(), String> {
+        if self.path.is_empty() {
+            return Err(format!(
+                "objects[{index}].path: give at least one (time, centre)"
+            ));
+        }
+        for (k, (t, c)) in self.path.iter().enumerate() {
+            if !t.is_finite() || c.iter().any(|v| !v.is_finite()) {
+                return Err(format!("objects[{index}].path[{k}]: not finite"));
+            }
+            if k > 0 && *t < self.path[k - 1].0 {
+                return Err(format!(
+                    "objects[{index}].path[{k}]: time {t} s before the one above"
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 fn default_dt() -> f64 {
@@ -243,6 +333,8 @@ struct StageSeries {
     collision: Series,
     deformation: Series,
     skin: Series,
+    /// Contact with the scene's objects (part of collision).
+    objects: Series,
 }
 
 impl StageSeries {
@@ -254,6 +346,7 @@ impl StageSeries {
             "collision": statistic(&self.collision),
             "deformation": statistic(&self.deformation),
             "skin": statistic(&self.skin),
+            "objects": statistic(&self.objects),
         })
     }
 }
@@ -261,6 +354,7 @@ impl StageSeries {
 fn main() {
     let mut args = std::env::args().skip(1);
     let (mut paths, mut csv_path, mut schedule, mut contacts) = (Vec::new(), None, None, None);
+    let mut inner_attached = false;
     while let Some(a) = args.next() {
         match a.as_str() {
             "--csv" => csv_path = args.next(),
@@ -280,13 +374,14 @@ fn main() {
                     )),
                 })
             }
+            "--inner-shell-attached" => inner_attached = true,
             other if other.starts_with("--") => fail(format!("unknown argument {other:?}")),
             path => paths.push(path.to_string()),
         }
     }
     if paths.is_empty() {
         fail(
-            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept] [--contacts pinned|frictional]"
+            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept] [--contacts pinned|frictional] [--inner-shell-attached]"
                 .into(),
         );
     }
@@ -295,7 +390,7 @@ fn main() {
     }
     let summaries: Vec<serde_json::Value> = paths
         .iter()
-        .map(|p| run(p, csv_path.as_deref(), schedule, contacts))
+        .map(|p| run(p, csv_path.as_deref(), schedule, contacts, inner_attached))
         .collect();
     if summaries.len() > 1 {
         print_table(&summaries);
@@ -335,6 +430,7 @@ fn run(
     csv_path: Option<&str>,
     schedule: Option<CollisionSchedule>,
     contacts: Option<ContactModel>,
+    inner_attached: bool,
 ) -> serde_json::Value {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| fail(format!("{path}: {e}")));
     let scenario: Scenario = ron::from_str(&text).unwrap_or_else(|e| fail(format!("{path}:{e}")));
@@ -366,11 +462,36 @@ fn run(
         resolution: s.resolution,
         digits: s.digits,
         palm: s.palm,
+        inner_shell_attached: s.inner_shell_attached || inner_attached,
         ..Default::default()
     });
     let mut sim = HandSimulation::new(model, None);
     if let Err(e) = sim.set_tissue(tissue.as_ref()) {
         fail(format!("{path}: settings: {e}"));
+    }
+    let at = |centre: glam::DVec3| BonePose {
+        rotation: glam::DQuat::IDENTITY,
+        translation: centre,
+    };
+    for (i, spec) in scenario.objects.iter().enumerate() {
+        spec.validate(i)
+            .unwrap_or_else(|e| fail(format!("{path}: {e}")));
+        let Some(tissue) = sim.tissue.as_mut() else {
+            fail(format!(
+                "{path}: objects[{i}]: objects need tissue to touch"
+            ));
+        };
+        let mut object = ContactObject::new(spec.shape.shape(), at(spec.centre(0.0)))
+            .unwrap_or_else(|e| fail(format!("{path}: objects[{i}]: {e}")));
+        if let Some((st, kin)) = spec.friction {
+            object
+                .set_friction(Friction {
+                    static_coefficient: st,
+                    dynamic_coefficient: kin,
+                })
+                .unwrap_or_else(|e| fail(format!("{path}: objects[{i}]: {e}")));
+        }
+        tissue.add_object(object);
     }
     if s.skin {
         sim = sim
@@ -400,6 +521,7 @@ fn run(
     let (mut max_cg, mut solves, mut cg_total) = (0u32, 0u64, 0u64);
     let (mut max_pen, mut max_vol, mut max_violation): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let mut max_force: f64 = 0.0;
+    let (mut max_object_force, mut max_object_contacts): (f64, usize) = (0.0, 0);
     let mut nan = false;
     let mut csv = String::new();
     csv.push_str("step,time_s,total_us,equilibrium_us,collision_us,deformation_us,skin_us,collision_substeps,integration_substeps,contacts,penetration_mm,volume_error,contact_force_n");
@@ -430,8 +552,24 @@ fn run(
             }
             next_key += 1;
         }
+        if let Some(tissue) = sim.tissue.as_mut() {
+            for (k, spec) in scenario.objects.iter().enumerate() {
+                // Where the object is at the end of this step.
+                let pose = at(spec.centre(time + scenario.dt));
+                tissue
+                    .move_object(k, pose)
+                    .unwrap_or_else(|e| fail(format!("{path}: objects[{k}]: {e}")));
+            }
+        }
         let start = Instant::now();
         let (_, stats) = sim.step(scenario.dt, &options);
+        times.objects.push(stats.objects_us);
+        if let Some(tissue) = &sim.tissue {
+            for o in tissue.objects() {
+                max_object_force = max_object_force.max(o.force.length());
+                max_object_contacts = max_object_contacts.max(o.contacts);
+            }
+        }
         let eq_us = sim.timings.drive_us + sim.timings.equilibrium_us;
         let skin_us = sim.timings.skin_us;
         let angles = sim.angles;
@@ -523,6 +661,7 @@ fn run(
         "integrator": s.integrator.name(),
         "schedule": format!("{:?}", options.schedule),
         "contact_model": format!("{:?}", options.contact_model),
+        "inner_shell_attached": s.inner_shell_attached || inner_attached,
         "us_per_step": times.json(Series::median),
         "us_per_step_mean": times.json(Series::mean),
         "us_per_step_p95": times.json(Series::p95),
@@ -537,6 +676,9 @@ fn run(
         "cg_iterations_max": max_cg,
         "max_penetration_mm": max_pen * 1e3,
         "max_mesh_contact_force_n": max_force,
+        "objects": scenario.objects.len(),
+        "max_object_force_n": max_object_force,
+        "max_object_contacts": max_object_contacts,
         "max_volume_error": max_vol,
         "max_limit_violation_rad": max_violation.max(0.0),
         "nan_detected": nan,

@@ -17,6 +17,8 @@ xvfb=$!
 trap 'kill $xvfb' EXIT
 sleep 1
 mkdir -p docs/images
+# Where the panel's ball sits in the hand frame (mm): below the palm pad, pressing into it.
+BALL_AT="${BALL_AT:-56,-29,4}"
 for preset in rest fist point pinch extend; do
     DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset "$preset" \
         --screenshot "docs/images/hand_$preset.png"
@@ -34,4 +36,10 @@ DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset fist --yaw 1.75 -
 # A film skin: 20 000 triangles.
 DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset point --triangles 20000 \
     --screenshot docs/images/hand_point_20k.png
+# A ball pressed into the palm from the panel (`--object`), with skin, and without skin with
+# the contact gizmos (red nodes held, arrows their forces, 5 mm per newton).
+DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --object ball --object-at "$BALL_AT" \
+    --yaw -0.9 --pitch 0.1 --screenshot docs/images/object_ball_palm.png
+DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --object ball --object-at "$BALL_AT" \
+    --yaw -0.9 --pitch 0.1 --no-skin --screenshot docs/images/object_ball_palm_contacts.png
 ls -l docs/images

@@ -184,3 +184,63 @@ fn an_object_that_touches_nothing_changes_nothing() {
     };
     assert_eq!(run(false), run(true));
 }
+
+#[test]
+fn a_ball_pushed_into_the_open_palm_at_half_a_metre_per_second_does_not_tunnel() {
+    // 0.5 m/s is 5 mm per 10 ms step, ten times the pad's collision layer: the object's
+    // motion must add collision substeps, or nodes end up inside the ball.
+    let mut sim = HandSimulation::new(HandModel::generic(), Some(&TissueConfig::default()));
+    let options = TissueStepOptions::default();
+    sim.step(0.01, &options);
+    let tissue = sim.tissue.as_ref().unwrap();
+    let palm = tissue
+        .parts
+        .iter()
+        .find(|p| p.id.is_none())
+        .expect("palm pad");
+    let lowest = palm
+        .mesh
+        .positions
+        .iter()
+        .min_by(|a, b| a.y.total_cmp(&b.y))
+        .copied()
+        .unwrap();
+    let radius = 0.03;
+    println!("palm pad's most palmar node (hand frame): {lowest:?} m");
+    let start = lowest - DVec3::Y * (radius + 0.02);
+    // 3 mm into the pad, then held there.
+    let end = lowest - DVec3::Y * (radius - 0.003);
+    let ball = ContactObject::new(SharedShape::ball(radius as f32), at(start)).unwrap();
+    let k = sim.tissue.as_mut().unwrap().add_object(ball);
+    let (mut deepest, mut most, mut substeps): (f64, usize, u32) = (0.0, 0, 0);
+    for step in 1..=30 {
+        let travelled = (step as f64 * 0.01 * 0.5).min(start.distance(end));
+        let centre = start + (end - start).normalize() * travelled;
+        sim.tissue
+            .as_mut()
+            .unwrap()
+            .move_object(k, at(centre))
+            .unwrap();
+        let (_, stats) = sim.step(0.01, &options);
+        deepest = deepest.max(stats.max_penetration_after);
+        most = most.max(stats.object_contacts);
+        substeps = substeps.max(stats.collision_substeps);
+        assert!(
+            sim.tissue.as_ref().unwrap().parts.iter().all(|p| p
+                .mesh
+                .positions
+                .iter()
+                .all(|x| x.is_finite())),
+            "no NaN"
+        );
+    }
+    let load = sim.tissue.as_ref().unwrap().objects()[k].force;
+    println!(
+        "ball at 0.5 m/s: {substeps} collision substeps at most, {most} nodes holding force, \
+         deepest left {:.4} mm, load at rest {load:?} N",
+        deepest * 1e3
+    );
+    assert!(substeps >= 5, "the ball's motion is substepped: {substeps}");
+    assert!(most >= 1, "the ball reached the pad");
+    assert!(deepest <= 0.05e-3, "penetration {deepest} m");
+}

@@ -17,6 +17,11 @@ pub struct TissueConfig {
     pub palm: bool,
     /// The material.
     pub material: TissueMaterial,
+    /// Hold every inner-shell node on the bone, as the bone's surface would hold the pulp.
+    /// Off by default (the paper attaches only the nodes near the bone): pressed by a flat
+    /// surface, the paper's pulp carries at most 0.17 N over 3.5 mm, this one 0.35 N at 1 mm
+    /// and 1.77 N at 2.5 mm (`cargo run --release --example press`).
+    pub inner_shell_attached: bool,
 }
 
 impl Default for TissueConfig {
@@ -26,6 +31,7 @@ impl Default for TissueConfig {
             digits: [true; Digit::COUNT],
             palm: true,
             material: TissueMaterial::default(),
+            inner_shell_attached: false,
         }
     }
 }
@@ -156,6 +162,8 @@ pub struct TissueStepStats {
     /// Largest net contact force on one mesh in its last integration (N): the sum of the
     /// forces its contact constraints took.
     pub max_contact_force: f64,
+    /// Microseconds in contact with the scene's objects (part of `collision_us`).
+    pub objects_us: f64,
     /// Microseconds in collision.
     pub collision_us: f64,
     /// Microseconds in deformation and volume restoration.

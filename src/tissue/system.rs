@@ -145,6 +145,10 @@ impl TissueSystem {
             if model.side == Side::Left {
                 mirror(&mut mesh);
             }
+            if config.inner_shell_attached {
+                let surface = mesh.surface_count;
+                mesh.attached[surface..].fill(true);
+            }
             surfaces.push(ContactSurface::new(
                 shape.bone,
                 &mesh.positions,
@@ -272,7 +276,9 @@ impl TissueSystem {
             stats.deformation_us += start.elapsed().as_secs_f64() * 1e6;
         }
         let start = Instant::now();
-        stats.max_penetration_after = self.separate(poses, options);
+        let (after, objects_us) = self.separate(poses, options);
+        stats.max_penetration_after = after;
+        stats.objects_us += objects_us;
         self.collision.update_touching();
         stats.collision_us += start.elapsed().as_secs_f64() * 1e6;
         for part in &mut self.parts {
@@ -434,8 +440,12 @@ impl TissueSystem {
         } else {
             (t + 1.0 / substeps as f64, dt / substeps as f64)
         };
-        let deepest = self.touch_objects(poses, t, Some(ahead));
-        stats.max_penetration_before = stats.max_penetration_before.max(deepest);
+        if !self.collision.objects.is_empty() {
+            let start = Instant::now();
+            let deepest = self.touch_objects(poses, t, Some(ahead));
+            stats.objects_us += start.elapsed().as_secs_f64() * 1e6;
+            stats.max_penetration_before = stats.max_penetration_before.max(deepest);
+        }
     }
 
     /// Detect-and-project passes between the selected tissue surface pairs.
@@ -616,9 +626,10 @@ impl TissueSystem {
     }
 
     /// Stage: deformation and the volume projection moved free nodes near a contact; project
-    /// once more at the final `poses` so the step ends without interpenetration. Returns the
-    /// deepest penetration left (m).
-    fn separate(&mut self, poses: &[BonePose], options: &TissueStepOptions) -> f64 {
+    /// once more at the final `poses` so the step ends without interpenetration, the objects last.
+    /// Returns the deepest penetration left (m) and the µs spent on objects.
+    fn separate(&mut self, poses: &[BonePose], options: &TissueStepOptions) -> (f64, f64) {
+        let mut objects_us = 0.0;
         self.collision.select_all();
         self.sync(poses, true);
         let mut after = 0.0;
@@ -648,11 +659,13 @@ impl TissueSystem {
         }
         if !self.collision.objects.is_empty() {
             // Off the objects last, then measure what is left.
+            let start = Instant::now();
             self.touch_objects(poses, 1.0, None);
             after = after.max(self.touch_objects(poses, 1.0, None));
             self.sync(poses, true);
+            objects_us += start.elapsed().as_secs_f64() * 1e6;
         }
-        after
+        (after, objects_us)
     }
 
     /// Collision substeps for the objects' motion: none moves more than the thinnest layer

@@ -1,5 +1,9 @@
-//! The egui control panel (feature `egui`): tendon sliders, presets, the joint-angle readout
-//! and stage timings.
+//! The egui control panel (feature `egui`): tendon sliders, presets, a scene object to press
+//! the tissue with, the joint-angle readout and stage timings.
+
+mod objects;
+
+pub use objects::{PanelObject, PanelShape};
 
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
@@ -20,7 +24,10 @@ pub struct HandPanelPlugin;
 
 impl Plugin for HandPanelPlugin {
     fn build(&self, app: &mut App) {
-        app.add_systems(EguiPrimaryContextPass, panel);
+        app.init_resource::<PanelObject>()
+            .register_type::<PanelObject>()
+            .add_systems(EguiPrimaryContextPass, panel)
+            .add_systems(Update, objects::place_object);
     }
 }
 
@@ -36,6 +43,8 @@ fn panel(
     )>,
     mut settings: ResMut<HandSettings>,
     mut view: ResMut<HandView>,
+    mut object: ResMut<PanelObject>,
+    loads: Query<&crate::plugin::HandObjectLoad>,
     #[cfg(feature = "debug")] mut gizmos: ResMut<crate::debug::HandGizmos>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
@@ -112,6 +121,13 @@ fn panel(
                     ui.checkbox(&mut gizmos.tissue_prisms, "prisms");
                     ui.checkbox(&mut gizmos.tissue_contacts, "contacts");
                 });
+                ui.separator();
+                let load = object.entity.and_then(|e| loads.get(e).ok());
+                let mut placed = object.clone();
+                objects::object_section(ui, &mut placed, load);
+                if placed != *object {
+                    *object = placed;
+                }
                 ui.separator();
                 for digit in Digit::ALL {
                     let model = hand.model.digit(digit);

@@ -1,0 +1,191 @@
+//! The panel's scene object: a ball, cube, cylinder or plate placed in the hand's frame from
+//! the panel and moved with its sliders, pushing the tissue (see [`crate::plugin::HandObject`]).
+
+use bevy::prelude::*;
+use bevy_egui::egui;
+use parry3d::shape::SharedShape;
+
+use crate::plugin::{HandObject, HandObjectLoad};
+
+/// A shape the panel can place.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Reflect)]
+pub enum PanelShape {
+    /// A 30 mm ball.
+    Ball,
+    /// A 24 mm cube.
+    Cube,
+    /// A 30 mm cylinder, 80 mm long, across the palm (a mug handle).
+    Cylinder,
+    /// An 80 × 80 mm plate, 4 mm thick, facing the palm.
+    Plate,
+}
+
+impl PanelShape {
+    /// Every shape, in menu order.
+    pub const ALL: [PanelShape; 4] = [
+        PanelShape::Ball,
+        PanelShape::Cube,
+        PanelShape::Cylinder,
+        PanelShape::Plate,
+    ];
+
+    /// Display name.
+    pub fn name(self) -> &'static str {
+        match self {
+            PanelShape::Ball => "ball",
+            PanelShape::Cube => "cube",
+            PanelShape::Cylinder => "cylinder",
+            PanelShape::Plate => "plate",
+        }
+    }
+
+    /// The collision shape and a mesh of it (m; cylinders along the entity's Y).
+    fn shape_and_mesh(self) -> (SharedShape, Mesh) {
+        match self {
+            PanelShape::Ball => (SharedShape::ball(0.015), Sphere::new(0.015).mesh().build()),
+            PanelShape::Cube => (
+                SharedShape::cuboid(0.012, 0.012, 0.012),
+                Cuboid::new(0.024, 0.024, 0.024).into(),
+            ),
+            PanelShape::Cylinder => (
+                SharedShape::cylinder(0.04, 0.015),
+                Cylinder::new(0.015, 0.08).into(),
+            ),
+            PanelShape::Plate => (
+                SharedShape::cuboid(0.04, 0.002, 0.04),
+                Cuboid::new(0.08, 0.004, 0.08).into(),
+            ),
+        }
+    }
+}
+
+/// The object the panel placed: its shape and where it sits in the hand's frame.
+#[derive(Resource, Clone, Debug, PartialEq, Reflect)]
+#[reflect(Resource)]
+pub struct PanelObject {
+    /// The shape, or none.
+    pub shape: Option<PanelShape>,
+    /// Its centre in the hand frame (m).
+    pub position: Vec3,
+    /// Its entity, once spawned.
+    pub entity: Option<Entity>,
+    /// The shape the entity was spawned with.
+    spawned: Option<PanelShape>,
+}
+
+impl Default for PanelObject {
+    /// Nothing placed; the next one below the palm.
+    fn default() -> Self {
+        Self {
+            shape: None,
+            position: Vec3::new(0.05, -0.03, 0.0),
+            entity: None,
+            spawned: None,
+        }
+    }
+}
+
+impl PanelObject {
+    /// An object of `shape` at `position` (hand frame, m).
+    pub fn new(shape: PanelShape, position: Vec3) -> Self {
+        Self {
+            shape: Some(shape),
+            position,
+            ..default()
+        }
+    }
+}
+
+/// The panel's object section: shape buttons, position sliders, the load on it.
+pub(crate) fn object_section(
+    ui: &mut egui::Ui,
+    object: &mut PanelObject,
+    load: Option<&HandObjectLoad>,
+) {
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Object:");
+        if ui
+            .selectable_label(object.shape.is_none(), "none")
+            .clicked()
+        {
+            object.shape = None;
+        }
+        for shape in PanelShape::ALL {
+            if ui
+                .selectable_label(object.shape == Some(shape), shape.name())
+                .clicked()
+            {
+                object.shape = Some(shape);
+            }
+        }
+    });
+    if object.shape.is_none() {
+        return;
+    }
+    let mut mm = object.position * 1e3;
+    ui.add(egui::Slider::new(&mut mm.x, -40.0..=140.0).text("along the fingers (mm)"));
+    ui.add(egui::Slider::new(&mut mm.y, -80.0..=20.0).text("palmar − / dorsal + (mm)"));
+    ui.add(egui::Slider::new(&mut mm.z, -60.0..=60.0).text("across (mm)"));
+    if mm * 1e-3 != object.position {
+        object.position = mm * 1e-3;
+    }
+    if let Some(load) = load {
+        ui.label(format!(
+            "hand's force on it {:.3} N ({} nodes holding)",
+            load.force.length(),
+            load.contacts
+        ));
+    }
+}
+
+/// Spawns, replaces, moves or removes the panel's object as the panel asks: a child of the
+/// hand, so its transform is in the hand's frame.
+pub(crate) fn place_object(
+    mut commands: Commands,
+    mut object: ResMut<PanelObject>,
+    hands: Query<Entity, With<crate::plugin::Hand>>,
+    mut transforms: Query<&mut Transform>,
+    mut meshes: ResMut<Assets<Mesh>>,
+    mut materials: ResMut<Assets<StandardMaterial>>,
+) {
+    let Some(hand) = hands.iter().next() else {
+        return;
+    };
+    if object.spawned != object.shape {
+        if let Some(e) = object.entity.take() {
+            commands.entity(e).despawn();
+        }
+        object.spawned = object.shape;
+        if let Some(shape) = object.shape {
+            let (collider, mesh) = shape.shape_and_mesh();
+            // Cylinders lie across the palm (hand Z); the rest as built.
+            let rotation = match shape {
+                PanelShape::Cylinder => Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
+                _ => Quat::IDENTITY,
+            };
+            let e = commands
+                .spawn((
+                    Name::new(format!("panel {}", shape.name())),
+                    HandObject::new(collider),
+                    Mesh3d(meshes.add(mesh)),
+                    MeshMaterial3d(materials.add(StandardMaterial {
+                        base_color: Color::srgba(0.35, 0.55, 0.85, 0.8),
+                        alpha_mode: AlphaMode::Blend,
+                        perceptual_roughness: 0.5,
+                        ..default()
+                    })),
+                    Transform::from_translation(object.position).with_rotation(rotation),
+                    ChildOf(hand),
+                ))
+                .id();
+            object.entity = Some(e);
+        }
+        return;
+    }
+    if let Some(e) = object.entity
+        && let Ok(mut t) = transforms.get_mut(e)
+        && t.translation != object.position
+    {
+        t.translation = object.position;
+    }
+}
