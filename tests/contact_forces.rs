@@ -29,13 +29,7 @@ fn constraints(mesh: &TissueMesh, node: usize, contact: NodeConstraint) -> Vec<N
     let mut c: Vec<NodeConstraint> = mesh
         .attached
         .iter()
-        .map(|&a| {
-            if a {
-                NodeConstraint::Fixed
-            } else {
-                NodeConstraint::Free
-            }
-        })
+        .map(|&a| NodeConstraint::attachment(a))
         .collect();
     c[node] = contact;
     c

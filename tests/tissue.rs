@@ -192,13 +192,7 @@ fn run(integrator: Integrator, h: f64, t_end: f64) -> Vec<DVec3> {
     let constraints: Vec<NodeConstraint> = mesh
         .attached
         .iter()
-        .map(|&a| {
-            if a {
-                NodeConstraint::Fixed
-            } else {
-                NodeConstraint::Free
-            }
-        })
+        .map(|&a| NodeConstraint::attachment(a))
         .collect();
     let mut ws = IntegratorWorkspace::default();
     let mut forces = vec![DVec3::ZERO; mesh.node_count()];

@@ -141,6 +141,20 @@ pub enum Hold {
 }
 
 impl Collision {
+    /// The surface node `i` of surface `a` rests on, if any; a contact with a surface that is
+    /// gone (the surfaces were truncated) is dropped.
+    fn resting_on(&mut self, a: usize, i: usize) -> Option<usize> {
+        let b = self.surfaces[a].resting.with[i];
+        if b == NO_CONTACT {
+            return None;
+        }
+        if b as usize >= self.surfaces.len() {
+            self.surfaces[a].resting.with[i] = NO_CONTACT;
+            return None;
+        }
+        Some(b as usize)
+    }
+
     /// Keeps the resting contacts of surface `a` while they still hold, by the paper's rule:
     /// the node lies within [`CONTACT_MARGIN`] of its contact plane and within
     /// [`CONTACT_SLIP`] of where it was put on it, and, for an awake mesh (`springs` given:
@@ -156,15 +170,10 @@ impl Collision {
     ) {
         let rotation = self.surfaces[a].pose(poses).rotation;
         for i in 0..self.surfaces[a].resting.len() {
-            let b = self.surfaces[a].resting.with[i];
-            if b == NO_CONTACT {
+            let Some(b) = self.resting_on(a, i) else {
                 continue;
-            }
-            if b as usize >= self.surfaces.len() {
-                self.surfaces[a].resting.with[i] = NO_CONTACT;
-                continue;
-            }
-            let other_pose = self.surfaces[b as usize].pose(poses);
+            };
+            let other_pose = self.surfaces[b].pose(poses);
             let surface = &self.surfaces[a];
             let (point, n) = surface.resting.plane[i];
             let local = other_pose.rotation.inverse() * (surface.world[i] - other_pose.translation);
@@ -203,15 +212,10 @@ impl Collision {
         let own = self.surfaces[a].pose(poses);
         let own_inverse = own.rotation.inverse();
         for i in 0..self.surfaces[a].resting.len() {
-            let b = self.surfaces[a].resting.with[i];
-            if b == NO_CONTACT {
+            let Some(b) = self.resting_on(a, i) else {
                 continue;
-            }
-            if b as usize >= self.surfaces.len() {
-                self.surfaces[a].resting.with[i] = NO_CONTACT;
-                continue;
-            }
-            let other = &self.surfaces[b as usize];
+            };
+            let other = &self.surfaces[b];
             let other_pose = other.pose(poses);
             let friction = self.surfaces[a].friction.combine(other.friction);
             let inverse = other_pose.rotation.inverse();

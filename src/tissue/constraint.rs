@@ -30,6 +30,16 @@ pub enum NodeConstraint {
 }
 
 impl NodeConstraint {
+    /// The constraint of a node by its attachment alone: fixed if attached to the bone, free
+    /// otherwise.
+    pub fn attachment(attached: bool) -> Self {
+        if attached {
+            NodeConstraint::Fixed
+        } else {
+            NodeConstraint::Free
+        }
+    }
+
     /// No constraint.
     pub fn is_free(&self) -> bool {
         matches!(self, NodeConstraint::Free)

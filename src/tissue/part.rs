@@ -137,13 +137,12 @@ impl TissuePart {
         self.contact_forces
             .resize(self.mesh.node_count(), DVec3::ZERO);
         self.constraints.clear();
-        self.constraints.extend(self.mesh.attached.iter().map(|&a| {
-            if a {
-                NodeConstraint::Fixed
-            } else {
-                NodeConstraint::Free
-            }
-        }));
+        self.constraints.extend(
+            self.mesh
+                .attached
+                .iter()
+                .map(|&a| NodeConstraint::attachment(a)),
+        );
     }
 
     /// Re-asserts the attachment: a contact may have pushed an attached node last step.

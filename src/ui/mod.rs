@@ -14,7 +14,7 @@ use crate::plugin::{
     Hand, HandSettings, HandStats, HandTimings, HandView, JointAngles, TendonForces,
 };
 use crate::skeleton::Preset;
-use crate::tissue::Integrator;
+use crate::tissue::{ContactModel, Integrator};
 
 /// Most force a slider offers (N): the top of unresisted motion with headroom.
 pub const SLIDER_MAX_NEWTONS: f64 = 50.0;
@@ -85,6 +85,17 @@ fn panel(
                     .show_ui(ui, |ui| {
                         for i in Integrator::ALL {
                             ui.selectable_value(&mut settings.integrator, i, i.name());
+                        }
+                    });
+                egui::ComboBox::from_label("tissue contacts")
+                    .selected_text(format!("{:?}", settings.tissue_contact_model))
+                    .show_ui(ui, |ui| {
+                        for m in [ContactModel::Pinned, ContactModel::Frictional] {
+                            ui.selectable_value(
+                                &mut settings.tissue_contact_model,
+                                m,
+                                format!("{m:?}"),
+                            );
                         }
                     });
                 let mut v = *view;
