@@ -9,7 +9,8 @@
 //!
 //! ```sh
 //! cargo run --release --example press -- [--resolution 3] [--speed 1] [--angle 30] \
-//!     [--friction 0.8] [--verbose] [--csv docs/perf/press.csv] [--plot docs/images/press.png]
+//!     [--friction 0.8] [--youngs-modulus 50000] [--volume-passes 3] [--verbose] \
+//!     [--csv docs/perf/press.csv] [--plot docs/images/press.png]
 //! ```
 //!
 //! `--verbose` prints, every tenth step, the pad's contact constraints that push and pull.
@@ -40,6 +41,10 @@ struct Settings {
     angle: f64,
     friction: Option<f64>,
     verbose: bool,
+    /// Young's modulus of the tissue (Pa), or the default.
+    youngs_modulus: Option<f64>,
+    /// Volume projection passes, or the default.
+    volume_passes: Option<u32>,
 }
 
 /// One step's reading.
@@ -101,12 +106,20 @@ fn run(settings: &Settings, inner_on_bone: bool) -> (usize, Vec<Reading>) {
         digits: [false, true, false, false, false],
         palm: false,
         inner_shell_attached: inner_on_bone,
-        ..Default::default()
+        material: bevy_hand::tissue::TissueMaterial {
+            youngs_modulus: settings
+                .youngs_modulus
+                .unwrap_or(bevy_hand::tissue::TissueMaterial::default().youngs_modulus),
+            ..Default::default()
+        },
     };
     let mut sim = HandSimulation::new(HandModel::generic(), None);
     sim.set_tissue(Some(&config))
         .unwrap_or_else(|e| fail(format!("tissue: {e}")));
-    let options = TissueStepOptions::default();
+    let mut options = TissueStepOptions::default();
+    if let Some(passes) = settings.volume_passes {
+        options.volume_passes = passes;
+    }
     let dt = 0.01;
     // The finger settles at rest first.
     for _ in 0..20 {
@@ -263,6 +276,8 @@ fn main() {
         speed: 1e-3,
         angle: 30.0,
         friction: None,
+        youngs_modulus: None,
+        volume_passes: None,
         verbose: false,
     };
     let (mut csv_path, mut plot_path) = (None, None);
@@ -278,6 +293,8 @@ fn main() {
             "--angle" => settings.angle = number(value()),
             "--friction" => settings.friction = Some(number(value())),
             "--verbose" => settings.verbose = true,
+            "--youngs-modulus" => settings.youngs_modulus = Some(number(value())),
+            "--volume-passes" => settings.volume_passes = Some(number(value()) as u32),
             "--csv" => csv_path = Some(value()),
             "--plot" => plot_path = Some(value()),
             other => fail(format!("unknown argument {other:?}")),
