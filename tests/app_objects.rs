@@ -127,12 +127,31 @@ fn a_degenerate_object_is_left_out_and_the_hand_keeps_stepping() {
         .world_mut()
         .spawn((Hand::default(), HandTissue::default()))
         .id();
-    app.world_mut().spawn((
-        HandObject::new(SharedShape::ball(0.0)),
-        Transform::default(),
-    ));
+    let bad = app
+        .world_mut()
+        .spawn((
+            HandObject::new(SharedShape::ball(0.0)),
+            Transform::default(),
+        ))
+        .id();
+    // A good object far from the hand: linked, so it gets a load each step.
+    let good = app
+        .world_mut()
+        .spawn((
+            HandObject::new(SharedShape::ball(0.01)),
+            Transform::from_xyz(0.0, 1.0, 0.0),
+        ))
+        .id();
     for _ in 0..5 {
         app.update();
     }
     assert!(app.world().get::<JointAngles>(hand).is_some());
+    assert!(
+        app.world().get::<HandObjectLoad>(good).is_some(),
+        "the good object takes part"
+    );
+    assert!(
+        app.world().get::<HandObjectLoad>(bad).is_none(),
+        "the degenerate one is left out"
+    );
 }

@@ -167,11 +167,16 @@ pub fn substep(
         implicit(mesh, constraints, h, ws, forces);
         return;
     }
-    // The start state, for the constraint forces.
-    resize(&mut ws.v1, n);
-    ws.v1.copy_from_slice(&mesh.velocities);
-    resize(&mut ws.b, n);
-    spring_forces(mesh, &mesh.positions, &mesh.velocities, &mut ws.b);
+    // The start state, for the constraint forces; RK4 evaluates the springs itself, so it
+    // needs them here only to report contact forces.
+    let contacts = constraints.iter().any(NodeConstraint::is_contact);
+    let readout = contacts || integrator != Integrator::Rk4;
+    if readout {
+        resize(&mut ws.v1, n);
+        ws.v1.copy_from_slice(&mesh.velocities);
+        resize(&mut ws.b, n);
+        spring_forces(mesh, &mesh.positions, &mesh.velocities, &mut ws.b);
+    }
     match integrator {
         Integrator::SymplecticEuler => {
             ws.f.copy_from_slice(&ws.b);
@@ -206,7 +211,11 @@ pub fn substep(
             mesh.positions[i] += v * h;
         }
     }
-    explicit_contact_forces(mesh, constraints, &ws.v1, &ws.b, h, forces);
+    if contacts {
+        explicit_contact_forces(mesh, constraints, &ws.v1, &ws.b, h, forces);
+    } else {
+        forces.fill(DVec3::ZERO);
+    }
 }
 
 fn rk4(
