@@ -65,6 +65,8 @@ struct Settings {
     skin: bool,
     /// Skin triangle budget.
     skin_triangles: usize,
+    /// The tissue's contacts act on the joints (`HandSimulation::reaction`).
+    reaction: bool,
 }
 
 impl Default for Settings {
@@ -81,6 +83,7 @@ impl Default for Settings {
             digits: [true; 5],
             skin: true,
             skin_triangles: 2000,
+            reaction: false,
         }
     }
 }
@@ -355,6 +358,7 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let (mut paths, mut csv_path, mut schedule, mut contacts) = (Vec::new(), None, None, None);
     let mut inner_attached = false;
+    let mut reaction = false;
     while let Some(a) = args.next() {
         match a.as_str() {
             "--csv" => csv_path = args.next(),
@@ -375,13 +379,14 @@ fn main() {
                 })
             }
             "--inner-shell-attached" => inner_attached = true,
+            "--reaction" => reaction = true,
             other if other.starts_with("--") => fail(format!("unknown argument {other:?}")),
             path => paths.push(path.to_string()),
         }
     }
     if paths.is_empty() {
         fail(
-            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept] [--contacts pinned|frictional] [--inner-shell-attached]"
+            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept] [--contacts pinned|frictional] [--inner-shell-attached] [--reaction]"
                 .into(),
         );
     }
@@ -390,7 +395,15 @@ fn main() {
     }
     let summaries: Vec<serde_json::Value> = paths
         .iter()
-        .map(|p| run(p, csv_path.as_deref(), schedule, contacts, inner_attached))
+        .map(|p| {
+            let flags = Flags {
+                schedule,
+                contacts,
+                inner_attached,
+                reaction,
+            };
+            run(p, csv_path.as_deref(), &flags)
+        })
         .collect();
     if summaries.len() > 1 {
         print_table(&summaries);
@@ -424,14 +437,18 @@ fn print_table(summaries: &[serde_json::Value]) {
     }
 }
 
-/// Runs one scenario, prints its JSON summary line and returns it.
-fn run(
-    path: &str,
-    csv_path: Option<&str>,
+/// Command-line overrides of a scenario's settings.
+struct Flags {
     schedule: Option<CollisionSchedule>,
     contacts: Option<ContactModel>,
     inner_attached: bool,
-) -> serde_json::Value {
+    reaction: bool,
+}
+
+/// Runs one scenario, prints its JSON summary line and returns it.
+fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
+    let (schedule, contacts, inner_attached) =
+        (flags.schedule, flags.contacts, flags.inner_attached);
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| fail(format!("{path}: {e}")));
     let scenario: Scenario = ron::from_str(&text).unwrap_or_else(|e| fail(format!("{path}:{e}")));
     if !(scenario.dt.is_finite() && scenario.dt > 0.0) {
@@ -466,6 +483,7 @@ fn run(
         ..Default::default()
     });
     let mut sim = HandSimulation::new(model, None);
+    sim.reaction = s.reaction || flags.reaction;
     if let Err(e) = sim.set_tissue(tissue.as_ref()) {
         fail(format!("{path}: settings: {e}"));
     }
@@ -521,10 +539,12 @@ fn run(
     let (mut max_cg, mut solves, mut cg_total) = (0u32, 0u64, 0u64);
     let (mut max_pen, mut max_vol, mut max_violation): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let mut max_force: f64 = 0.0;
+    let (mut max_dent, mut max_contact_torque, mut max_kkt): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let mut residuals = Series::default();
     let (mut max_object_force, mut max_object_contacts): (f64, usize) = (0.0, 0);
     let mut nan = false;
     let mut csv = String::new();
-    csv.push_str("step,time_s,total_us,equilibrium_us,collision_us,deformation_us,skin_us,collision_substeps,integration_substeps,contacts,penetration_mm,volume_error,contact_force_n");
+    csv.push_str("step,time_s,total_us,equilibrium_us,collision_us,deformation_us,skin_us,collision_substeps,integration_substeps,contacts,penetration_mm,volume_error,contact_force_n,tissue_dent_mm,reaction_residual_nm");
     for d in &model.digits {
         for dof in &d.dofs {
             let _ = write!(
@@ -562,7 +582,17 @@ fn run(
             }
         }
         let start = Instant::now();
-        let (_, stats) = sim.step(scenario.dt, &options);
+        let (solution, stats) = sim.step(scenario.dt, &options);
+        max_kkt = max_kkt.max(solution.kkt_residual);
+        residuals.push(sim.reaction_residual);
+        max_contact_torque = solution
+            .contact_torque
+            .iter()
+            .flatten()
+            .fold(max_contact_torque, |m, t| m.max(t.abs()));
+        if let Some(t) = &sim.tissue {
+            max_dent = max_dent.max(t.deepest_dent());
+        }
         times.objects.push(stats.objects_us);
         if let Some(tissue) = &sim.tissue {
             for o in tissue.objects() {
@@ -608,7 +638,7 @@ fn run(
         if csv_path.is_some() {
             let _ = write!(
                 csv,
-                "{step},{time:.4},{total:.2},{eq_us:.2},{:.2},{:.2},{skin_us:.2},{},{},{},{:.5},{:.3e},{:.4}",
+                "{step},{time:.4},{total:.2},{eq_us:.2},{:.2},{:.2},{skin_us:.2},{},{},{},{:.5},{:.3e},{:.4},{:.4},{:.3e}",
                 stats.collision_us,
                 stats.deformation_us,
                 stats.collision_substeps,
@@ -616,7 +646,9 @@ fn run(
                 stats.contacts,
                 stats.max_penetration_after * 1e3,
                 stats.max_volume_error,
-                stats.max_contact_force
+                stats.max_contact_force,
+                sim.tissue.as_ref().map_or(0.0, |t| t.deepest_dent()) * 1e3,
+                sim.reaction_residual
             );
             for d in &model.digits {
                 for dof in &d.dofs {
@@ -676,6 +708,16 @@ fn run(
         "cg_iterations_max": max_cg,
         "max_penetration_mm": max_pen * 1e3,
         "max_mesh_contact_force_n": max_force,
+        "reaction": sim.reaction,
+        // The deepest a tissue surface node was pushed from its rest place on its bone.
+        "max_tissue_dent_mm": max_dent * 1e3,
+        "final_tissue_dent_mm": sim.tissue.as_ref().map_or(0.0, |t| t.deepest_dent()) * 1e3,
+        "max_contact_torque_nm": max_contact_torque,
+        "max_kkt_residual_nm": max_kkt,
+        // Contact torque balanced vs measured after the tissue step (N·m): the coupling's
+        // fixed-point residual, at the last step and its worst.
+        "final_reaction_residual_nm": residuals.0.last().copied().unwrap_or(0.0),
+        "max_reaction_residual_nm": residuals.max(),
         "objects": scenario.objects.len(),
         "max_object_force_n": max_object_force,
         "max_object_contacts": max_object_contacts,

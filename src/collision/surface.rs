@@ -122,6 +122,16 @@ impl ContactSurface {
             .map(|&k| k as usize)
     }
 
+    /// The surface node `i` rests on, if any (index into [`crate::collision::Collision`]'s
+    /// surfaces, the tissue part of the same index).
+    pub fn resting_surface(&self, i: usize) -> Option<usize> {
+        self.resting
+            .with
+            .get(i)
+            .filter(|&&k| k != NO_CONTACT)
+            .map(|&k| k as usize)
+    }
+
     /// Whether any node rests on another surface.
     pub fn has_resting_contacts(&self) -> bool {
         self.resting.with.iter().any(|&c| c != NO_CONTACT)

@@ -95,6 +95,11 @@ pub struct JointAngles {
     pub limit_torque: AngleTable,
     /// Net tendon (and gravity) torque about each DOF (N·m).
     pub drive_torque: AngleTable,
+    /// Torque of the tissue's contacts and of the rigid objects the bones rest on, about each
+    /// DOF (N·m); zero unless [`HandSettings::tissue_reaction`](super::HandSettings) is on.
+    /// With the limit torque it balances the drive and the joint stiffness: the
+    /// [`HandStats::kkt_residual`](super::HandStats) includes it.
+    pub contact_torque: AngleTable,
 }
 
 impl JointAngles {

@@ -28,6 +28,10 @@ pub struct HandSettings {
     pub tissue_schedule: CollisionSchedule,
     /// How resting tissue contacts hold their nodes.
     pub tissue_contact_model: ContactModel,
+    /// The tissue's contact forces act on the joints, and rigid objects stop the bones
+    /// ([`HandSimulation::reaction`](crate::simulation::HandSimulation::reaction)). Off by
+    /// default, as in the paper.
+    pub tissue_reaction: bool,
     /// Step hands in parallel on Bevy's compute pool (the default); `false` steps them one
     /// after another. The results are the same bit for bit either way.
     pub parallel: bool,
@@ -45,6 +49,7 @@ impl Default for HandSettings {
             tissue_substeps: 0,
             tissue_schedule: CollisionSchedule::Global,
             tissue_contact_model: ContactModel::Pinned,
+            tissue_reaction: false,
             parallel: true,
         }
     }

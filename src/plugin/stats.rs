@@ -14,6 +14,9 @@ pub struct HandStats {
     pub kkt_residual: f64,
     /// Whether every digit met the solver tolerance.
     pub converged: bool,
+    /// The contact coupling's fixed-point residual after the last tissue step (N·m): how far
+    /// the contact torque the equilibrium balanced is from the one the tissue then measured.
+    pub reaction_residual: f64,
     /// Fraction of the current force transition done, in [0, 1].
     pub transition_progress: f64,
     /// Fixed steps simulated so far.

@@ -75,6 +75,7 @@ pub(crate) fn equilibrium(
             (to_hand * settings.gravity).as_dvec3()
         });
         let sim = &mut rig.sim;
+        sim.reaction = settings.tissue_reaction;
         sim.solver = SolverOptions {
             tolerance: settings.solver_tolerance,
             max_iterations: settings.solver_max_iterations,
@@ -84,6 +85,7 @@ pub(crate) fn equilibrium(
         angles.angles = solution.angles;
         angles.limit_torque = solution.limit_torque;
         angles.drive_torque = solution.drive_torque;
+        angles.contact_torque = solution.contact_torque;
         stats.solver_iterations = solution.iterations;
         stats.kkt_residual = solution.kkt_residual;
         stats.converged = solution.converged;

@@ -166,6 +166,7 @@ pub(crate) fn step_tissue(
                 return;
             }
             stats.tissue = rig.sim.tissue(dt, &options);
+            stats.reaction_residual = rig.sim.reaction_residual;
             timings.collision_us = rig.sim.timings.collision_us;
             timings.deformation_us = rig.sim.timings.deformation_us;
         };

@@ -8,9 +8,11 @@
 //! 2. [`equilibrium`](HandSimulation::equilibrium): solve the joint angles within their limits,
 //!    then place the bones by forward kinematics (§2.2);
 //! 3. [`tissue`](HandSimulation::tissue): follow, collision, deformation and incompressibility
-//!    of the soft tissue, substepped together (§3);
+//!    of the soft tissue, substepped together (§3), then the contacts' reaction on the joints
+//!    gathered for the next equilibrium ([`reaction`]);
 //! 4. [`skin`](HandSimulation::skin): place the skin over the bones and the deformed tissue (§4).
 
+pub mod reaction;
 mod timings;
 
 pub use timings::StageTimings;
@@ -21,11 +23,12 @@ use bevy_platform::time::Instant;
 
 use crate::anatomy::HandModel;
 use crate::skeleton::{
-    AngleTable, BonePose, ForceTable, ForceTransition, HandSolution, SolverOptions, bone_layout,
-    pose_hand, solve_hand,
+    AngleTable, BonePose, DigitLoad, ForceTable, ForceTransition, HandSolution, MAX_DOFS,
+    SolverOptions, bone_layout, digit_angles, pose_hand, solve_loaded_hand,
 };
 use crate::skin::{SkinConfig, SkinError, SkinSurface, SkinTemplate};
 use crate::tissue::{TissueConfig, TissueError, TissueStepOptions, TissueStepStats, TissueSystem};
+use reaction::{ReactionScratch, gather_contact_loads};
 use timings::micros_since;
 
 /// One hand's state between steps.
@@ -48,6 +51,21 @@ pub struct HandSimulation {
     pub solver: SolverOptions,
     /// What each stage of the last step cost.
     pub timings: StageTimings,
+    /// Whether the tissue's contact forces act on the joints (the paper's future work). Off by
+    /// default, as in the paper: on, the paper's soft pulp cannot carry a grasp and the
+    /// scenario suite's penetration bound breaks (README, "Reaction on the joints").
+    pub reaction: bool,
+    /// Each digit's contact load, gathered after the last tissue stage (indexed by
+    /// `Digit::index`); empty when the reaction is off or the hand has no tissue.
+    pub loads: Vec<DigitLoad>,
+    /// The coupling's fixed-point residual after the last tissue stage (N·m): the largest
+    /// difference between the contact torque the equilibrium balanced and the one the tissue
+    /// then measured at the solved angles. It falls to zero as a contact comes to rest.
+    pub reaction_residual: f64,
+    /// The tissue's contact torque the last equilibrium balanced, per digit in DOF order
+    /// (N·m), to measure the residual against.
+    balanced: Vec<[f64; MAX_DOFS]>,
+    reaction_scratch: ReactionScratch,
 }
 
 /// `true` for a step length the simulation can take: finite and positive (s).
@@ -73,6 +91,11 @@ impl HandSimulation {
             skin: None,
             solver: SolverOptions::default(),
             timings: StageTimings::default(),
+            reaction: false,
+            loads: Vec::new(),
+            reaction_residual: 0.0,
+            balanced: Vec::new(),
+            reaction_scratch: ReactionScratch::default(),
         }
     }
 
@@ -165,12 +188,22 @@ impl HandSimulation {
     /// angles, and places the bones; the poses before become [`previous`](Self::previous).
     pub fn equilibrium(&mut self) -> HandSolution {
         let start = Instant::now();
-        let solution = solve_hand(
+        if !self.reaction {
+            self.loads.clear();
+        }
+        let solution = solve_loaded_hand(
             &self.model,
             self.drive.current(),
+            &self.loads,
             &self.angles,
             &self.solver,
         );
+        // The tissue's part of the contact torque (the barriers' is exact, not measured).
+        self.balanced.clear();
+        for (digit, load) in self.model.digits.iter().zip(&self.loads) {
+            self.balanced
+                .push(load.torque_at(&digit_angles(digit, &solution.angles)));
+        }
         self.angles = solution.angles;
         self.previous.clone_from(&self.poses);
         pose_hand(&self.model, &self.angles, &mut self.poses);
@@ -179,16 +212,45 @@ impl HandSimulation {
     }
 
     /// Stage 3: steps the soft tissue by `dt` (s) from the previous bone poses to the current
-    /// ones. Zero stats for a hand without tissue.
+    /// ones, then gathers its contacts' [`loads`](Self::loads) on the digits if the
+    /// [`reaction`](Self::reaction) is on. Zero stats for a hand without tissue.
     pub fn tissue(&mut self, dt: f64, options: &TissueStepOptions) -> TissueStepStats {
         let stats = self
             .tissue
             .as_mut()
             .map(|t| t.step(&self.previous, &self.poses, dt, options))
             .unwrap_or_default();
+        self.gather_reaction();
         self.timings.collision_us = stats.collision_us;
         self.timings.deformation_us = stats.deformation_us;
         stats
+    }
+
+    /// The contacts' reaction on the joints, for the next equilibrium, and how far it is from
+    /// the torque the last one balanced.
+    fn gather_reaction(&mut self) {
+        let Some(tissue) = self.tissue.as_ref().filter(|_| self.reaction) else {
+            // Off, nothing is gathered: the step is the paper's, bit for bit.
+            self.loads.clear();
+            self.reaction_residual = 0.0;
+            return;
+        };
+        gather_contact_loads(
+            &self.model,
+            tissue,
+            &self.poses,
+            &self.angles,
+            &mut self.reaction_scratch,
+            &mut self.loads,
+        );
+        let mut residual: f64 = 0.0;
+        for (k, load) in self.loads.iter().enumerate() {
+            let balanced = self.balanced.get(k).copied().unwrap_or_default();
+            for (measured, used) in load.torque.iter().zip(balanced) {
+                residual = residual.max((measured - used).abs());
+            }
+        }
+        self.reaction_residual = residual;
     }
 
     /// Stage 4: places the skin over the bones and the deformed tissue, re-anchoring it if the

@@ -3,12 +3,13 @@
 //! For each digit the joint angles `a` minimise
 //!
 //! ```text
-//! E(a) = ½ Σᵢ kᵢ (aᵢ − restᵢ)²  −  Σₜ fₜ eₜ(a)  −  Σₛ mₛ g·cₛ(a)
+//! E(a) = ½ Σᵢ kᵢ (aᵢ − restᵢ)²  −  Σₜ fₜ eₜ(a)  −  Σₛ mₛ g·cₛ(a)  +  E_c(a)
 //! ```
 //!
 //! within the box `lo ≤ a ≤ hi`, where `eₜ(a) = Σᵢ ∫₀^aᵢ rₜᵢ(θ) dθ` is the excursion of tendon `t`
 //! (so `∂eₜ/∂aᵢ = rₜᵢ(aᵢ)`, the moment arm), and the last term is the optional gravity
-//! potential of the segment masses. The minimiser is found by Bertsekas' projected Newton
+//! potential of the segment masses. `E_c` is the optional contact load of the digit's tissue,
+//! linearised about the angles it was measured at ([`DigitLoad`]). The minimiser is found by Bertsekas' projected Newton
 //! method, which identifies the active bounds exactly. At the solution the KKT conditions
 //! hold: `∇E = μ_lo − μ_hi`, `μ ≥ 0`, and a multiplier is non-zero only on its bound. The
 //! multipliers are the torques (N·m) the joint limits carry.
@@ -21,6 +22,7 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::anatomy::{Digit, DigitModel, HandModel, Side, TendonKind};
 
+use super::contact_load::DigitLoad;
 use super::kinematics::{MAX_DOFS, digit_angles, digit_kinematics};
 use super::tables::{AngleTable, ForceTable};
 
@@ -31,7 +33,8 @@ type Mat4 = SMatrix<f64, MAX_DOFS, MAX_DOFS>;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolverOptions {
     /// Convergence tolerance on the projected gradient, expressed as an angle (rad): the
-    /// solver stops when every KKT residual is below `tolerance × kᵢ` (N·m).
+    /// solver stops when every KKT residual is below `tolerance × k` (N·m), `k` the smallest
+    /// joint stiffness, or with a contact load the stiffest DOF's.
     pub tolerance: f64,
     /// Most Newton iterations per digit.
     pub max_iterations: u32,
@@ -61,6 +64,9 @@ pub struct DigitSolution {
     pub upper_multiplier: [f64; MAX_DOFS],
     /// Net torque the tendons (and gravity) apply at each DOF at the solution (N·m).
     pub drive_torque: [f64; MAX_DOFS],
+    /// Torque the tissue's contacts apply at each DOF at the solution (N·m), from the
+    /// linearised load; zero without one.
+    pub contact_torque: [f64; MAX_DOFS],
     /// Newton iterations used.
     pub iterations: u32,
     /// Largest KKT residual at the solution (N·m): stationarity on free DOFs, and a
@@ -79,6 +85,8 @@ pub struct HandSolution {
     pub limit_torque: AngleTable,
     /// Net tendon (and gravity) torque at each DOF (N·m).
     pub drive_torque: AngleTable,
+    /// Torque of the tissue's contacts at each DOF (N·m), zero where nothing touches.
+    pub contact_torque: AngleTable,
     /// Newton iterations, summed over digits.
     pub iterations: u32,
     /// Largest KKT residual over all digits (N·m).
@@ -92,6 +100,7 @@ struct DigitEnergy<'a> {
     model: &'a DigitModel,
     forces: [f64; TendonKind::COUNT],
     gravity: Option<DVec3>,
+    load: Option<&'a DigitLoad>,
     n: usize,
 }
 
@@ -121,7 +130,29 @@ impl DigitEnergy<'_> {
                 e -= seg.mass * g.dot(centre);
             }
         }
+        if let Some(load) = self.load {
+            let arr = to_array(a);
+            let tau = load.torque_at(&arr);
+            // E_c = −τ₀·d + ½ dᵀKd = −½ (τ₀ + τ(a))·d with d = a − a₀.
+            for j in 0..self.n {
+                e -= 0.5 * (load.torque[j] + tau[j]) * (arr[j] - load.at[j]);
+            }
+            e += load.barrier_energy(&arr);
+        }
         e
+    }
+
+    /// The contact torque at `a` (N·m), zero without a load.
+    fn contact_torque(&self, a: &Vec4) -> Vec4 {
+        match self.load {
+            Some(load) => {
+                let arr = to_array(a);
+                let mut tau = load.torque_at(&arr);
+                load.add_barrier_terms(&arr, &mut tau, &mut [[0.0; MAX_DOFS]; MAX_DOFS]);
+                Vec4::from_fn(|j, _| if j < self.n { tau[j] } else { 0.0 })
+            }
+            None => Vec4::zeros(),
+        }
     }
 
     /// Net drive torque τ(a) = Σₜ fₜ rₜ(a) + gravity torque, so ∇E = k(a − rest) − τ.
@@ -164,7 +195,7 @@ impl DigitEnergy<'_> {
     }
 
     fn gradient(&self, a: &Vec4) -> Vec4 {
-        let mut g = -self.drive_torque(a);
+        let mut g = -self.drive_torque(a) - self.contact_torque(a);
         for (j, dof) in self.model.dofs.iter().enumerate().take(self.n) {
             g[j] += dof.stiffness * (a[j] - dof.rest_angle);
         }
@@ -180,6 +211,15 @@ impl DigitEnergy<'_> {
             let f = self.forces[t.kind.index()];
             for (j, arm) in t.moment_arms.iter().enumerate().take(self.n) {
                 h[(j, j)] -= f * arm.r1;
+            }
+        }
+        if let Some(load) = self.load {
+            let mut k = load.stiffness;
+            load.add_barrier_terms(&to_array(a), &mut [0.0; MAX_DOFS], &mut k);
+            for i in 0..self.n {
+                for j in 0..self.n {
+                    h[(i, j)] += k[i][j];
+                }
             }
         }
         if let Some(g) = self.gravity {
@@ -236,11 +276,23 @@ pub fn solve_digit(
     start: &[f64; MAX_DOFS],
     options: &SolverOptions,
 ) -> DigitSolution {
+    solve_loaded_digit(model, forces, None, start, options)
+}
+
+/// [`solve_digit`] with the contact load `load` of the digit's tissue in the energy.
+pub fn solve_loaded_digit(
+    model: &DigitModel,
+    forces: &[f64; TendonKind::COUNT],
+    load: Option<&DigitLoad>,
+    start: &[f64; MAX_DOFS],
+    options: &SolverOptions,
+) -> DigitSolution {
     let n = model.dofs.len().min(MAX_DOFS);
     let energy = DigitEnergy {
         model,
         forces: *forces,
         gravity: options.gravity,
+        load: load.filter(|l| !l.is_empty()),
         n,
     };
     let lo = Vec4::from_fn(|j, _| model.dofs.get(j).map_or(0.0, |d| d.limits.min));
@@ -251,11 +303,21 @@ pub fn solve_digit(
         .iter()
         .map(|d| d.stiffness)
         .fold(f64::INFINITY, f64::min);
-    let tol = options.tolerance * if k_min.is_finite() { k_min } else { 1.0 };
-
     let mut a = project(Vec4::from_fn(|j, _| {
         if start[j].is_finite() { start[j] } else { 0.0 }
     }));
+    // A contact load stiffens the digit by up to 10³ × its joints; the residual is taken
+    // against the stiffest DOF so the tolerance stays an angle.
+    let k_scale = match energy.load {
+        Some(_) => energy
+            .hessian(&a)
+            .diagonal()
+            .iter()
+            .take(n)
+            .fold(k_min, |m, &h| m.max(h)),
+        None => k_min,
+    };
+    let tol = options.tolerance * if k_scale.is_finite() { k_scale } else { 1.0 };
     let mut g = energy.gradient(&a);
     let mut residual = kkt_residual(model, n, &a, &g);
     let mut iterations = 0;
@@ -305,12 +367,18 @@ pub fn solve_digit(
             }
         }
         let e0 = energy.value(&a);
+        // Near the solution the decrease falls below the energy's rounding (a stiff contact
+        // load makes it so at 1e-10 rad): a step within it is as good as any.
+        let rounding = match energy.load {
+            Some(_) => 1e-13 * e0.abs().max(1e-9),
+            None => 0.0,
+        };
         let mut alpha = 1.0;
         let mut accepted = None;
         while alpha > 1e-12 {
             let trial = project(a + d * alpha);
             let decrease = g.dot(&(trial - a));
-            if energy.value(&trial) <= e0 + 1e-4 * decrease {
+            if energy.value(&trial) <= e0 + 1e-4 * decrease + rounding {
                 accepted = Some(trial);
                 break;
             }
@@ -325,6 +393,7 @@ pub fn solve_digit(
     }
 
     let tau = energy.drive_torque(&a);
+    let contact = energy.contact_torque(&a);
     let mut solution = DigitSolution {
         iterations,
         kkt_residual: residual,
@@ -334,6 +403,7 @@ pub fn solve_digit(
     for j in 0..n {
         solution.angles[j] = a[j];
         solution.drive_torque[j] = tau[j];
+        solution.contact_torque[j] = contact[j];
         if a[j] <= lo[j] {
             solution.lower_multiplier[j] = g[j].max(0.0);
         } else if a[j] >= hi[j] {
@@ -351,6 +421,18 @@ pub fn solve_hand(
     warm: &AngleTable,
     options: &SolverOptions,
 ) -> HandSolution {
+    solve_loaded_hand(model, forces, &[], warm, options)
+}
+
+/// [`solve_hand`] with each digit's contact load, indexed by [`Digit::index`] (missing
+/// entries are no load).
+pub fn solve_loaded_hand(
+    model: &HandModel,
+    forces: &ForceTable,
+    loads: &[DigitLoad],
+    warm: &AngleTable,
+    options: &SolverOptions,
+) -> HandSolution {
     let mut opts = *options;
     if model.side == Side::Left {
         opts.gravity = opts.gravity.map(|g| DVec3::new(g.x, g.y, -g.z));
@@ -361,12 +443,19 @@ pub fn solve_hand(
     };
     for (d, digit) in model.digits.iter().zip(Digit::ALL) {
         let row = digit.index();
-        let s = solve_digit(d, &forces[row], &digit_angles(d, warm), &opts);
+        let s = solve_loaded_digit(
+            d,
+            &forces[row],
+            loads.get(row),
+            &digit_angles(d, warm),
+            &opts,
+        );
         for (j, dof) in d.dofs.iter().enumerate().take(MAX_DOFS) {
             let k = dof.kind.index();
             out.angles[row][k] = s.angles[j];
             out.limit_torque[row][k] = s.lower_multiplier[j] - s.upper_multiplier[j];
             out.drive_torque[row][k] = s.drive_torque[j];
+            out.contact_torque[row][k] = s.contact_torque[j];
         }
         out.iterations += s.iterations;
         out.kkt_residual = out.kkt_residual.max(s.kkt_residual);

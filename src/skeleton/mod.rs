@@ -1,13 +1,18 @@
 //! The bone structure: forward kinematics, the tendon-to-torque map, the quasi-static
 //! equilibrium solver and force transitions (paper §2). Plain Rust, no ECS.
 
+mod contact_load;
 mod equilibrium;
 mod kinematics;
 mod presets;
 mod tables;
 mod transition;
 
-pub use equilibrium::{DigitSolution, HandSolution, SolverOptions, solve_digit, solve_hand};
+pub use contact_load::{BARRIER_STIFFNESS, Barrier, DigitLoad, MAX_BARRIERS};
+pub use equilibrium::{
+    DigitSolution, HandSolution, SolverOptions, solve_digit, solve_hand, solve_loaded_digit,
+    solve_loaded_hand,
+};
 pub use kinematics::{
     BoneId, BonePose, DigitKinematics, MAX_DOFS, MAX_PHALANGES, bone_layout, digit_angles,
     digit_kinematics, fixed_bone_pose, frame_rotation, local_axis, metacarpal_pose, pose_hand,

@@ -23,7 +23,7 @@ pub use mesh::{
 };
 pub use part::TissuePart;
 pub use shapes::{TissueShape, tissue_shapes};
-pub use springs::spring_forces;
+pub use springs::{elastic_forces, spring_forces};
 pub use system::{MAX_COLLISION_SUBSTEPS, TissueSystem};
 pub use validate::{MAX_RESOLUTION, TissueError};
 pub use volume::{VolumeWorkspace, restore_volume, restore_volume_and_velocity};

@@ -6,6 +6,16 @@ use super::mesh::TissueMesh;
 
 /// Adds the spring and damping forces (N) at `x`, `v` into `f` (which is zeroed first).
 pub fn spring_forces(mesh: &TissueMesh, x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {
+    forces(mesh, x, Some(v), f);
+}
+
+/// The springs' elastic forces alone (N) at `x`, into `f` (zeroed first): what a node at rest
+/// must be held against, without the damping of its motion.
+pub fn elastic_forces(mesh: &TissueMesh, x: &[DVec3], f: &mut [DVec3]) {
+    forces(mesh, x, None, f);
+}
+
+fn forces(mesh: &TissueMesh, x: &[DVec3], v: Option<&[DVec3]>, f: &mut [DVec3]) {
     f.fill(DVec3::ZERO);
     for s in &mesh.springs {
         let (a, b) = (s.a as usize, s.b as usize);
@@ -16,7 +26,8 @@ pub fn spring_forces(mesh: &TissueMesh, x: &[DVec3], v: &[DVec3], f: &mut [DVec3
             continue;
         }
         let u = d / l;
-        let magnitude = s.stiffness * (l - s.rest_length) + s.damping * (v[b] - v[a]).dot(u);
+        let damping = v.map_or(0.0, |v| s.damping * (v[b] - v[a]).dot(u));
+        let magnitude = s.stiffness * (l - s.rest_length) + damping;
         let force = u * magnitude;
         f[a] += force;
         f[b] -= force;

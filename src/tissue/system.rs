@@ -196,6 +196,21 @@ impl TissueSystem {
         e
     }
 
+    /// The deepest dent in the tissue (m): the largest distance of a surface node from its
+    /// rest place on its bone. The pulps' compression where they press on something.
+    pub fn deepest_dent(&self) -> f64 {
+        self.parts
+            .iter()
+            .flat_map(|p| {
+                let m = &p.mesh;
+                m.positions[..m.surface_count]
+                    .iter()
+                    .zip(&m.rest)
+                    .map(|(x, r)| x.distance(*r))
+            })
+            .fold(0.0, f64::max)
+    }
+
     /// Wakes every mesh, so the next step integrates them all (for measurements).
     pub fn wake(&mut self) {
         for p in &mut self.parts {

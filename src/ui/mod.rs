@@ -98,6 +98,10 @@ fn panel(
                             );
                         }
                     });
+                ui.checkbox(
+                    &mut settings.tissue_reaction,
+                    "contacts push the joints (objects stop the bones)",
+                );
                 let mut v = *view;
                 ui.horizontal(|ui| {
                     ui.label("show:");

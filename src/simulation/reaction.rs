@@ -1,0 +1,184 @@
+//! The tissue's reaction on the joints: the forces the contacts put on each digit's pulps,
+//! gathered into the [`DigitLoad`] its next equilibrium solves with.
+//!
+//! Each contact node's force is its quasi-static one, −(elastic spring force at the node):
+//! what holds the deformed pulp where it is. The constraint forces of the integration would
+//! also carry the node's inertia, impulses of up to 168 N when a pin jumps mid-motion (issue
+//! 12's note), which the quasi-static skeleton must not feel; at rest the two are equal.
+//!
+//! The stiffness of each contact along its force is twice its secant stiffness
+//! `|f| / |x − x_rest|` (the tissue stiffens as it is pressed, so the tangent exceeds the
+//! secant), capped by the sum of the node's spring stiffnesses (the stiffest it can be).
+
+use glam::DVec3;
+
+use crate::anatomy::{HandModel, Side};
+use crate::skeleton::{
+    AngleTable, BoneId, BonePose, DigitLoad, MAX_DOFS, digit_angles, digit_kinematics, pose_of,
+};
+use crate::tissue::{TissueSystem, elastic_forces};
+
+/// How much stiffer than its secant a contact is taken to be.
+const SECANT_SAFETY: f64 = 2.0;
+
+/// Tissue that stays between a bone and a rigid object however hard the finger presses (m):
+/// the pulp squeezed to this is as far as the bone goes.
+pub const BONE_CLEARANCE: f64 = 1.5e-3;
+
+/// How far from an object a bone gets a barrier (m, beyond the clearance): farther than a
+/// finger moves in a step, so the barrier is there before the bone arrives.
+const BARRIER_WINDOW: f64 = 0.015;
+
+/// Where along each phalanx the barriers sample its axis (fractions of its length).
+const BARRIER_SAMPLES: [f64; 4] = [0.2, 0.45, 0.7, 0.95];
+
+/// Reused buffers of [`gather_contact_loads`].
+#[derive(Default)]
+pub struct ReactionScratch {
+    forces: Vec<DVec3>,
+    node_stiffness: Vec<f64>,
+}
+
+/// Mirrors a hand-frame vector of a left hand into the right-hand frame the equilibrium is
+/// solved in (an identity for a right hand).
+fn to_model_frame(side: Side, v: DVec3) -> DVec3 {
+    match side {
+        Side::Right => v,
+        Side::Left => DVec3::new(v.x, v.y, -v.z),
+    }
+}
+
+/// Gathers the contact load of every digit of `model` from `tissue` at the bone poses
+/// `poses` and joint angles `angles` (rad) into `out` (indexed by `Digit::index`, resized).
+pub fn gather_contact_loads(
+    model: &HandModel,
+    tissue: &TissueSystem,
+    poses: &[BonePose],
+    angles: &AngleTable,
+    scratch: &mut ReactionScratch,
+    out: &mut Vec<DigitLoad>,
+) {
+    out.clear();
+    out.resize(model.digits.len(), DigitLoad::default());
+    for (row, digit) in model.digits.iter().enumerate() {
+        out[row].at = digit_angles(digit, angles);
+    }
+    gather_barriers(model, tissue, out);
+    let phalanx = |q: usize| match tissue.parts.get(q).and_then(|p| p.id) {
+        Some(BoneId::Phalanx(d, s)) => Some((d.index(), s)),
+        _ => None,
+    };
+    for (p, part) in tissue.parts.iter().enumerate() {
+        if !part.constraints.iter().any(|c| c.is_contact()) {
+            continue;
+        }
+        let (Some(pose), Some(surface)) = (
+            Some(pose_of(poses, part.bone)),
+            tissue.collision.surfaces.get(p),
+        ) else {
+            continue;
+        };
+        let mesh = &part.mesh;
+        scratch.forces.resize(mesh.node_count(), DVec3::ZERO);
+        elastic_forces(mesh, &mesh.positions, &mut scratch.forces);
+        scratch.node_stiffness.clear();
+        scratch.node_stiffness.resize(mesh.node_count(), 0.0);
+        for s in &mesh.springs {
+            scratch.node_stiffness[s.a as usize] += s.stiffness;
+            scratch.node_stiffness[s.b as usize] += s.stiffness;
+        }
+        let this = phalanx(p);
+        for (i, c) in part.constraints.iter().enumerate() {
+            if !c.is_contact() {
+                continue;
+            }
+            // A node held on another mesh pushes that mesh back (a pinned contact is held on
+            // one side only); a node on an object pushes nothing of the hand.
+            let other = surface.resting_surface(i).and_then(phalanx);
+            if this.is_none() && other.is_none() {
+                continue;
+            }
+            let reaction = -scratch.forces[i];
+            let dent = mesh.positions[i].distance(mesh.rest[i]);
+            let secant = if dent > 0.0 {
+                reaction.length() / dent
+            } else {
+                f64::INFINITY
+            };
+            let stiffness = (SECANT_SAFETY * secant).min(scratch.node_stiffness[i]);
+            let point = to_model_frame(model.side, pose.transform_point(mesh.positions[i]));
+            let force = to_model_frame(model.side, pose.rotation * reaction);
+            let mut add = |(d, s): (usize, usize), reacting: Option<usize>, force: DVec3| {
+                let (Some(digit), Some(load)) = (model.digits.get(d), out.get_mut(d)) else {
+                    return;
+                };
+                let mut segments = [usize::MAX; MAX_DOFS];
+                for (slot, dof) in segments.iter_mut().zip(&digit.dofs) {
+                    *slot = dof.segment;
+                }
+                load.add_point_force(
+                    &digit_kinematics(digit, &load.at),
+                    &segments[..digit.dofs.len().min(MAX_DOFS)],
+                    (s, reacting),
+                    point,
+                    force,
+                    stiffness,
+                );
+            };
+            match (this, other) {
+                (Some(a), Some(b)) if a.0 == b.0 => add(a, Some(b.1), force),
+                (a, b) => {
+                    if let Some(a) = a {
+                        add(a, None, force);
+                    }
+                    if let Some(b) = b {
+                        add(b, None, -force);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The rigid objects near each phalanx's axis, as barriers (see [`DigitLoad::add_barrier`]).
+fn gather_barriers(model: &HandModel, tissue: &TissueSystem, out: &mut [DigitLoad]) {
+    if tissue.objects().is_empty() {
+        return;
+    }
+    for (digit, load) in model.digits.iter().zip(out.iter_mut()) {
+        let kinematics = digit_kinematics(digit, &load.at);
+        let mut segments = [usize::MAX; MAX_DOFS];
+        for (slot, dof) in segments.iter_mut().zip(&digit.dofs) {
+            *slot = dof.segment;
+        }
+        let segments = &segments[..digit.dofs.len().min(MAX_DOFS)];
+        for (s, phalanx) in digit
+            .phalanges
+            .iter()
+            .enumerate()
+            .take(kinematics.bone_count - 1)
+        {
+            let keep = phalanx.radius + BONE_CLEARANCE;
+            for f in BARRIER_SAMPLES {
+                let point =
+                    kinematics.bones[1 + s].transform_point(DVec3::X * (f * phalanx.length));
+                let in_hand = to_model_frame(model.side, point);
+                for object in tissue.objects() {
+                    let Some(touch) =
+                        object.touch(&object.pose(), in_hand, keep + BARRIER_WINDOW, None)
+                    else {
+                        continue;
+                    };
+                    load.add_barrier(
+                        &kinematics,
+                        segments,
+                        s,
+                        point,
+                        to_model_frame(model.side, touch.normal),
+                        touch.distance - keep,
+                    );
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,324 @@
+//! The tissue's reaction on the joints: contact torques are the virtual work of the contact
+//! forces (Jᵀf), the staggered coupling of equilibrium and contacts converges to the exact
+//! balance of tendons, joint stiffness and contact, rigid objects stop the bones, and a power
+//! grasp of a fixed 60 mm ball stops short of the fist's limits with the tissue intact.
+
+use bevy_hand::anatomy::{Digit, DofKind, HandModel, TendonKind};
+use bevy_hand::collision::ContactObject;
+use bevy_hand::simulation::HandSimulation;
+use bevy_hand::simulation::reaction::BONE_CLEARANCE;
+use bevy_hand::skeleton::{
+    AngleTable, BonePose, DigitLoad, ForceTable, MAX_DOFS, SolverOptions, digit_angles,
+    digit_kinematics, solve_loaded_hand,
+};
+use bevy_hand::tissue::{TissueConfig, TissueStepOptions};
+use glam::{DQuat, DVec3};
+use parry3d::shape::SharedShape;
+
+fn segments(model: &HandModel, digit: Digit) -> Vec<usize> {
+    model.digit(digit).dofs.iter().map(|d| d.segment).collect()
+}
+
+/// A point fixed on phalanx `segment` (its local frame), in the hand frame at `angles`.
+fn body_point(
+    model: &HandModel,
+    digit: Digit,
+    angles: &[f64; MAX_DOFS],
+    s: usize,
+    local: DVec3,
+) -> DVec3 {
+    digit_kinematics(model.digit(digit), angles).bones[1 + s].transform_point(local)
+}
+
+#[test]
+fn contact_torque_is_the_virtual_work_of_the_force() {
+    let model = HandModel::generic();
+    let digit = Digit::Index;
+    let d = model.digit(digit);
+    let angles = [0.4, 0.1, 0.6, 0.3];
+    let local = DVec3::new(0.01, -0.006, 0.002);
+    let force = DVec3::new(-0.3, 1.2, 0.4);
+    for s in 0..3 {
+        let mut load = DigitLoad {
+            at: angles,
+            ..Default::default()
+        };
+        let point = body_point(&model, digit, &angles, s, local);
+        load.add_point_force(
+            &digit_kinematics(d, &angles),
+            &segments(&model, digit),
+            (s, None),
+            point,
+            force,
+            0.0,
+        );
+        for j in 0..d.dofs.len() {
+            // τⱼ = f·∂p/∂aⱼ, by central differences of the forward kinematics.
+            let h = 1e-6;
+            let (mut up, mut down) = (angles, angles);
+            up[j] += h;
+            down[j] -= h;
+            let dp = (body_point(&model, digit, &up, s, local)
+                - body_point(&model, digit, &down, s, local))
+                / (2.0 * h);
+            let expected = force.dot(dp);
+            assert!(
+                (load.torque[j] - expected).abs() < 1e-8,
+                "segment {s} DOF {j}: {} against {expected} N·m",
+                load.torque[j]
+            );
+        }
+    }
+}
+
+#[test]
+fn a_contact_between_two_phalanxes_of_one_digit_turns_only_the_joints_between() {
+    let model = HandModel::generic();
+    let digit = Digit::Middle;
+    let d = model.digit(digit);
+    let angles = [0.5, 0.0, 1.2, 0.4];
+    let point = body_point(&model, digit, &angles, 1, DVec3::new(0.002, -0.007, 0.0));
+    let mut load = DigitLoad::default();
+    // The middle phalanx's pulp pushed by the proximal one's in the flexion crease.
+    load.add_point_force(
+        &digit_kinematics(d, &angles),
+        &segments(&model, digit),
+        (1, Some(0)),
+        point,
+        DVec3::new(0.5, 0.8, 0.0),
+        100.0,
+    );
+    for (j, dof) in d.dofs.iter().enumerate() {
+        let between = dof.segment == 1;
+        assert_eq!(
+            load.torque[j] != 0.0,
+            between,
+            "{:?}: {} N·m",
+            dof.kind,
+            load.torque[j]
+        );
+    }
+}
+
+/// The fingertip pushed on by a linear spring along −Y from the plane `y = plane` (N/m):
+/// the contact law the coupling test closes the loop with.
+fn plane_force(tip: DVec3, plane: f64, k: f64) -> DVec3 {
+    DVec3::Y * (k * (plane - tip.y)).max(0.0)
+}
+
+#[test]
+fn the_staggered_coupling_converges_to_the_exact_balance() {
+    // Index FDP flexes the finger into a stiff plane below its tip. Each "step" solves the
+    // equilibrium with the load measured at the last angles, as the simulation does; the
+    // fixed point must be a true equilibrium of tendons, joint stiffness and contact, reached
+    // geometrically.
+    let model = HandModel::generic();
+    let digit = Digit::Index;
+    let d = model.digit(digit);
+    let mut forces = ForceTable::default();
+    forces[digit.index()][TendonKind::Fdp.index()] = 4.0;
+    let options = SolverOptions::default();
+    let free = solve_loaded_hand(&model, &forces, &[], &AngleTable::default(), &options);
+    let free_tip = digit_kinematics(d, &digit_angles(d, &free.angles)).tip;
+    let rest_tip = digit_kinematics(d, &[0.0; MAX_DOFS]).tip;
+    // Halfway between the open tip and where the tendon alone would take it.
+    let plane = 0.5 * (free_tip.y + rest_tip.y);
+    let k = 2000.0;
+    let mut angles = AngleTable::default();
+    let mut loads = vec![DigitLoad::default(); model.digits.len()];
+    let mut residuals = Vec::new();
+    for _ in 0..60 {
+        let sol = solve_loaded_hand(&model, &forces, &loads, &angles, &options);
+        assert!(
+            sol.converged,
+            "step {}: KKT residual {} N·m after {} iterations",
+            residuals.len(),
+            sol.kkt_residual,
+            sol.iterations
+        );
+        angles = sol.angles;
+        let a = digit_angles(d, &angles);
+        let kin = digit_kinematics(d, &a);
+        let f = plane_force(kin.tip, plane, k);
+        let mut load = DigitLoad {
+            at: a,
+            ..Default::default()
+        };
+        let last = d.phalanges.len() - 1;
+        // The tangent stiffness of the plane, as the simulation's secant estimate would give
+        // for a linear law (times its safety factor of 2).
+        load.add_point_force(
+            &kin,
+            &segments(&model, digit),
+            (last, None),
+            kin.tip,
+            f,
+            2.0 * k,
+        );
+        let balanced = digit_angles(d, &sol.contact_torque);
+        residuals.push(
+            load.torque
+                .iter()
+                .zip(balanced)
+                .map(|(m, b)| (m - b).abs())
+                .fold(0.0, f64::max),
+        );
+        loads[digit.index()] = load;
+    }
+    // Stationarity of the full energy at the fixed point: k(a − rest) − τ_tendon − Jᵀf = 0
+    // on free DOFs.
+    let a = digit_angles(d, &angles);
+    let kin = digit_kinematics(d, &a);
+    let f = plane_force(kin.tip, plane, k);
+    assert!(f.y > 0.1, "the plane holds the finger: {f} N");
+    let final_sol = solve_loaded_hand(&model, &forces, &loads, &angles, &options);
+    for (j, dof) in d.dofs.iter().enumerate() {
+        let row = digit.index();
+        let kind = dof.kind.index();
+        let angle = a[j];
+        if angle <= dof.limits.min || angle >= dof.limits.max {
+            continue;
+        }
+        let contact = (kin.tip - kin.pivots[j]).cross(f).dot(kin.axes[j]);
+        let imbalance =
+            dof.stiffness * (angle - dof.rest_angle) - final_sol.drive_torque[row][kind] - contact;
+        assert!(
+            imbalance.abs() < 1e-6,
+            "{:?}: imbalance {imbalance} N·m",
+            dof.kind
+        );
+    }
+    assert!(
+        (kin.tip.y - plane).abs() < 2e-3,
+        "the tip rests on the plane: {} against {plane} m",
+        kin.tip.y
+    );
+    println!(
+        "coupling residuals (N·m): {:?}",
+        residuals
+            .iter()
+            .map(|r| format!("{r:.1e}"))
+            .collect::<Vec<_>>()
+    );
+    assert!(residuals[59] < 1e-9, "converged: {:e} N·m", residuals[59]);
+    assert!(
+        residuals[20] < 1e-3 * residuals[1].max(1e-12),
+        "geometric: {:e} after 20 steps from {:e}",
+        residuals[20],
+        residuals[1]
+    );
+}
+
+fn flexors(fdp: f64, fds: f64) -> ForceTable {
+    let mut forces = ForceTable::default();
+    for digit in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little] {
+        forces[digit.index()][TendonKind::Ext.index()] = 0.5;
+        forces[digit.index()][TendonKind::Fdp.index()] = fdp;
+        forces[digit.index()][TendonKind::Fds.index()] = fds;
+    }
+    forces[Digit::Thumb.index()][TendonKind::Fpl.index()] = 1.0;
+    forces[Digit::Thumb.index()][TendonKind::Epl.index()] = 0.2;
+    forces
+}
+
+/// A hand with tissue and a fixed 60 mm ball in its palm (the power-grasp scenario's), the
+/// fingers closing on it over 0.4 s and held to 1.5 s: the deepest tissue dent (m), the
+/// largest penetration (m) and volume error, the final angles and the simulation.
+fn grasp(reaction: bool) -> (f64, f64, f64, HandSimulation) {
+    let mut sim = HandSimulation::new(HandModel::generic(), None);
+    sim.reaction = reaction;
+    sim.set_tissue(Some(&TissueConfig::default())).unwrap();
+    let ball = ContactObject::new(
+        SharedShape::ball(0.03),
+        BonePose {
+            rotation: DQuat::IDENTITY,
+            translation: DVec3::new(0.08, -0.055, 0.005),
+        },
+    )
+    .unwrap();
+    sim.tissue.as_mut().unwrap().add_object(ball);
+    sim.drive.retarget(&flexors(3.0, 2.0), 0.4).unwrap();
+    let options = TissueStepOptions::default();
+    let (mut dent, mut pen, mut vol): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    for _ in 0..150 {
+        let (solution, stats) = sim.step(0.01, &options);
+        assert!(
+            solution.converged,
+            "KKT residual {} N·m",
+            solution.kkt_residual
+        );
+        dent = dent.max(sim.tissue.as_ref().unwrap().deepest_dent());
+        pen = pen.max(stats.max_penetration_after);
+        vol = vol.max(stats.max_volume_error);
+    }
+    (dent, pen, vol, sim)
+}
+
+#[test]
+fn a_power_grasp_of_a_fixed_ball_stops_short_of_the_limits_with_the_tissue_whole() {
+    let (dent, pen, vol, sim) = grasp(true);
+    let (dent_off, _, vol_off, _) = grasp(false);
+    println!(
+        "with the reaction: dent {:.2} mm, penetration {:.4} mm, volume error {vol:.1e}; \
+         without: dent {:.2} mm, volume error {vol_off:.1e}",
+        dent * 1e3,
+        pen * 1e3,
+        dent_off * 1e3
+    );
+    let model = &sim.model;
+    let ball = DVec3::new(0.08, -0.055, 0.005);
+    let mut touching = 0;
+    for digit in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little] {
+        let d = model.digit(digit);
+        let a = digit_angles(d, &sim.angles);
+        let mcp = a[d
+            .dofs
+            .iter()
+            .position(|x| x.kind == DofKind::McpFlexion)
+            .unwrap()];
+        let limit = d
+            .dofs
+            .iter()
+            .find(|x| x.kind == DofKind::McpFlexion)
+            .unwrap()
+            .limits
+            .max;
+        assert!(
+            mcp < limit - 0.2,
+            "{digit:?} MCP {:.0}° stops short of its limit {:.0}°",
+            mcp.to_degrees(),
+            limit.to_degrees()
+        );
+        // No bone axis inside the ball by more than the clearance it keeps, with 1 mm slack.
+        let kin = digit_kinematics(d, &a);
+        for (s, ph) in d.phalanges.iter().enumerate() {
+            for f in [0.25, 0.5, 0.75, 1.0] {
+                let p = kin.bones[1 + s].transform_point(DVec3::X * (f * ph.length));
+                let gap = p.distance(ball) - 0.03 - ph.radius;
+                assert!(
+                    gap > BONE_CLEARANCE - 1e-3,
+                    "{digit:?} phalanx {s}: bone {:.2} mm off the ball",
+                    gap * 1e3
+                );
+                if gap < BONE_CLEARANCE + 1e-3 {
+                    touching += 1;
+                }
+            }
+        }
+    }
+    assert!(touching > 0, "the fingers close on the ball");
+    assert!(pen <= 0.05e-3, "penetration {} mm", pen * 1e3);
+    assert!(vol < 1e-2, "volume error {vol}");
+    assert!(
+        dent < 0.5 * dent_off,
+        "the reaction keeps the pulps whole: {:.1} mm against {:.1} mm without",
+        dent * 1e3,
+        dent_off * 1e3
+    );
+    assert!(sim.reaction_residual.is_finite());
+    // Without the reaction the bones drive into the ball and crush the pulps.
+    assert!(
+        vol_off > 10.0 * vol,
+        "volume error {vol_off} without the reaction"
+    );
+}
