@@ -202,6 +202,10 @@ struct ObjectSpec {
     /// `(static, kinetic)` friction coefficients; skin's by default.
     #[serde(default)]
     friction: Option<(f64, f64)>,
+    /// Its orientation as a rotation vector (rad, hand frame): axis times angle. A cylinder
+    /// or capsule's axis is its local Y.
+    #[serde(default)]
+    rotation: (f64, f64, f64),
 }
 
 /// Shapes a scenario can give an object (m).
@@ -259,6 +263,10 @@ impl ObjectSpec {
             return Err(format!(
                 "objects[{index}].path: give at least one (time, centre)"
             ));
+        }
+        let (x, y, z) = self.rotation;
+        if !(x.is_finite() && y.is_finite() && z.is_finite()) {
+            return Err(format!("objects[{index}].rotation: not finite"));
         }
         for (k, (t, c)) in self.path.iter().enumerate() {
             if !t.is_finite() || c.iter().any(|v| !v.is_finite()) {
@@ -487,8 +495,8 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
     if let Err(e) = sim.set_tissue(tissue.as_ref()) {
         fail(format!("{path}: settings: {e}"));
     }
-    let at = |centre: glam::DVec3| BonePose {
-        rotation: glam::DQuat::IDENTITY,
+    let at = |spec: &ObjectSpec, centre: glam::DVec3| BonePose {
+        rotation: glam::DQuat::from_scaled_axis(glam::DVec3::from(spec.rotation)),
         translation: centre,
     };
     for (i, spec) in scenario.objects.iter().enumerate() {
@@ -499,7 +507,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
                 "{path}: objects[{i}]: objects need tissue to touch"
             ));
         };
-        let mut object = ContactObject::new(spec.shape.shape(), at(spec.centre(0.0)))
+        let mut object = ContactObject::new(spec.shape.shape(), at(spec, spec.centre(0.0)))
             .unwrap_or_else(|e| fail(format!("{path}: objects[{i}]: {e}")));
         if let Some((st, kin)) = spec.friction {
             object
@@ -575,7 +583,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         if let Some(tissue) = sim.tissue.as_mut() {
             for (k, spec) in scenario.objects.iter().enumerate() {
                 // Where the object is at the end of this step.
-                let pose = at(spec.centre(time + scenario.dt));
+                let pose = at(spec, spec.centre(time + scenario.dt));
                 tissue
                     .move_object(k, pose)
                     .unwrap_or_else(|e| fail(format!("{path}: objects[{k}]: {e}")));

@@ -1,6 +1,7 @@
 //! Objects in a headless App: an entity with a `HandObject` and a transform pushes the
 //! hand's tissue, whichever way the hand is placed and turned, and gets the load; contact
-//! start and end are messages; despawning it lets the hand go on.
+//! start and end are messages; despawning it lets the hand go on; with the reaction on, it
+//! pushes the finger back.
 
 use std::time::Duration;
 
@@ -154,4 +155,74 @@ fn a_degenerate_object_is_left_out_and_the_hand_keeps_stepping() {
         app.world().get::<HandObjectLoad>(bad).is_none(),
         "the degenerate one is left out"
     );
+}
+
+#[test]
+fn with_the_reaction_on_a_ball_raised_under_the_fingertip_pushes_the_finger_back() {
+    let mut app = headless_app(Duration::from_millis(10), false);
+    app.world_mut()
+        .resource_mut::<HandSettings>()
+        .tissue_reaction = true;
+    let hand = app
+        .world_mut()
+        .spawn((Hand::default(), HandTissue::default(), Transform::default()))
+        .id();
+    for _ in 0..20 {
+        app.update();
+    }
+    let before = app.world().get::<JointAngles>(hand).unwrap().clone();
+    let (pulp, pulp_transform) = {
+        let world = app.world_mut();
+        let mut q = world.query::<(&SoftTissue, &Name, &GlobalTransform)>();
+        let (t, _, g) = q
+            .iter(world)
+            .find(|(t, n, _)| t.hand == hand && n.as_str().contains("index distal"))
+            .expect("the index distal pulp");
+        (*t, *g)
+    };
+    let lowest = tissue_surface_positions(app.world(), pulp)
+        .into_iter()
+        .map(|p| pulp_transform.transform_point(Vec3::from_array(p)))
+        .min_by(|a, b| a.y.total_cmp(&b.y))
+        .expect("nodes");
+    let radius = 0.01;
+    let below = |rise: f32| Transform::from_translation(lowest - Vec3::Y * (radius + 1e-3 - rise));
+    let ball = app
+        .world_mut()
+        .spawn((HandObject::new(SharedShape::ball(radius)), below(0.0)))
+        .id();
+    for step in 1..=60 {
+        let rise = (step as f32 * 0.1e-3).min(4e-3);
+        *app.world_mut().get_mut::<Transform>(ball).unwrap() = below(rise);
+        app.update();
+    }
+    let after = app.world().get::<JointAngles>(hand).unwrap().clone();
+    let (dip, mcp) = (
+        (Digit::Index, DofKind::Dip),
+        (Digit::Index, DofKind::McpFlexion),
+    );
+    let torque = after.contact_torque[mcp.0.index()][mcp.1.index()];
+    let load = *app.world().get::<HandObjectLoad>(ball).unwrap();
+    println!(
+        "index MCP {:.1}° → {:.1}°, DIP {:.1}° → {:.1}°, contact torque at the MCP {torque:.4} N·m, \
+         load on the ball {} N",
+        before.degrees(mcp.0, mcp.1),
+        after.degrees(mcp.0, mcp.1),
+        before.degrees(dip.0, dip.1),
+        after.degrees(dip.0, dip.1),
+        load.force
+    );
+    assert!(torque < 0.0, "the ball extends the MCP: {torque} N·m");
+    assert!(
+        after.get(mcp.0, mcp.1) < before.get(mcp.0, mcp.1) - 0.01,
+        "the finger is pushed back"
+    );
+    assert!(
+        load.force.y < 0.0,
+        "the hand pushes the ball down: {}",
+        load.force
+    );
+    for row in after.angles.iter().chain(after.contact_torque.iter()) {
+        assert!(row.iter().all(|v| v.is_finite()));
+    }
 }

@@ -209,6 +209,63 @@ fn the_staggered_coupling_converges_to_the_exact_balance() {
     );
 }
 
+#[test]
+fn a_barrier_stops_the_finger_and_its_push_is_the_contact_torque() {
+    // Index FDP into a plane barrier under the middle of its distal phalanx, no tissue: the
+    // bone stops within the barrier's give, and the force the barrier reports on the object
+    // is, through Jᵀ, the contact torque the equilibrium balanced (Newton's third law).
+    let model = HandModel::generic();
+    let digit = Digit::Index;
+    let d = model.digit(digit);
+    let mut forces = ForceTable::default();
+    forces[digit.index()][TendonKind::Fdp.index()] = 6.0;
+    let options = SolverOptions::default();
+    let segs = segments(&model, digit);
+    let at = [0.3, 0.0, 0.4, 0.3];
+    let kin = digit_kinematics(d, &at);
+    let last = d.phalanges.len() - 1;
+    let point = kin.bones[1 + last].transform_point(DVec3::X * (0.5 * d.phalanges[last].length));
+    let normal = DVec3::Y;
+    let mut load = DigitLoad {
+        at,
+        ..Default::default()
+    };
+    load.add_barrier(&kin, &segs, (last, 0), point, normal, 0.002);
+    let mut loads = vec![DigitLoad::default(); model.digits.len()];
+    loads[digit.index()] = load;
+    let mut warm = AngleTable::default();
+    for (j, dof) in d.dofs.iter().enumerate() {
+        warm[digit.index()][dof.kind.index()] = at[j];
+    }
+    let free = solve_loaded_hand(&model, &forces, &[], &warm, &options);
+    let sol = solve_loaded_hand(&model, &forces, &loads, &warm, &options);
+    assert!(sol.converged, "KKT residual {} N·m", sol.kkt_residual);
+    let a = digit_angles(d, &sol.angles);
+    let (object, on_object, _) = load.barrier_forces(&a).next().unwrap();
+    assert_eq!(object, 0);
+    assert!(
+        on_object.y < -0.5,
+        "the bone pushes the object: {on_object} N"
+    );
+    let a_free = digit_angles(d, &free.angles);
+    assert!(a[0] < a_free[0], "the barrier holds the MCP back");
+    let contact = digit_angles(d, &sol.contact_torque);
+    for (j, &s) in segs.iter().enumerate() {
+        let expected = if s <= last {
+            (point - kin.pivots[j]).cross(-on_object).dot(kin.axes[j])
+        } else {
+            0.0
+        };
+        // The barrier is linear in the angles about `at`, so the push acts through the
+        // point's linearised motion: compare to first order in the step.
+        assert!(
+            (contact[j] - expected).abs() < 0.05 * expected.abs() + 1e-9,
+            "DOF {j}: contact torque {} against Jᵀf {expected} N·m",
+            contact[j]
+        );
+    }
+}
+
 fn flexors(fdp: f64, fds: f64) -> ForceTable {
     let mut forces = ForceTable::default();
     for digit in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little] {
@@ -307,6 +364,19 @@ fn a_power_grasp_of_a_fixed_ball_stops_short_of_the_limits_with_the_tissue_whole
         }
     }
     assert!(touching > 0, "the fingers close on the ball");
+    let ball_load = &sim.tissue.as_ref().unwrap().objects()[0];
+    println!(
+        "grasp: the hand pushes the ball with {:.3} N ({:.3} N·m about its centre), {} pulp \
+         nodes holding force; reaction residual {:.1e} N·m",
+        ball_load.force.length(),
+        ball_load.torque.length(),
+        ball_load.contacts,
+        sim.reaction_residual
+    );
+    assert!(
+        ball_load.force.length() > 0.1,
+        "the grasp force is reported"
+    );
     assert!(pen <= 0.05e-3, "penetration {} mm", pen * 1e3);
     assert!(vol < 1e-2, "volume error {vol}");
     assert!(

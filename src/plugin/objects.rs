@@ -124,7 +124,7 @@ pub(crate) fn sync_objects(
         &GlobalTransform,
         Option<&mut ObjectLinks>,
     )>,
-    objects: Query<(Entity, &HandObject, &GlobalTransform)>,
+    objects: Query<(Entity, &HandObject, Ref<GlobalTransform>)>,
 ) {
     for (hand, mut rig, hand_transform, links) in &mut hands {
         let Some(tissue) = rig.sim.tissue.as_mut() else {
@@ -148,7 +148,7 @@ pub(crate) fn sync_objects(
             }
         }
         for (entity, object, transform) in &objects {
-            let pose = relative_pose(hand_transform, transform);
+            let pose = relative_pose(hand_transform, &transform);
             match links.entities.iter().position(|&e| e == entity) {
                 Some(k) => {
                     if let Err(e) = tissue.move_object(k, pose) {
@@ -156,6 +156,10 @@ pub(crate) fn sync_objects(
                     }
                 }
                 None if links.rejected.contains(&entity) => {}
+                // Spawned since the last step: its global transform is propagated only after
+                // this stage, and taking the default would sweep the object in from the
+                // hand's origin through the tissue (it caught a pulp node with 490 N).
+                None if transform.is_added() => {}
                 None => {
                     let made = ContactObject::new(object.shape.0.clone(), pose)
                         .and_then(|mut o| o.set_friction(object.friction).map(|_| o));

@@ -21,7 +21,9 @@ use std::sync::Arc;
 
 use bevy_platform::time::Instant;
 
-use crate::anatomy::HandModel;
+use glam::DVec3;
+
+use crate::anatomy::{HandModel, Side};
 use crate::skeleton::{
     AngleTable, BonePose, DigitLoad, ForceTable, ForceTransition, HandSolution, MAX_DOFS,
     SolverOptions, bone_layout, digit_angles, pose_hand, solve_loaded_hand,
@@ -229,6 +231,21 @@ impl HandSimulation {
     /// The contacts' reaction on the joints, for the next equilibrium, and how far it is from
     /// the torque the last one balanced.
     fn gather_reaction(&mut self) {
+        if let Some(tissue) = self.tissue.as_mut().filter(|_| self.reaction) {
+            // The bones' push on the objects at the angles this step solved, before the loads
+            // are measured afresh.
+            let to_hand = |v: DVec3| match self.model.side {
+                Side::Right => v,
+                Side::Left => DVec3::new(v.x, v.y, -v.z),
+            };
+            for (digit, load) in self.model.digits.iter().zip(&self.loads) {
+                for (k, force, at) in load.barrier_forces(&digit_angles(digit, &self.angles)) {
+                    if force != DVec3::ZERO {
+                        tissue.add_object_load(k, to_hand(force), to_hand(at));
+                    }
+                }
+            }
+        }
         let Some(tissue) = self.tissue.as_ref().filter(|_| self.reaction) else {
             // Off, nothing is gathered: the step is the paper's, bit for bit.
             self.loads.clear();

@@ -163,7 +163,7 @@ fn gather_barriers(model: &HandModel, tissue: &TissueSystem, out: &mut [DigitLoa
                 let point =
                     kinematics.bones[1 + s].transform_point(DVec3::X * (f * phalanx.length));
                 let in_hand = to_model_frame(model.side, point);
-                for object in tissue.objects() {
+                for (k, object) in tissue.objects().iter().enumerate() {
                     let Some(touch) =
                         object.touch(&object.pose(), in_hand, keep + BARRIER_WINDOW, None)
                     else {
@@ -172,7 +172,7 @@ fn gather_barriers(model: &HandModel, tissue: &TissueSystem, out: &mut [DigitLoa
                     load.add_barrier(
                         &kinematics,
                         segments,
-                        s,
+                        (s, k),
                         point,
                         to_model_frame(model.side, touch.normal),
                         touch.distance - keep,

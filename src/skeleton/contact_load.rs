@@ -32,6 +32,12 @@ pub struct Barrier {
     pub gap: f64,
     /// ∂gap/∂aⱼ (m/rad): the object's normal dotted with the point's velocity per DOF.
     pub row: [f64; MAX_DOFS],
+    /// The object (index in the tissue's objects).
+    pub object: usize,
+    /// The bone's point (m), right-hand frame.
+    pub point: DVec3,
+    /// The object's outward unit normal at the point, right-hand frame.
+    pub normal: DVec3,
 }
 
 impl Barrier {
@@ -73,13 +79,13 @@ impl DigitLoad {
     }
 
     /// Adds a barrier: the point `point` (m) of phalanx `segment` must stay `gap` (m) or more
-    /// off the object along its outward normal `normal` (right-hand frame of `kinematics`).
-    /// Only the nearest [`MAX_BARRIERS`] are kept.
+    /// off object `object` along its outward normal `normal` (right-hand frame of
+    /// `kinematics`). Only the nearest [`MAX_BARRIERS`] are kept.
     pub fn add_barrier(
         &mut self,
         kinematics: &DigitKinematics,
         segments: &[usize],
-        segment: usize,
+        (segment, object): (usize, usize),
         point: DVec3,
         normal: DVec3,
         gap: f64,
@@ -89,6 +95,9 @@ impl DigitLoad {
         }
         let mut barrier = Barrier {
             gap,
+            object,
+            point,
+            normal,
             ..Default::default()
         };
         for (j, &s) in segments.iter().enumerate().take(MAX_DOFS) {
@@ -114,6 +123,19 @@ impl DigitLoad {
             far
         };
         self.barriers[slot] = barrier;
+    }
+
+    /// Each barrier's push on its object at `angles` (rad): the object, the force (N) and a
+    /// point on its line of action (m), right-hand frame. Zero force where the bone is clear.
+    pub fn barrier_forces(
+        &self,
+        angles: &[f64; MAX_DOFS],
+    ) -> impl Iterator<Item = (usize, DVec3, DVec3)> + '_ {
+        let angles = *angles;
+        self.barriers[..self.barrier_count].iter().map(move |b| {
+            let push = BARRIER_STIFFNESS * b.overlap(&angles, &self.at);
+            (b.object, -push * b.normal, b.point)
+        })
     }
 
     /// The barriers' penalty energy at `angles` (J).

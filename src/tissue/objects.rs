@@ -201,6 +201,19 @@ impl TissueSystem {
     /// Stage, at the end of the step at `poses`: the force and torque on each object, from the
     /// forces its resting nodes took in their last integration; the objects' start poses for
     /// the next step.
+    /// Adds to object `k`'s load a force `force` (N) the hand exerts on it through `at` (m),
+    /// both in the hand frame: the bones' push where they rest on it through the pulp (see
+    /// [`crate::skeleton::Barrier`]). Counted until the next step's loads replace it.
+    pub fn add_object_load(&mut self, k: usize, force: DVec3, at: DVec3) {
+        if let Some(object) = self.collision.objects.get_mut(k)
+            && force.is_finite()
+            && at.is_finite()
+        {
+            object.force += force;
+            object.torque += (at - object.pose.translation).cross(force);
+        }
+    }
+
     pub(crate) fn object_loads(&mut self, poses: &[BonePose]) {
         let Collision {
             surfaces, objects, ..
