@@ -10,7 +10,9 @@
 //! `--screenshot FILE`, `--frames N`, `--yaw RAD`, `--pitch RAD`, `--wireframe`,
 //! `--triangles N` (skin budget, default 2000), `--skin-opacity A` (0–1), `--no-skin`,
 //! `--no-tissue`, `--no-bones`, `--object ball|cube|cylinder|plate` with `--object-at X,Y,Z`
-//! (mm, hand frame: X along the fingers, −Y palmar).
+//! (mm, hand frame: X along the fingers, −Y palmar) and `--object-scale S`, `--reaction` (the
+//! contacts push the joints; objects stop the bones), `--transition S` (seconds to reach the
+//! preset's forces; 0 by default).
 
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
@@ -46,6 +48,12 @@ struct Options {
     /// A scene object placed from the start, and where (hand frame, m).
     object: Option<bevy_hand::ui::PanelShape>,
     object_at: Vec3,
+    /// Its size relative to the panel's base shape.
+    object_scale: f32,
+    /// The tissue's contacts push the joints.
+    reaction: bool,
+    /// Seconds to reach the preset's forces (0: at once).
+    transition: f64,
 }
 
 fn options() -> Options {
@@ -58,6 +66,7 @@ fn options() -> Options {
         skin: true,
         tissue: true,
         bones: true,
+        object_scale: 1.0,
         ..default()
     };
     let mut args = std::env::args().skip(1);
@@ -67,7 +76,9 @@ fn options() -> Options {
                 let name = args.next().unwrap_or_default();
                 o.preset = Preset::ALL.into_iter().find(|p| p.name() == name);
                 if o.preset.is_none() {
-                    eprintln!("unknown preset {name:?}; use rest, fist, point, extend or pinch");
+                    eprintln!(
+                        "unknown preset {name:?}; use rest, fist, point, extend, pinch or grasp"
+                    );
                     std::process::exit(2);
                 }
             }
@@ -92,6 +103,13 @@ fn options() -> Options {
                     eprintln!("unknown object {name:?}; use ball, cube, cylinder or plate");
                     std::process::exit(2);
                 }
+            }
+            "--object-scale" => {
+                o.object_scale = args.next().and_then(|s| s.parse().ok()).unwrap_or(1.0)
+            }
+            "--reaction" => o.reaction = true,
+            "--transition" => {
+                o.transition = args.next().and_then(|s| s.parse().ok()).unwrap_or(0.0)
             }
             "--object-at" => {
                 let v: Vec<f32> = args
@@ -165,10 +183,13 @@ fn setup(
     mut gizmos: ResMut<bevy_hand::debug::HandGizmos>,
     mut view: ResMut<HandView>,
     mut object: ResMut<bevy_hand::ui::PanelObject>,
+    mut settings: ResMut<HandSettings>,
 ) {
     if let Some(shape) = options.object {
         *object = bevy_hand::ui::PanelObject::new(shape, options.object_at);
+        object.scale = options.object_scale.clamp(0.5, 3.0);
     }
+    settings.tissue_reaction = options.reaction;
     gizmos.tissue_wireframe = options.wireframe;
     view.skin = options.skin;
     view.tissue = options.tissue;
@@ -180,7 +201,7 @@ fn setup(
     let mut forces = TendonForces::default();
     if let Some(p) = options.preset {
         forces.target = p.forces();
-        forces.transition = 0.0;
+        forces.transition = options.transition.max(0.0);
     } else {
         forces.target = Preset::Rest.forces();
     }

@@ -19,16 +19,20 @@ pub enum Preset {
     /// Index pad and thumb pad brought together: index MCP 54°, PIP 70°, DIP 20°, thumb MCP
     /// and IP 28.6° (0.5 rad).
     Pinch,
+    /// A light power grasp: 3 N of FDP and 2 N of FDS on every finger, to close on an object
+    /// (with the reaction on) rather than into a fist; the grasp scenarios' forces.
+    Grasp,
 }
 
 impl Preset {
     /// Every preset, in menu order.
-    pub const ALL: [Preset; 5] = [
+    pub const ALL: [Preset; 6] = [
         Preset::Rest,
         Preset::Fist,
         Preset::Point,
         Preset::Extend,
         Preset::Pinch,
+        Preset::Grasp,
     ];
 
     /// Display name.
@@ -39,6 +43,7 @@ impl Preset {
             Preset::Point => "point",
             Preset::Extend => "extend",
             Preset::Pinch => "pinch",
+            Preset::Grasp => "grasp",
         }
     }
 
@@ -95,6 +100,15 @@ impl Preset {
                     rest(&mut set, d);
                 }
                 set(Digit::Thumb, Fpl, 2.7);
+                set(Digit::Thumb, Epl, 0.2);
+            }
+            Preset::Grasp => {
+                for d in fingers {
+                    set(d, Ext, 0.5);
+                    set(d, Fdp, 3.0);
+                    set(d, Fds, 2.0);
+                }
+                set(Digit::Thumb, Fpl, 1.0);
                 set(Digit::Thumb, Epl, 0.2);
             }
         }

@@ -39,21 +39,26 @@ impl PanelShape {
         }
     }
 
-    /// The collision shape and a mesh of it (m; cylinders along the entity's Y).
-    fn shape_and_mesh(self) -> (SharedShape, Mesh) {
+    /// The collision shape and a mesh of it, `scale` times the base size (m; cylinders along
+    /// the entity's Y).
+    fn shape_and_mesh(self, scale: f32) -> (SharedShape, Mesh) {
+        let s = scale;
         match self {
-            PanelShape::Ball => (SharedShape::ball(0.015), Sphere::new(0.015).mesh().build()),
+            PanelShape::Ball => (
+                SharedShape::ball(0.015 * s),
+                Sphere::new(0.015 * s).mesh().build(),
+            ),
             PanelShape::Cube => (
-                SharedShape::cuboid(0.012, 0.012, 0.012),
-                Cuboid::new(0.024, 0.024, 0.024).into(),
+                SharedShape::cuboid(0.012 * s, 0.012 * s, 0.012 * s),
+                Cuboid::new(0.024 * s, 0.024 * s, 0.024 * s).into(),
             ),
             PanelShape::Cylinder => (
-                SharedShape::cylinder(0.04, 0.015),
-                Cylinder::new(0.015, 0.08).into(),
+                SharedShape::cylinder(0.04 * s, 0.015 * s),
+                Cylinder::new(0.015 * s, 0.08 * s).into(),
             ),
             PanelShape::Plate => (
-                SharedShape::cuboid(0.04, 0.002, 0.04),
-                Cuboid::new(0.08, 0.004, 0.08).into(),
+                SharedShape::cuboid(0.04 * s, 0.002 * s, 0.04 * s),
+                Cuboid::new(0.08 * s, 0.004 * s, 0.08 * s).into(),
             ),
         }
     }
@@ -67,10 +72,13 @@ pub struct PanelObject {
     pub shape: Option<PanelShape>,
     /// Its centre in the hand frame (m).
     pub position: Vec3,
+    /// Its size relative to the base shape (a 30 mm ball, a 24 mm cube, a 30 mm × 80 mm
+    /// cylinder, an 80 mm plate), 0.5–3.
+    pub scale: f32,
     /// Its entity, once spawned.
     pub entity: Option<Entity>,
-    /// The shape the entity was spawned with.
-    spawned: Option<PanelShape>,
+    /// The shape and scale the entity was spawned with.
+    spawned: Option<(PanelShape, f32)>,
 }
 
 impl Default for PanelObject {
@@ -79,6 +87,7 @@ impl Default for PanelObject {
         Self {
             shape: None,
             position: Vec3::new(0.05, -0.03, 0.0),
+            scale: 1.0,
             entity: None,
             spawned: None,
         }
@@ -126,6 +135,11 @@ pub(crate) fn object_section(
     ui.add(egui::Slider::new(&mut mm.x, -40.0..=140.0).text("along the fingers (mm)"));
     ui.add(egui::Slider::new(&mut mm.y, -80.0..=20.0).text("palmar − / dorsal + (mm)"));
     ui.add(egui::Slider::new(&mut mm.z, -60.0..=60.0).text("across (mm)"));
+    let mut scale = object.scale;
+    ui.add(egui::Slider::new(&mut scale, 0.5..=3.0).text("size ×"));
+    if scale != object.scale {
+        object.scale = scale;
+    }
     if mm * 1e-3 != object.position {
         object.position = mm * 1e-3;
     }
@@ -151,13 +165,14 @@ pub(crate) fn place_object(
     let Some(hand) = hands.iter().next() else {
         return;
     };
-    if object.spawned != object.shape {
+    let wanted = object.shape.map(|s| (s, object.scale));
+    if object.spawned != wanted {
         if let Some(e) = object.entity.take() {
             commands.entity(e).despawn();
         }
-        object.spawned = object.shape;
+        object.spawned = wanted;
         if let Some(shape) = object.shape {
-            let (collider, mesh) = shape.shape_and_mesh();
+            let (collider, mesh) = shape.shape_and_mesh(object.scale);
             // Cylinders lie across the palm (hand Z); the rest as built.
             let rotation = match shape {
                 PanelShape::Cylinder => Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
