@@ -51,6 +51,8 @@ struct Settings {
     contact_model: ContactModel,
     /// Integration substeps per collision substep; 0 = automatic.
     substeps: u32,
+    /// Most volume projection passes per step.
+    volume_passes: u32,
     /// Tissue resolution level (1 = the paper's ~700 nodes).
     resolution: usize,
     /// Soft tissue on or off.
@@ -76,6 +78,7 @@ impl Default for Settings {
             schedule: CollisionSchedule::default(),
             contact_model: ContactModel::default(),
             substeps: 0,
+            volume_passes: TissueStepOptions::default().volume_passes,
             resolution: 1,
             tissue: true,
             palm: true,
@@ -367,6 +370,7 @@ fn main() {
     let (mut paths, mut csv_path, mut schedule, mut contacts) = (Vec::new(), None, None, None);
     let mut inner_attached = false;
     let mut reaction = false;
+    let mut volume_passes = None;
     while let Some(a) = args.next() {
         match a.as_str() {
             "--csv" => csv_path = args.next(),
@@ -388,13 +392,20 @@ fn main() {
             }
             "--inner-shell-attached" => inner_attached = true,
             "--reaction" => reaction = true,
+            "--volume-passes" => {
+                volume_passes = Some(
+                    args.next()
+                        .and_then(|s| s.parse().ok())
+                        .unwrap_or_else(|| fail("--volume-passes takes a whole number".into())),
+                )
+            }
             other if other.starts_with("--") => fail(format!("unknown argument {other:?}")),
             path => paths.push(path.to_string()),
         }
     }
     if paths.is_empty() {
         fail(
-            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept] [--contacts pinned|frictional] [--inner-shell-attached] [--reaction]"
+            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept] [--contacts pinned|frictional] [--inner-shell-attached] [--reaction] [--volume-passes N]"
                 .into(),
         );
     }
@@ -409,6 +420,7 @@ fn main() {
                 contacts,
                 inner_attached,
                 reaction,
+                volume_passes,
             };
             run(p, csv_path.as_deref(), &flags)
         })
@@ -451,6 +463,7 @@ struct Flags {
     contacts: Option<ContactModel>,
     inner_attached: bool,
     reaction: bool,
+    volume_passes: Option<u32>,
 }
 
 /// Runs one scenario, prints its JSON summary line and returns it.
@@ -530,6 +543,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
     let options = TissueStepOptions {
         integrator: s.integrator,
         substeps: s.substeps,
+        volume_passes: flags.volume_passes.unwrap_or(s.volume_passes),
         schedule: schedule.unwrap_or(s.schedule),
         contact_model: contacts.unwrap_or(s.contact_model),
         ..Default::default()
@@ -702,6 +716,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         "schedule": format!("{:?}", options.schedule),
         "contact_model": format!("{:?}", options.contact_model),
         "inner_shell_attached": s.inner_shell_attached || inner_attached,
+        "volume_passes": options.volume_passes,
         "us_per_step": times.json(Series::median),
         "us_per_step_mean": times.json(Series::mean),
         "us_per_step_p95": times.json(Series::p95),

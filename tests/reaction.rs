@@ -1,7 +1,8 @@
 //! The tissue's reaction on the joints: contact torques are the virtual work of the contact
 //! forces (Jᵀf), the staggered coupling of equilibrium and contacts converges to the exact
 //! balance of tendons, joint stiffness and contact, rigid objects stop the bones, and a power
-//! grasp of a fixed 60 mm ball stops short of the fist's limits with the tissue intact.
+//! grasp of a fixed 60 mm ball stops short of the fist's limits within the suite's bounds
+//! (penetration ≤ 0.05 mm, volume error ≤ 1e-3).
 
 use bevy_hand::anatomy::{Digit, DofKind, HandModel, TendonKind};
 use bevy_hand::collision::ContactObject;
@@ -378,7 +379,7 @@ fn a_power_grasp_of_a_fixed_ball_stops_short_of_the_limits_with_the_tissue_whole
         "the grasp force is reported"
     );
     assert!(pen <= 0.05e-3, "penetration {} mm", pen * 1e3);
-    assert!(vol < 1e-2, "volume error {vol}");
+    assert!(vol <= 1e-3, "volume error {vol}");
     assert!(
         dent < 0.5 * dent_off,
         "the reaction keeps the pulps whole: {:.1} mm against {:.1} mm without",

@@ -676,6 +676,17 @@ impl TissueSystem {
             // Off the objects last, then measure what is left.
             let start = Instant::now();
             self.touch_objects(poses, 1.0, None);
+            // The push off the objects takes volume from the meshes it dents (2.9e-3 in the
+            // power grasp): give it back to those alone, then push off once more.
+            for (part, surface) in self.parts.iter_mut().zip(&self.collision.surfaces) {
+                let on_object =
+                    (0..part.mesh.node_count()).any(|i| surface.resting_object(i).is_some());
+                if on_object && !part.sleeping {
+                    part.restore_free_volume(options, 0.0, &mut self.scratch.volume);
+                }
+            }
+            self.sync(poses, true);
+            self.touch_objects(poses, 1.0, None);
             after = after.max(self.touch_objects(poses, 1.0, None));
             self.sync(poses, true);
             objects_us += start.elapsed().as_secs_f64() * 1e6;
