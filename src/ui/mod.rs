@@ -27,7 +27,10 @@ impl Plugin for HandPanelPlugin {
         app.init_resource::<PanelObject>()
             .register_type::<PanelObject>()
             .add_systems(EguiPrimaryContextPass, panel)
-            .add_systems(Update, objects::place_object);
+            .add_systems(
+                Update,
+                (objects::move_object_with_keys, objects::place_object).chain(),
+            );
     }
 }
 

@@ -1,5 +1,7 @@
 //! The panel's scene object: a ball, cube, cylinder or plate placed in the hand's frame from
-//! the panel and moved with its sliders, pushing the tissue (see [`crate::plugin::HandObject`]).
+//! the panel and moved with its sliders or the keys (arrows along the fingers and
+//! palmar–dorsal, Page Up / Page Down across), pushing the tissue (see
+//! [`crate::plugin::HandObject`]).
 
 use bevy::prelude::*;
 use bevy_egui::egui;
@@ -135,6 +137,7 @@ pub(crate) fn object_section(
     ui.add(egui::Slider::new(&mut mm.x, -40.0..=140.0).text("along the fingers (mm)"));
     ui.add(egui::Slider::new(&mut mm.y, -80.0..=20.0).text("palmar − / dorsal + (mm)"));
     ui.add(egui::Slider::new(&mut mm.z, -60.0..=60.0).text("across (mm)"));
+    ui.label("keys: ← → along, ↑ ↓ dorsal / palmar, Page Up / Down across");
     let mut scale = object.scale;
     ui.add(egui::Slider::new(&mut scale, 0.5..=3.0).text("size ×"));
     if scale != object.scale {
@@ -149,6 +152,34 @@ pub(crate) fn object_section(
             load.force.length(),
             load.contacts
         ));
+    }
+}
+
+/// How fast the keys move the panel's object (m/s).
+pub const KEY_SPEED: f32 = 0.02;
+
+/// Moves the panel's object with the keys while the panel is not typing: ←/→ along the
+/// fingers (hand X), ↑/↓ dorsal/palmar (hand Y), Page Up / Page Down across (hand Z), at
+/// [`KEY_SPEED`].
+pub(crate) fn move_object_with_keys(
+    keys: Res<ButtonInput<KeyCode>>,
+    time: Res<Time>,
+    egui_input: Option<Res<bevy_egui::input::EguiWantsInput>>,
+    mut object: ResMut<PanelObject>,
+) {
+    if object.shape.is_none() || egui_input.is_some_and(|e| e.wants_any_keyboard_input()) {
+        return;
+    }
+    let axis = |minus: KeyCode, plus: KeyCode| {
+        f32::from(u8::from(keys.pressed(plus))) - f32::from(u8::from(keys.pressed(minus)))
+    };
+    let direction = Vec3::new(
+        axis(KeyCode::ArrowLeft, KeyCode::ArrowRight),
+        axis(KeyCode::ArrowDown, KeyCode::ArrowUp),
+        axis(KeyCode::PageDown, KeyCode::PageUp),
+    );
+    if direction != Vec3::ZERO {
+        object.position += direction * KEY_SPEED * time.delta_secs();
     }
 }
 
