@@ -14,7 +14,8 @@ use glam::DVec3;
 
 use crate::anatomy::{HandModel, Side};
 use crate::skeleton::{
-    AngleTable, BoneId, BonePose, DigitLoad, MAX_DOFS, digit_angles, digit_kinematics, pose_of,
+    AngleTable, BoneId, BonePose, DigitKinematics, DigitLoad, MAX_DOFS, digit_angles,
+    digit_kinematics, pose_of,
 };
 use crate::tissue::{TissueSystem, elastic_forces};
 
@@ -37,6 +38,23 @@ const BARRIER_SAMPLES: [f64; 4] = [0.2, 0.45, 0.7, 0.95];
 pub struct ReactionScratch {
     forces: Vec<DVec3>,
     node_stiffness: Vec<f64>,
+    /// Per digit, its kinematics at the load's angles and the phalanx each DOF turns.
+    digits: Vec<DigitFrame>,
+}
+
+/// One digit's joint geometry at the angles its load is measured at.
+#[derive(Clone, Copy)]
+struct DigitFrame {
+    kinematics: DigitKinematics,
+    /// `DofModel::segment` of each DOF.
+    segments: [usize; MAX_DOFS],
+    dofs: usize,
+}
+
+impl DigitFrame {
+    fn segments(&self) -> &[usize] {
+        &self.segments[..self.dofs]
+    }
 }
 
 /// Mirrors a hand-frame vector of a left hand into the right-hand frame the equilibrium is
@@ -60,10 +78,20 @@ pub fn gather_contact_loads(
 ) {
     out.clear();
     out.resize(model.digits.len(), DigitLoad::default());
-    for (row, digit) in model.digits.iter().enumerate() {
-        out[row].at = digit_angles(digit, angles);
+    scratch.digits.clear();
+    for (digit, load) in model.digits.iter().zip(out.iter_mut()) {
+        load.at = digit_angles(digit, angles);
+        let mut segments = [usize::MAX; MAX_DOFS];
+        for (slot, dof) in segments.iter_mut().zip(&digit.dofs) {
+            *slot = dof.segment;
+        }
+        scratch.digits.push(DigitFrame {
+            kinematics: digit_kinematics(digit, &load.at),
+            segments,
+            dofs: digit.dofs.len().min(MAX_DOFS),
+        });
     }
-    gather_barriers(model, tissue, out);
+    gather_barriers(model, tissue, &scratch.digits, out);
     let phalanx = |q: usize| match tissue.parts.get(q).and_then(|p| p.id) {
         Some(BoneId::Phalanx(d, s)) => Some((d.index(), s)),
         _ => None,
@@ -72,12 +100,10 @@ pub fn gather_contact_loads(
         if !part.constraints.iter().any(|c| c.is_contact()) {
             continue;
         }
-        let (Some(pose), Some(surface)) = (
-            Some(pose_of(poses, part.bone)),
-            tissue.collision.surfaces.get(p),
-        ) else {
+        let Some(surface) = tissue.collision.surfaces.get(p) else {
             continue;
         };
+        let pose = pose_of(poses, part.bone);
         let mesh = &part.mesh;
         scratch.forces.resize(mesh.node_count(), DVec3::ZERO);
         elastic_forces(mesh, &mesh.positions, &mut scratch.forces);
@@ -108,17 +134,14 @@ pub fn gather_contact_loads(
             let stiffness = (SECANT_SAFETY * secant).min(scratch.node_stiffness[i]);
             let point = to_model_frame(model.side, pose.transform_point(mesh.positions[i]));
             let force = to_model_frame(model.side, pose.rotation * reaction);
+            let frames = &scratch.digits;
             let mut add = |(d, s): (usize, usize), reacting: Option<usize>, force: DVec3| {
-                let (Some(digit), Some(load)) = (model.digits.get(d), out.get_mut(d)) else {
+                let (Some(frame), Some(load)) = (frames.get(d), out.get_mut(d)) else {
                     return;
                 };
-                let mut segments = [usize::MAX; MAX_DOFS];
-                for (slot, dof) in segments.iter_mut().zip(&digit.dofs) {
-                    *slot = dof.segment;
-                }
                 load.add_point_force(
-                    &digit_kinematics(digit, &load.at),
-                    &segments[..digit.dofs.len().min(MAX_DOFS)],
+                    &frame.kinematics,
+                    frame.segments(),
                     (s, reacting),
                     point,
                     force,
@@ -141,17 +164,18 @@ pub fn gather_contact_loads(
 }
 
 /// The rigid objects near each phalanx's axis, as barriers (see [`DigitLoad::add_barrier`]).
-fn gather_barriers(model: &HandModel, tissue: &TissueSystem, out: &mut [DigitLoad]) {
+fn gather_barriers(
+    model: &HandModel,
+    tissue: &TissueSystem,
+    frames: &[DigitFrame],
+    out: &mut [DigitLoad],
+) {
     if tissue.objects().is_empty() {
         return;
     }
-    for (digit, load) in model.digits.iter().zip(out.iter_mut()) {
-        let kinematics = digit_kinematics(digit, &load.at);
-        let mut segments = [usize::MAX; MAX_DOFS];
-        for (slot, dof) in segments.iter_mut().zip(&digit.dofs) {
-            *slot = dof.segment;
-        }
-        let segments = &segments[..digit.dofs.len().min(MAX_DOFS)];
+    for ((digit, load), frame) in model.digits.iter().zip(out.iter_mut()).zip(frames) {
+        let kinematics = &frame.kinematics;
+        let segments = frame.segments();
         for (s, phalanx) in digit
             .phalanges
             .iter()
@@ -170,7 +194,7 @@ fn gather_barriers(model: &HandModel, tissue: &TissueSystem, out: &mut [DigitLoa
                         continue;
                     };
                     load.add_barrier(
-                        &kinematics,
+                        kinematics,
                         segments,
                         (s, k),
                         point,
