@@ -23,14 +23,14 @@ use bevy_platform::time::Instant;
 
 use glam::DVec3;
 
-use crate::anatomy::{HandModel, Side};
+use crate::anatomy::HandModel;
 use crate::skeleton::{
     AngleTable, BonePose, DigitLoad, ForceTable, ForceTransition, HandSolution, MAX_DOFS,
     SolverOptions, bone_layout, digit_angles, pose_hand, solve_loaded_hand,
 };
 use crate::skin::{SkinConfig, SkinError, SkinSurface, SkinTemplate};
 use crate::tissue::{TissueConfig, TissueError, TissueStepOptions, TissueStepStats, TissueSystem};
-use reaction::{ReactionScratch, gather_contact_loads};
+use reaction::{ReactionScratch, gather_contact_loads, to_model_frame};
 use timings::micros_since;
 
 /// One hand's state between steps.
@@ -234,10 +234,7 @@ impl HandSimulation {
         if let Some(tissue) = self.tissue.as_mut().filter(|_| self.reaction) {
             // The bones' push on the objects at the angles this step solved, before the loads
             // are measured afresh.
-            let to_hand = |v: DVec3| match self.model.side {
-                Side::Right => v,
-                Side::Left => DVec3::new(v.x, v.y, -v.z),
-            };
+            let to_hand = |v: DVec3| to_model_frame(self.model.side, v);
             for (digit, load) in self.model.digits.iter().zip(&self.loads) {
                 for (k, force, at) in load.barrier_forces(&digit_angles(digit, &self.angles)) {
                     if force != DVec3::ZERO {

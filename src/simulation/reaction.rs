@@ -58,8 +58,8 @@ impl DigitFrame {
 }
 
 /// Mirrors a hand-frame vector of a left hand into the right-hand frame the equilibrium is
-/// solved in (an identity for a right hand).
-fn to_model_frame(side: Side, v: DVec3) -> DVec3 {
+/// solved in, or back (the mirror is its own inverse; an identity for a right hand).
+pub(crate) fn to_model_frame(side: Side, v: DVec3) -> DVec3 {
     match side {
         Side::Right => v,
         Side::Left => DVec3::new(v.x, v.y, -v.z),

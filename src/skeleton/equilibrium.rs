@@ -9,8 +9,8 @@
 //! within the box `lo ≤ a ≤ hi`, where `eₜ(a) = Σᵢ ∫₀^aᵢ rₜᵢ(θ) dθ` is the excursion of tendon `t`
 //! (so `∂eₜ/∂aᵢ = rₜᵢ(aᵢ)`, the moment arm), and the last term is the optional gravity
 //! potential of the segment masses. `E_c` is the optional contact load of the digit's tissue,
-//! linearised about the angles it was measured at ([`DigitLoad`]). The minimiser is found by Bertsekas' projected Newton
-//! method, which identifies the active bounds exactly. At the solution the KKT conditions
+//! linearised about the angles it was measured at ([`DigitLoad`]). The minimiser is found by
+//! Bertsekas' projected Newton method, which identifies the active bounds exactly. At the solution the KKT conditions
 //! hold: `∇E = μ_lo − μ_hi`, `μ ≥ 0`, and a multiplier is non-zero only on its bound. The
 //! multipliers are the torques (N·m) the joint limits carry.
 //!
