@@ -7,7 +7,7 @@
 //!
 //! ```sh
 //! cargo run --release --example contact_convergence -- [--volume-passes 3] [--friction 0.8] \
-//!     [--inner-shell-attached] [--reference 512] [--halvings 8] [--speed 0.01]
+//!     [--inner-shell-attached] [--bulk-modulus 0] [--reference 512] [--halvings 8] [--speed 0.01]
 //! ```
 //!
 //! The flags switch off, one at a time, the parts of the step that decide by position rather
@@ -59,6 +59,7 @@ fn parse() -> Settings {
             "--reference" => s.reference = (number() as u32).max(2),
             "--halvings" => s.halvings = number() as u32,
             "--speed" => s.press.speed = number(),
+            "--bulk-modulus" => s.press.bulk_modulus = number(),
             _ => fail(format!("unknown flag {flag}")),
         }
     }
@@ -68,9 +69,10 @@ fn parse() -> Settings {
 fn main() {
     let settings = parse();
     println!(
-        "# index pad pressed by a plane at {} mm/s for {DURATION} s; volume passes {}, friction {}, inner shell {}; reference δ = {:.4} ms",
+        "# index pad pressed by a plane at {} mm/s for {DURATION} s; volume passes {}, bulk modulus {} Pa, friction {}, inner shell {}; reference δ = {:.4} ms",
         settings.press.speed * 1e3,
         settings.press.volume_passes,
+        settings.press.bulk_modulus,
         settings
             .press
             .friction

@@ -9,7 +9,7 @@
 //!
 //! ```sh
 //! cargo run --release --example press -- [--resolution 3] [--speed 1] [--angle 30] \
-//!     [--friction 0.8] [--youngs-modulus 50000] [--volume-passes 3] [--verbose] \
+//!     [--friction 0.8] [--youngs-modulus 50000] [--bulk-modulus 0] [--volume-passes 3] [--verbose] \
 //!     [--csv docs/perf/press.csv] [--plot docs/images/press.png]
 //! ```
 //!
@@ -45,6 +45,8 @@ struct Settings {
     youngs_modulus: Option<f64>,
     /// Volume projection passes, or the default.
     volume_passes: Option<u32>,
+    /// Bulk modulus of the tissue (Pa), or the default.
+    bulk_modulus: Option<f64>,
 }
 
 /// One step's reading.
@@ -110,6 +112,9 @@ fn run(settings: &Settings, inner_on_bone: bool) -> (usize, Vec<Reading>) {
             youngs_modulus: settings
                 .youngs_modulus
                 .unwrap_or(bevy_hand::tissue::TissueMaterial::default().youngs_modulus),
+            bulk_modulus: settings
+                .bulk_modulus
+                .unwrap_or(bevy_hand::tissue::TissueMaterial::default().bulk_modulus),
             ..Default::default()
         },
     };
@@ -277,6 +282,7 @@ fn main() {
         angle: 30.0,
         friction: None,
         youngs_modulus: None,
+        bulk_modulus: None,
         volume_passes: None,
         verbose: false,
     };
@@ -294,6 +300,7 @@ fn main() {
             "--friction" => settings.friction = Some(number(value())),
             "--verbose" => settings.verbose = true,
             "--youngs-modulus" => settings.youngs_modulus = Some(number(value())),
+            "--bulk-modulus" => settings.bulk_modulus = Some(number(value())),
             "--volume-passes" => settings.volume_passes = Some(number(value()) as u32),
             "--csv" => csv_path = Some(value()),
             "--plot" => plot_path = Some(value()),

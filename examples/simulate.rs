@@ -371,6 +371,7 @@ fn main() {
     let mut inner_attached = false;
     let mut reaction = false;
     let mut volume_passes = None;
+    let mut bulk_modulus = None;
     while let Some(a) = args.next() {
         match a.as_str() {
             "--csv" => csv_path = args.next(),
@@ -399,13 +400,20 @@ fn main() {
                         .unwrap_or_else(|| fail("--volume-passes takes a whole number".into())),
                 )
             }
+            "--bulk-modulus" => {
+                bulk_modulus = Some(
+                    args.next()
+                        .and_then(|s| s.parse::<f64>().ok())
+                        .unwrap_or_else(|| fail("--bulk-modulus takes a number (Pa)".into())),
+                )
+            }
             other if other.starts_with("--") => fail(format!("unknown argument {other:?}")),
             path => paths.push(path.to_string()),
         }
     }
     if paths.is_empty() {
         fail(
-            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept] [--contacts pinned|frictional] [--inner-shell-attached] [--reaction] [--volume-passes N]"
+            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept] [--contacts pinned|frictional] [--inner-shell-attached] [--reaction] [--volume-passes N] [--bulk-modulus PA]"
                 .into(),
         );
     }
@@ -421,6 +429,7 @@ fn main() {
                 inner_attached,
                 reaction,
                 volume_passes,
+                bulk_modulus,
             };
             run(p, csv_path.as_deref(), &flags)
         })
@@ -464,6 +473,8 @@ struct Flags {
     inner_attached: bool,
     reaction: bool,
     volume_passes: Option<u32>,
+    /// Tissue bulk modulus (Pa), or the default.
+    bulk_modulus: Option<f64>,
 }
 
 /// Runs one scenario, prints its JSON summary line and returns it.
@@ -501,7 +512,12 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         digits: s.digits,
         palm: s.palm,
         inner_shell_attached: s.inner_shell_attached || inner_attached,
-        ..Default::default()
+        material: bevy_hand::tissue::TissueMaterial {
+            bulk_modulus: flags
+                .bulk_modulus
+                .unwrap_or(bevy_hand::tissue::TissueMaterial::default().bulk_modulus),
+            ..Default::default()
+        },
     });
     let mut sim = HandSimulation::new(model, None);
     sim.reaction = s.reaction || flags.reaction;
@@ -717,6 +733,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         "contact_model": format!("{:?}", options.contact_model),
         "inner_shell_attached": s.inner_shell_attached || inner_attached,
         "volume_passes": options.volume_passes,
+        "bulk_modulus_pa": tissue.as_ref().map_or(0.0, |t| t.material.bulk_modulus),
         "us_per_step": times.json(Series::median),
         "us_per_step_mean": times.json(Series::mean),
         "us_per_step_p95": times.json(Series::p95),

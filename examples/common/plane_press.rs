@@ -8,7 +8,7 @@ use bevy_hand::anatomy::{Digit, HandModel};
 use bevy_hand::collision::{ContactObject, Friction};
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{BoneId, BonePose, pose_of};
-use bevy_hand::tissue::{Integrator, TissueConfig, TissueStepOptions};
+use bevy_hand::tissue::{Integrator, TissueConfig, TissueMaterial, TissueStepOptions};
 use glam::{DQuat, DVec3};
 use parry3d::shape::SharedShape;
 
@@ -25,6 +25,8 @@ pub struct PlanePress {
     /// Friction coefficient of both the plane and the skin, or the defaults.
     pub friction: Option<f64>,
     pub inner_shell_attached: bool,
+    /// Tissue bulk modulus (Pa).
+    pub bulk_modulus: f64,
     /// Plane speed (m/s).
     pub speed: f64,
 }
@@ -35,6 +37,7 @@ impl Default for PlanePress {
             volume_passes: TissueStepOptions::default().volume_passes,
             friction: None,
             inner_shell_attached: false,
+            bulk_modulus: TissueMaterial::default().bulk_modulus,
             speed: 0.01,
         }
     }
@@ -47,6 +50,10 @@ pub fn run(dt: f64, settings: &PlanePress) -> (Vec<Vec<DVec3>>, f64) {
         digits: [false, true, false, false, false],
         palm: false,
         inner_shell_attached: settings.inner_shell_attached,
+        material: TissueMaterial {
+            bulk_modulus: settings.bulk_modulus,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let options = TissueStepOptions {

@@ -7,7 +7,10 @@ use glam::DVec3;
 
 use super::constraint::NodeConstraint;
 use super::mesh::TissueMesh;
-use super::springs::{SpringFrame, spring_forces, spring_frames, stiffness_damping_product};
+use super::springs::{
+    SpringFrame, add_pressure_product, pressure_gradient, spring_forces, spring_frames,
+    stiffness_damping_product,
+};
 
 /// How the tissue springs are integrated.
 #[derive(
@@ -107,6 +110,8 @@ pub struct IntegratorWorkspace {
     dv: Vec<DVec3>,
     b: Vec<DVec3>,
     frames: Vec<SpringFrame>,
+    /// ∂V/∂x at the state the implicit solve is linearised about (empty without pressure).
+    volume_gradient: Vec<DVec3>,
     /// Conjugate-gradient iterations used by the last implicit substep.
     pub cg_iterations: u32,
 }
@@ -263,12 +268,13 @@ fn rk4(
 /// `out = (M + h·C + h²·K)·x`, the implicit system's matrix, at the state of `frames`.
 fn system_product(
     mesh: &TissueMesh,
-    frames: &[SpringFrame],
+    (frames, volume_gradient): (&[SpringFrame], &[DVec3]),
     h: f64,
     x: &[DVec3],
     out: &mut [DVec3],
 ) {
     stiffness_damping_product(mesh, frames, h * h, h, x, out);
+    add_pressure_product(mesh, volume_gradient, h * h, x, out);
     for i in 0..out.len() {
         out[i] += x[i] * mesh.masses[i];
     }
@@ -294,7 +300,15 @@ fn implicit(
     // b = h·f(x, v) − h²·K·v, the spring part of the right-hand side.
     spring_forces(mesh, &mesh.positions, &mesh.velocities, &mut ws.f);
     spring_frames(mesh, &mesh.positions, &mut ws.frames);
+    pressure_gradient(mesh, &mesh.positions, &mut ws.volume_gradient);
     stiffness_damping_product(mesh, &ws.frames, h * h, 0.0, &mesh.velocities, &mut ws.x1);
+    add_pressure_product(
+        mesh,
+        &ws.volume_gradient,
+        h * h,
+        &mesh.velocities,
+        &mut ws.x1,
+    );
     let mut prescribed = false;
     for i in 0..n {
         ws.b[i] = ws.f[i] * h - ws.x1[i];
@@ -305,7 +319,13 @@ fn implicit(
     }
     // r = S·(b + h·f_friction − A·Δv₀).
     if prescribed {
-        system_product(mesh, &ws.frames, h, &ws.dv, &mut ws.ap);
+        system_product(
+            mesh,
+            (&ws.frames, &ws.volume_gradient),
+            h,
+            &ws.dv,
+            &mut ws.ap,
+        );
     } else {
         ws.ap.fill(DVec3::ZERO);
     }
@@ -321,7 +341,13 @@ fn implicit(
     ws.cg_iterations = 0;
     while rr > tol && rr > 0.0 && ws.cg_iterations < 100 {
         ws.cg_iterations += 1;
-        system_product(mesh, &ws.frames, h, &ws.p, &mut ws.ap);
+        system_product(
+            mesh,
+            (&ws.frames, &ws.volume_gradient),
+            h,
+            &ws.p,
+            &mut ws.ap,
+        );
         for i in 0..n {
             ws.ap[i] = constraints[i].filter(ws.ap[i]);
         }
@@ -344,7 +370,13 @@ fn implicit(
     let contacts = constraints.iter().any(NodeConstraint::is_contact);
     if contacts {
         // The constraint impulse is what the unfiltered system lacks: A·Δv − b.
-        system_product(mesh, &ws.frames, h, &ws.dv, &mut ws.ap);
+        system_product(
+            mesh,
+            (&ws.frames, &ws.volume_gradient),
+            h,
+            &ws.dv,
+            &mut ws.ap,
+        );
     }
     for i in 0..n {
         forces[i] = if contacts && constraints[i].is_contact() {

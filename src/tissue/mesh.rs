@@ -54,6 +54,12 @@ pub struct TissueMaterial {
     pub density: f64,
     /// Damping ratio of a single spring with the mean node mass at each end.
     pub damping_ratio: f64,
+    /// Bulk modulus (Pa) of the tissue's pressure: a mesh whose volume V departs from its
+    /// rest volume V₀ is pushed back by the pressure p = −K·(V − V₀)/V₀ on its outer
+    /// surface, a force inside the integration (and inside the implicit solve's matrix), so
+    /// the volume is held by a force that contacts feel rather than by the projection alone.
+    /// 0 (the paper's model) leaves the volume to the projection.
+    pub bulk_modulus: f64,
 }
 
 impl Default for TissueMaterial {
@@ -62,6 +68,7 @@ impl Default for TissueMaterial {
             youngs_modulus: 50e3,
             density: 1100.0,
             damping_ratio: 1.0,
+            bulk_modulus: 0.0,
         }
     }
 }
@@ -87,6 +94,9 @@ pub struct TissueMesh {
     pub surface_count: usize,
     /// Enclosed volume at rest (m³).
     pub rest_volume: f64,
+    /// Stiffness of the volume (N/m⁵): the energy ½·κ·(V − V₀)², κ = K / V₀ for the
+    /// material's bulk modulus K. 0 for none.
+    pub volume_stiffness: f64,
 }
 
 fn shell(spec: &EllipsoidSpec, scale: f64) -> Vec<DVec3> {
@@ -211,6 +221,7 @@ impl TissueMesh {
             triangles,
             surface_count: n,
             rest_volume: volume,
+            volume_stiffness: material.bulk_modulus / volume,
         }
     }
 

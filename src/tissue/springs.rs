@@ -2,7 +2,7 @@
 
 use glam::DVec3;
 
-use super::mesh::TissueMesh;
+use super::mesh::{TissueMesh, enclosed_volume};
 
 /// Adds the spring and damping forces (N) at `x`, `v` into `f` (which is zeroed first).
 pub fn spring_forces(mesh: &TissueMesh, x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {
@@ -31,6 +31,60 @@ fn forces(mesh: &TissueMesh, x: &[DVec3], v: Option<&[DVec3]>, f: &mut [DVec3]) 
         let force = u * magnitude;
         f[a] += force;
         f[b] -= force;
+    }
+    add_pressure_forces(mesh, x, f);
+}
+
+/// Adds the tissue pressure's force p·∂V/∂xᵢ on every outer-surface node (N), with
+/// p = −κ·(V − V₀) ([`TissueMesh::volume_stiffness`]); nothing when κ = 0.
+fn add_pressure_forces(mesh: &TissueMesh, x: &[DVec3], f: &mut [DVec3]) {
+    if mesh.volume_stiffness <= 0.0 {
+        return;
+    }
+    let volume = enclosed_volume(x, &mesh.triangles);
+    let p = -mesh.volume_stiffness * (volume - mesh.rest_volume);
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|i| x[i as usize]);
+        // ∂V/∂xᵢ = (1/6) Σ over triangles (i, j, k) of xⱼ × xₖ.
+        f[t[0] as usize] += b.cross(c) * (p / 6.0);
+        f[t[1] as usize] += c.cross(a) * (p / 6.0);
+        f[t[2] as usize] += a.cross(b) * (p / 6.0);
+    }
+}
+
+/// ∂V/∂xᵢ of the outer surface at `x` for every node (m², zero off the surface), into `out`:
+/// the direction of the volume's stiffness in the implicit solve. Empty when the mesh has no
+/// volume stiffness.
+pub fn pressure_gradient(mesh: &TissueMesh, x: &[DVec3], out: &mut Vec<DVec3>) {
+    out.clear();
+    if mesh.volume_stiffness <= 0.0 {
+        return;
+    }
+    out.resize(x.len(), DVec3::ZERO);
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|i| x[i as usize]);
+        out[t[0] as usize] += b.cross(c) / 6.0;
+        out[t[1] as usize] += c.cross(a) / 6.0;
+        out[t[2] as usize] += a.cross(b) / 6.0;
+    }
+}
+
+/// Adds `scale`·κ·g·(g·dx) to `out`: the volume stiffness κ·g·gᵀ (rank one, g = ∂V/∂x from
+/// [`pressure_gradient`]) times `dx`. Nothing when `gradient` is empty.
+pub fn add_pressure_product(
+    mesh: &TissueMesh,
+    gradient: &[DVec3],
+    scale: f64,
+    dx: &[DVec3],
+    out: &mut [DVec3],
+) {
+    if gradient.is_empty() {
+        return;
+    }
+    let along: f64 = gradient.iter().zip(dx).map(|(g, d)| g.dot(*d)).sum();
+    let k = scale * mesh.volume_stiffness * along;
+    for (o, g) in out.iter_mut().zip(gradient) {
+        *o += *g * k;
     }
 }
 
@@ -78,24 +132,38 @@ pub fn stiffness_damping_product(
 }
 
 /// Gershgorin bounds on the free nodes: `(ω²_max, γ_max)` with
-/// ω² ≤ 2·maxᵢ Σⱼ kᵢⱼ / mᵢ (1/s²) and γ ≤ 2·maxᵢ Σⱼ cᵢⱼ / mᵢ (1/s).
-pub fn stiffest_mode(mesh: &TissueMesh, scratch: &mut Vec<(f64, f64)>) -> (f64, f64) {
+/// ω² ≤ 2·maxᵢ Σⱼ kᵢⱼ / mᵢ (1/s²) and γ ≤ 2·maxᵢ Σⱼ cᵢⱼ / mᵢ (1/s), plus the volume
+/// stiffness's one mode, κ·Σᵢ |∂V/∂xᵢ|² / mᵢ (the eigenvalues of a sum of positive
+/// semi-definite matrices are at most the sum of the largest of each).
+pub fn stiffest_mode(mesh: &TissueMesh, scratch: &mut Vec<(f64, f64, DVec3)>) -> (f64, f64) {
     scratch.clear();
-    scratch.resize(mesh.node_count(), (0.0, 0.0));
+    scratch.resize(mesh.node_count(), (0.0, 0.0, DVec3::ZERO));
     for s in &mesh.springs {
         for i in [s.a as usize, s.b as usize] {
             scratch[i].0 += s.stiffness;
             scratch[i].1 += s.damping;
         }
     }
+    let pressure = mesh.volume_stiffness > 0.0;
+    if pressure {
+        let x = &mesh.positions;
+        for t in &mesh.triangles {
+            let [a, b, c] = t.map(|i| x[i as usize]);
+            scratch[t[0] as usize].2 += b.cross(c) / 6.0;
+            scratch[t[1] as usize].2 += c.cross(a) / 6.0;
+            scratch[t[2] as usize].2 += a.cross(b) / 6.0;
+        }
+    }
     let mut w2: f64 = 0.0;
     let mut g: f64 = 0.0;
-    for (i, &(k, c)) in scratch.iter().enumerate() {
+    let mut volume_mode = 0.0;
+    for (i, &(k, c, gradient)) in scratch.iter().enumerate() {
         if mesh.attached[i] || mesh.masses[i] <= 0.0 {
             continue;
         }
         w2 = w2.max(2.0 * k / mesh.masses[i]);
         g = g.max(2.0 * c / mesh.masses[i]);
+        volume_mode += gradient.length_squared() / mesh.masses[i];
     }
-    (w2, g)
+    (w2 + mesh.volume_stiffness * volume_mode, g)
 }

@@ -72,7 +72,7 @@ fn interpolate(a: &BonePose, b: &BonePose, s: f64) -> BonePose {
 struct DeformScratch {
     integrator: IntegratorWorkspace,
     volume: VolumeWorkspace,
-    modes: Vec<(f64, f64)>,
+    modes: Vec<(f64, f64, DVec3)>,
     /// Positions and velocities before a substep the active set may solve again.
     saved: (Vec<DVec3>, Vec<DVec3>),
 }

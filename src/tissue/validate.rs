@@ -94,7 +94,8 @@ pub enum TissueError {
 }
 
 impl TissueMaterial {
-    /// Checks every constant: E > 0 (Pa), density > 0 (kg/m³), damping ratio ≥ 0.
+    /// Checks every constant: E > 0 (Pa), density > 0 (kg/m³), damping ratio ≥ 0, bulk
+    /// modulus ≥ 0 (Pa).
     pub fn validate(&self) -> Result<(), TissueError> {
         let check = |field, value: f64, ok: bool, rule| {
             if value.is_finite() && ok {
@@ -115,6 +116,12 @@ impl TissueMaterial {
             self.damping_ratio,
             self.damping_ratio >= 0.0,
             "≥ 0",
+        )?;
+        check(
+            "bulk_modulus",
+            self.bulk_modulus,
+            self.bulk_modulus >= 0.0,
+            "≥ 0 Pa",
         )
     }
 }
