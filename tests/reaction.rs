@@ -283,9 +283,6 @@ fn flexors(fdp: f64, fds: f64) -> ForceTable {
 /// fingers closing on it over 0.4 s and held to 1.5 s: the deepest tissue dent (m), the
 /// largest penetration (m) and volume error, the final angles and the simulation.
 fn grasp(reaction: bool) -> (f64, f64, f64, HandSimulation) {
-    let mut sim = HandSimulation::new(HandModel::generic(), None);
-    sim.reaction = reaction;
-    sim.set_tissue(Some(&TissueConfig::default())).unwrap();
     let ball = ContactObject::new(
         SharedShape::ball(0.03),
         BonePose {
@@ -294,7 +291,15 @@ fn grasp(reaction: bool) -> (f64, f64, f64, HandSimulation) {
         },
     )
     .unwrap();
-    sim.tissue.as_mut().unwrap().add_object(ball);
+    grasp_object(ball, reaction)
+}
+
+/// [`grasp`] of any fixed object.
+fn grasp_object(object: ContactObject, reaction: bool) -> (f64, f64, f64, HandSimulation) {
+    let mut sim = HandSimulation::new(HandModel::generic(), None);
+    sim.reaction = reaction;
+    sim.set_tissue(Some(&TissueConfig::default())).unwrap();
+    sim.tissue.as_mut().unwrap().add_object(object);
     sim.drive.retarget(&flexors(3.0, 2.0), 0.4).unwrap();
     let options = TissueStepOptions::default();
     let (mut dent, mut pen, mut vol): (f64, f64, f64) = (0.0, 0.0, 0.0);
@@ -387,9 +392,53 @@ fn a_power_grasp_of_a_fixed_ball_stops_short_of_the_limits_with_the_tissue_whole
         dent_off * 1e3
     );
     assert!(sim.reaction_residual.is_finite());
-    // Without the reaction the bones drive into the ball and crush the pulps.
+    // Without the reaction the bones drive into the ball and crush the pulps (their volume
+    // is restored around the bone, 1.0e-4, but they are dented by centimetres).
     assert!(
-        vol_off > 10.0 * vol,
-        "volume error {vol_off} without the reaction"
+        dent_off > 0.02,
+        "dent {:.1} mm without the reaction (volume error {vol_off:.1e})",
+        dent_off * 1e3
     );
+}
+
+#[test]
+fn a_wrap_of_a_fixed_30_mm_cylinder_keeps_the_tissue_within_its_bounds() {
+    // `assets/scenarios/objects/wrap_cylinder.ron`: a 30 mm cylinder, 70 mm long, across the
+    // palm under the proximal phalanxes (its axis, local Y, turned onto the hand's Z).
+    let cylinder = ContactObject::new(
+        SharedShape::cylinder(0.035, 0.015),
+        BonePose {
+            rotation: DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2),
+            translation: DVec3::new(0.105, -0.045, 0.01),
+        },
+    )
+    .unwrap();
+    let (dent, pen, vol, sim) = grasp_object(cylinder, true);
+    let load = &sim.tissue.as_ref().unwrap().objects()[0];
+    println!(
+        "wrap: dent {:.2} mm, penetration {:.4} mm, volume error {vol:.1e}, {:.3} N on the \
+         cylinder",
+        dent * 1e3,
+        pen * 1e3,
+        load.force.length()
+    );
+    assert!(pen <= 0.05e-3, "penetration {} mm", pen * 1e3);
+    // It was 4.9e-3 while the volume restored after the push off the objects moved the
+    // nodes just put on the cylinder back into it.
+    assert!(vol <= 1e-3, "volume error {vol}");
+    assert!(load.force.length() > 0.1, "the wrap force is reported");
+    for digit in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little] {
+        let d = sim.model.digit(digit);
+        let a = digit_angles(d, &sim.angles);
+        let k = d
+            .dofs
+            .iter()
+            .position(|x| x.kind == DofKind::McpFlexion)
+            .unwrap();
+        assert!(
+            a[k] < d.dofs[k].limits.max - 0.2,
+            "{digit:?} MCP {:.0}° stops on the cylinder, short of its limit",
+            a[k].to_degrees()
+        );
+    }
 }

@@ -89,6 +89,29 @@ impl TissuePart {
         }
     }
 
+    /// [`Self::restore_free_volume`] without moving the surface nodes for which `held(i)`
+    /// is true either, and without touching the velocities: the nodes just put on a rigid
+    /// object's surface stay there while the rest of the mesh takes the volume back.
+    pub(crate) fn restore_volume_holding(
+        &mut self,
+        options: &TissueStepOptions,
+        held: impl Fn(usize) -> bool,
+        ws: &mut VolumeWorkspace,
+    ) {
+        self.movable.clear();
+        self.movable.extend(
+            (0..self.mesh.surface_count).map(|i| self.constraints[i].is_free() && !held(i)),
+        );
+        restore_volume_and_velocity(
+            &mut self.mesh,
+            &self.movable,
+            options.volume_tolerance,
+            options.volume_passes,
+            0.0,
+            ws,
+        );
+    }
+
     /// The volume projection holds the tissue's incompressibility as a position constraint,
     /// with no force of its own: a contact patch carries the pressure it stands for
     /// ([`projection_pressure`]), p·∂V/∂xᵢ on each contact node, besides the springs.

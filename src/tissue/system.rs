@@ -677,12 +677,18 @@ impl TissueSystem {
             let start = Instant::now();
             self.touch_objects(poses, 1.0, None);
             // The push off the objects takes volume from the meshes it dents (2.9e-3 in the
-            // power grasp): give it back to those alone, then push off once more.
+            // power grasp, 3.5e-2 in the wrap): give it back to those alone, with the nodes on
+            // an object held where they are (moved out with the rest they went back in, and
+            // the second push took 4.9e-3 again in the wrap), then push off once more.
             for (part, surface) in self.parts.iter_mut().zip(&self.collision.surfaces) {
                 let on_object =
                     (0..part.mesh.node_count()).any(|i| surface.resting_object(i).is_some());
                 if on_object && !part.sleeping {
-                    part.restore_free_volume(options, 0.0, &mut self.scratch.volume);
+                    part.restore_volume_holding(
+                        options,
+                        |i| surface.resting_object(i).is_some(),
+                        &mut self.scratch.volume,
+                    );
                 }
             }
             self.sync(poses, true);
