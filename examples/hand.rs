@@ -6,7 +6,8 @@
 //! cargo run --release --features viewer --example hand -- --preset fist --screenshot fist.png
 //! ```
 //!
-//! Drag with the left mouse button to orbit, scroll to zoom. Options: `--preset NAME`,
+//! Drag with the left mouse button to orbit (or, pressed on the panel's object, to move it),
+//! scroll to zoom. Options: `--preset NAME`,
 //! `--screenshot FILE`, `--frames N`, `--yaw RAD`, `--pitch RAD`, `--wireframe`,
 //! `--triangles N` (skin budget, default 2000), `--skin-opacity A` (0–1), `--no-skin`,
 //! `--no-tissue`, `--no-bones`, `--object ball|cube|cylinder|plate` with `--object-at X,Y,Z`
@@ -254,9 +255,11 @@ fn orbit_camera(
     motion: Res<AccumulatedMouseMotion>,
     scroll: Res<AccumulatedMouseScroll>,
     egui_input: Res<EguiWantsInput>,
+    object: Res<bevy_hand::ui::PanelObject>,
     mut camera: Query<(&mut Orbit, &mut Transform)>,
 ) {
-    if egui_input.wants_any_pointer_input() {
+    // Over the panel, or dragging the panel's object: the mouse is not the camera's.
+    if egui_input.wants_any_pointer_input() || object.is_dragging() {
         return;
     }
     for (mut orbit, mut transform) in &mut camera {

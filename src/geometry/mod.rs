@@ -1,9 +1,11 @@
 //! Procedural meshes and mesh helpers, engine-neutral.
 
 mod bone_mesh;
+mod drag;
 mod mesh_data;
 mod surface;
 
 pub use bone_mesh::{BONE_RINGS, BONE_SEGMENTS, BONE_TRIANGLES, BoneProfile, bone_meshes};
+pub use drag::{Drag, ray_sphere_entry};
 pub use mesh_data::MeshData;
 pub(crate) use surface::{mirror_points_z, reverse_winding, vertex_normals};

@@ -29,7 +29,12 @@ impl Plugin for HandPanelPlugin {
             .add_systems(EguiPrimaryContextPass, panel)
             .add_systems(
                 Update,
-                (objects::move_object_with_keys, objects::place_object).chain(),
+                (
+                    objects::move_object_with_keys,
+                    objects::drag_object_with_mouse,
+                    objects::place_object,
+                )
+                    .chain(),
             );
     }
 }

@@ -1,13 +1,15 @@
 //! The panel's scene object: a ball, cube, cylinder or plate placed in the hand's frame from
-//! the panel and moved with its sliders or the keys (arrows along the fingers and
-//! palmar–dorsal, Page Up / Page Down across), pushing the tissue (see
-//! [`crate::plugin::HandObject`]).
+//! the panel and moved with its sliders, the keys (arrows along the fingers and
+//! palmar–dorsal, Page Up / Page Down across) or the mouse (press on it and drag: it slides
+//! in the plane facing the camera), pushing the tissue (see [`crate::plugin::HandObject`]).
 
 use bevy::prelude::*;
+use bevy::window::PrimaryWindow;
 use bevy_egui::egui;
 use parry3d::shape::SharedShape;
 
-use crate::plugin::{HandObject, HandObjectLoad};
+use crate::geometry::Drag;
+use crate::plugin::{Hand, HandObject, HandObjectLoad};
 
 /// A shape the panel can place.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Reflect)]
@@ -39,6 +41,18 @@ impl PanelShape {
             PanelShape::Cylinder => "cylinder",
             PanelShape::Plate => "plate",
         }
+    }
+
+    /// Radius (m) of the sphere about its centre that holds it, `scale` times the base size:
+    /// where the mouse picks it.
+    pub fn bounding_radius(self, scale: f32) -> f32 {
+        let half_extents = match self {
+            PanelShape::Ball => return 0.015 * scale,
+            PanelShape::Cube => Vec3::splat(0.012),
+            PanelShape::Cylinder => Vec3::new(0.015, 0.04, 0.0),
+            PanelShape::Plate => Vec3::new(0.04, 0.002, 0.04),
+        };
+        half_extents.length() * scale
     }
 
     /// The collision shape and a mesh of it, `scale` times the base size (m; cylinders along
@@ -81,6 +95,9 @@ pub struct PanelObject {
     pub entity: Option<Entity>,
     /// The shape and scale the entity was spawned with.
     spawned: Option<(PanelShape, f32)>,
+    /// The mouse drag in progress (world frame), if any.
+    #[reflect(ignore)]
+    drag: Option<Drag>,
 }
 
 impl Default for PanelObject {
@@ -92,6 +109,7 @@ impl Default for PanelObject {
             scale: 1.0,
             entity: None,
             spawned: None,
+            drag: None,
         }
     }
 }
@@ -104,6 +122,11 @@ impl PanelObject {
             position,
             ..default()
         }
+    }
+
+    /// `true` while the mouse drags it: the camera should not orbit meanwhile.
+    pub fn is_dragging(&self) -> bool {
+        self.drag.is_some()
     }
 }
 
@@ -137,7 +160,7 @@ pub(crate) fn object_section(
     ui.add(egui::Slider::new(&mut mm.x, -40.0..=140.0).text("along the fingers (mm)"));
     ui.add(egui::Slider::new(&mut mm.y, -80.0..=20.0).text("palmar − / dorsal + (mm)"));
     ui.add(egui::Slider::new(&mut mm.z, -60.0..=60.0).text("across (mm)"));
-    ui.label("keys: ← → along, ↑ ↓ dorsal / palmar, Page Up / Down across");
+    ui.label("drag it with the mouse; keys: ← → along, ↑ ↓ dorsal / palmar, Page Up / Down across");
     let mut scale = object.scale;
     ui.add(egui::Slider::new(&mut scale, 0.5..=3.0).text("size ×"));
     if scale != object.scale {
@@ -180,6 +203,62 @@ pub(crate) fn move_object_with_keys(
     );
     if direction != Vec3::ZERO {
         object.position += direction * KEY_SPEED * time.delta_secs();
+    }
+}
+
+/// Drags the panel's object with the left mouse button: a press on it (within its bounding
+/// sphere, not over the panel) picks it, and while the button is held it follows the pointer
+/// in the plane through the grab point facing the camera. Releasing ends the drag.
+pub(crate) fn drag_object_with_mouse(
+    buttons: Res<ButtonInput<MouseButton>>,
+    windows: Query<&Window, With<PrimaryWindow>>,
+    cameras: Query<(&Camera, &GlobalTransform)>,
+    hands: Query<&GlobalTransform, With<Hand>>,
+    egui_input: Option<Res<bevy_egui::input::EguiWantsInput>>,
+    mut object: ResMut<PanelObject>,
+) {
+    if !buttons.pressed(MouseButton::Left) {
+        if object.drag.is_some() {
+            object.drag = None;
+        }
+        return;
+    }
+    let Some(shape) = object.shape else {
+        return;
+    };
+    let ray = windows
+        .single()
+        .ok()
+        .and_then(Window::cursor_position)
+        .zip(cameras.iter().find(|(c, _)| c.is_active))
+        .and_then(|(cursor, (camera, at))| camera.viewport_to_world(at, cursor).ok());
+    let (Some(ray), Some(hand)) = (ray, hands.iter().next()) else {
+        return;
+    };
+    let to_world = hand.affine();
+    if buttons.just_pressed(MouseButton::Left) {
+        if egui_input.is_some_and(|e| e.wants_any_pointer_input()) {
+            return;
+        }
+        let scale = hand.compute_transform().scale.abs().max_element();
+        let centre = to_world.transform_point3(object.position);
+        object.drag = Drag::start(
+            ray.origin,
+            *ray.direction,
+            centre,
+            shape.bounding_radius(object.scale) * scale,
+        );
+        return;
+    }
+    let Some(world) = object
+        .drag
+        .and_then(|d| d.centre_for(ray.origin, *ray.direction))
+    else {
+        return;
+    };
+    let local = to_world.inverse().transform_point3(world);
+    if local.is_finite() && local != object.position {
+        object.position = local;
     }
 }
 
