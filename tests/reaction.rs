@@ -442,3 +442,67 @@ fn a_wrap_of_a_fixed_30_mm_cylinder_keeps_the_tissue_within_its_bounds() {
         );
     }
 }
+
+#[test]
+fn a_moving_object_stops_the_bone_where_it_is_now_not_where_it_was() {
+    // A 20 mm ball rises into the index's proximal phalanx from the palmar side at 0.1 m/s
+    // (1 mm a step, 8 mm in all: the MCP is pushed back about 14°, short of its −30° limit).
+    // The bones' barriers take the ball where it is at the end of the step, so no axis sample
+    // comes nearer than the clearance by more than the barrier's give (a step behind, it
+    // would come 1 mm nearer).
+    let mut sim = HandSimulation::new(HandModel::generic(), None);
+    sim.reaction = true;
+    let config = TissueConfig {
+        digits: [false, true, false, false, false],
+        palm: false,
+        ..Default::default()
+    };
+    sim.set_tissue(Some(&config)).unwrap();
+    let d = sim.model.digit(Digit::Index).clone();
+    let proximal = &d.phalanges[0];
+    let axis_point = |sim: &HandSimulation, s: usize, f: f64| {
+        let a = digit_angles(&d, &sim.angles);
+        digit_kinematics(&d, &a).bones[1 + s]
+            .transform_point(DVec3::X * (f * d.phalanges[s].length))
+    };
+    let radius = 0.01;
+    let middle = axis_point(&sim, 0, 0.5);
+    let start = middle - DVec3::Y * (proximal.radius + BONE_CLEARANCE + radius + 3e-3);
+    let at = |y: f64| BonePose {
+        rotation: DQuat::IDENTITY,
+        translation: start + DVec3::Y * y,
+    };
+    let ball = ContactObject::new(SharedShape::ball(radius as f32), at(0.0)).unwrap();
+    let k = sim.tissue.as_mut().unwrap().add_object(ball);
+    let options = TissueStepOptions::default();
+    let mut closest = f64::INFINITY;
+    for step in 1..=8 {
+        let centre = at(1e-3 * step as f64);
+        sim.tissue.as_mut().unwrap().move_object(k, centre).unwrap();
+        sim.step(0.01, &options);
+        for (s, phalanx) in d.phalanges.iter().enumerate() {
+            for f in [0.25, 0.5, 0.75, 1.0] {
+                let gap =
+                    axis_point(&sim, s, f).distance(centre.translation) - radius - phalanx.radius;
+                closest = closest.min(gap);
+            }
+        }
+    }
+    let mcp = digit_angles(&d, &sim.angles)[0];
+    println!(
+        "ball rising into the index: closest bone {:.3} mm from the ball (clearance {:.1} mm), \
+         MCP {:.1}°",
+        closest * 1e3,
+        BONE_CLEARANCE * 1e3,
+        mcp.to_degrees()
+    );
+    assert!(
+        mcp < -0.05,
+        "the ball pushes the finger back: MCP {mcp} rad"
+    );
+    assert!(
+        closest > BONE_CLEARANCE - 0.4e-3,
+        "the bone came {:.3} mm from the ball",
+        closest * 1e3
+    );
+}

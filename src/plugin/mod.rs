@@ -53,8 +53,8 @@ pub use tissue::{HandTissue, SoftTissue, tissue_surface_positions};
 /// | phase | what it does |
 /// |---|---|
 /// | `Drive` | samples the tendon-force transition for this step (paper §2.3) |
-/// | `Equilibrium` | solves the joint angles, then forward kinematics places the bones (§2.2) |
-/// | `Tissue` | the scene's [`HandObject`]s into each hand's frame; the tissue step: rigid follow (§3.2), collision (§3.3), deformation and incompressibility (§3.4), substepped together; then [`TissueContactStarted`] / [`TissueContactEnded`] and [`ObjectContactStarted`] / [`ObjectContactEnded`] messages and each object's [`HandObjectLoad`] |
+/// | `Equilibrium` | the scene's [`HandObject`]s into each hand's frame; solves the joint angles (with the objects' barriers where they are now, reaction on), then forward kinematics places the bones (§2.2) |
+/// | `Tissue` | the tissue step: rigid follow (§3.2), collision (§3.3), deformation and incompressibility (§3.4), substepped together; then [`TissueContactStarted`] / [`TissueContactEnded`] and [`ObjectContactStarted`] / [`ObjectContactEnded`] messages and each object's [`HandObjectLoad`] |
 /// | `Skin` | places the skin over the bones and the deformed tissue (§4) |
 /// | `Diagnostics` | publishes the step's timings and tissue statistics to Bevy's diagnostics |
 /// | `MeshUpload` | writes deformed tissue and skin vertices and normals into `Assets<Mesh>` in place |
@@ -188,11 +188,16 @@ impl Plugin for HandPlugin {
             self.schedule,
             (
                 systems::drive.in_set(HandSystems::Drive),
-                (systems::equilibrium, systems::place_bones)
+                // Objects first: the bones' barriers and the tissue both take them where
+                // they are this step.
+                (
+                    objects::sync_objects,
+                    systems::equilibrium,
+                    systems::place_bones,
+                )
                     .chain()
                     .in_set(HandSystems::Equilibrium),
                 (
-                    objects::sync_objects,
                     tissue::step_tissue,
                     tissue::place_tissue,
                     contacts::report_contacts,

@@ -114,8 +114,9 @@ fn relative_pose(parent: &GlobalTransform, child: &GlobalTransform) -> BonePose 
     }
 }
 
-/// Stage 3, before the tissue step: every hand's tissue takes the objects' poses in its frame;
-/// new objects are added, despawned ones removed.
+/// Stage 2, before the equilibrium: every hand's tissue takes the objects' poses in its frame
+/// (so the bones' barriers and the tissue step both see them where they are now); new objects
+/// are added, despawned ones removed.
 pub(crate) fn sync_objects(
     mut commands: Commands,
     mut hands: Query<(

@@ -30,7 +30,7 @@ use crate::skeleton::{
 };
 use crate::skin::{SkinConfig, SkinError, SkinSurface, SkinTemplate};
 use crate::tissue::{TissueConfig, TissueError, TissueStepOptions, TissueStepStats, TissueSystem};
-use reaction::{ReactionScratch, gather_contact_loads, to_model_frame};
+use reaction::{ReactionScratch, gather_contact_loads, refresh_barriers, to_model_frame};
 use timings::micros_since;
 
 /// One hand's state between steps.
@@ -192,6 +192,8 @@ impl HandSimulation {
         let start = Instant::now();
         if !self.reaction {
             self.loads.clear();
+        } else if let Some(tissue) = &self.tissue {
+            refresh_barriers(&self.model, tissue, &self.reaction_scratch, &mut self.loads);
         }
         let solution = solve_loaded_hand(
             &self.model,

@@ -163,6 +163,25 @@ pub fn gather_contact_loads(
     }
 }
 
+/// The barriers of `loads` taken again with the objects where they are now (each moved to the
+/// pose it reaches at the end of the coming step), about the same angles: the contact torques
+/// must be measured after a tissue step, but the bones need not stop where an object was a
+/// step ago. Nothing when there are no objects or no loads were gathered.
+pub(crate) fn refresh_barriers(
+    model: &HandModel,
+    tissue: &TissueSystem,
+    scratch: &ReactionScratch,
+    loads: &mut [DigitLoad],
+) {
+    if tissue.objects().is_empty() || scratch.digits.len() != loads.len() {
+        return;
+    }
+    for load in loads.iter_mut() {
+        load.clear_barriers();
+    }
+    gather_barriers(model, tissue, &scratch.digits, loads);
+}
+
 /// The rigid objects near each phalanx's axis, as barriers (see [`DigitLoad::add_barrier`]).
 fn gather_barriers(
     model: &HandModel,

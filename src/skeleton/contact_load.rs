@@ -78,6 +78,11 @@ impl DigitLoad {
         self.contacts == 0 && self.barrier_count == 0
     }
 
+    /// Drops every barrier, keeping the measured contact torque and stiffness.
+    pub fn clear_barriers(&mut self) {
+        self.barrier_count = 0;
+    }
+
     /// Adds a barrier: the point `point` (m) of phalanx `segment` must stay `gap` (m) or more
     /// off object `object` along its outward normal `normal` (right-hand frame of
     /// `kinematics`). Only the nearest [`MAX_BARRIERS`] are kept.
