@@ -13,7 +13,8 @@
 //! `--no-tissue`, `--no-bones`, `--object ball|cube|cylinder|plate` with `--object-at X,Y,Z`
 //! (mm, hand frame: X along the fingers, −Y palmar) and `--object-scale S`, `--reaction` (the
 //! contacts push the joints; objects stop the bones), `--transition S` (seconds to reach the
-//! preset's forces; 0 by default).
+//! preset's forces; 0 by default), `--septum N` (N/m tying each tissue node to its bone; 50 by
+//! default here, 0 is the paper's tissue).
 
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
@@ -25,6 +26,11 @@ use bevy_hand::debug::HandDebugPlugin;
 use bevy_hand::plugin::HandView;
 use bevy_hand::prelude::*;
 use bevy_hand::ui::HandPanelPlugin;
+
+/// The viewer ties each tissue node to its bone (N/m; the library's default is 0, the
+/// paper's): the mouse can drag an object through a finger, and without the septa the pulp it
+/// pushed over its bone settles folded inside out (12 mm off, README).
+const VIEWER_SEPTUM_STIFFNESS: f64 = 50.0;
 
 /// Command-line options.
 #[derive(Resource, Default)]
@@ -55,6 +61,8 @@ struct Options {
     reaction: bool,
     /// Seconds to reach the preset's forces (0: at once).
     transition: f64,
+    /// Stiffness (N/m) tying each tissue node to its rest place on its bone.
+    septum: f64,
 }
 
 fn options() -> Options {
@@ -68,6 +76,7 @@ fn options() -> Options {
         tissue: true,
         bones: true,
         object_scale: 1.0,
+        septum: VIEWER_SEPTUM_STIFFNESS,
         ..default()
     };
     let mut args = std::env::args().skip(1);
@@ -104,6 +113,16 @@ fn options() -> Options {
                     eprintln!("unknown object {name:?}; use ball, cube, cylinder or plate");
                     std::process::exit(2);
                 }
+            }
+            "--septum" => {
+                o.septum = args
+                    .next()
+                    .and_then(|s| s.parse().ok())
+                    .filter(|v: &f64| v.is_finite() && *v >= 0.0)
+                    .unwrap_or_else(|| {
+                        eprintln!("--septum takes a stiffness ≥ 0 (N/m)");
+                        std::process::exit(2);
+                    })
             }
             "--object-scale" => {
                 o.object_scale = args.next().and_then(|s| s.parse().ok()).unwrap_or(1.0)
@@ -208,7 +227,15 @@ fn setup(
     }
     commands.spawn((
         Hand::default(),
-        HandTissue::default(),
+        HandTissue {
+            config: bevy_hand::tissue::TissueConfig {
+                material: bevy_hand::tissue::TissueMaterial {
+                    septum_stiffness: options.septum,
+                    ..default()
+                },
+                ..default()
+            },
+        },
         HandSkin {
             config: SkinConfig {
                 triangles: options.triangles,

@@ -372,6 +372,7 @@ fn main() {
     let mut reaction = false;
     let mut volume_passes = None;
     let mut bulk_modulus = None;
+    let mut septum_stiffness = None;
     while let Some(a) = args.next() {
         match a.as_str() {
             "--csv" => csv_path = args.next(),
@@ -407,13 +408,20 @@ fn main() {
                         .unwrap_or_else(|| fail("--bulk-modulus takes a number (Pa)".into())),
                 )
             }
+            "--septum-stiffness" => {
+                septum_stiffness = Some(
+                    args.next()
+                        .and_then(|s| s.parse::<f64>().ok())
+                        .unwrap_or_else(|| fail("--septum-stiffness takes a number (N/m)".into())),
+                )
+            }
             other if other.starts_with("--") => fail(format!("unknown argument {other:?}")),
             path => paths.push(path.to_string()),
         }
     }
     if paths.is_empty() {
         fail(
-            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept] [--contacts pinned|frictional] [--inner-shell-attached] [--reaction] [--volume-passes N] [--bulk-modulus PA]"
+            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept] [--contacts pinned|frictional] [--inner-shell-attached] [--reaction] [--volume-passes N] [--bulk-modulus PA] [--septum-stiffness N_PER_M]"
                 .into(),
         );
     }
@@ -430,6 +438,7 @@ fn main() {
                 reaction,
                 volume_passes,
                 bulk_modulus,
+                septum_stiffness,
             };
             run(p, csv_path.as_deref(), &flags)
         })
@@ -475,6 +484,8 @@ struct Flags {
     volume_passes: Option<u32>,
     /// Tissue bulk modulus (Pa), or the default.
     bulk_modulus: Option<f64>,
+    /// Tissue septum stiffness (N/m), or the default.
+    septum_stiffness: Option<f64>,
 }
 
 /// Runs one scenario, prints its JSON summary line and returns it.
@@ -516,6 +527,9 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
             bulk_modulus: flags
                 .bulk_modulus
                 .unwrap_or(bevy_hand::tissue::TissueMaterial::default().bulk_modulus),
+            septum_stiffness: flags
+                .septum_stiffness
+                .unwrap_or(bevy_hand::tissue::TissueMaterial::default().septum_stiffness),
             ..Default::default()
         },
     });
@@ -734,6 +748,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         "inner_shell_attached": s.inner_shell_attached || inner_attached,
         "volume_passes": options.volume_passes,
         "bulk_modulus_pa": tissue.as_ref().map_or(0.0, |t| t.material.bulk_modulus),
+        "septum_stiffness_n_per_m": tissue.as_ref().map_or(0.0, |t| t.material.septum_stiffness),
         "us_per_step": times.json(Series::median),
         "us_per_step_mean": times.json(Series::mean),
         "us_per_step_p95": times.json(Series::p95),

@@ -10,6 +10,9 @@ if ! command -v Xvfb >/dev/null || ! ldconfig -p | grep -q libvulkan.so.1; then
     apt-get update -qq
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq mesa-vulkan-drivers libvulkan1 xvfb
 fi
+if ! command -v xdotool >/dev/null; then
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xdotool
+fi
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-/var/tmp/bevy_hand-target}"
 cargo build --release --features viewer --example hand
 Xvfb :97 -screen 0 1280x800x24 >/dev/null 2>&1 &
@@ -54,4 +57,22 @@ DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset grasp --transitio
 DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset grasp --transition 0.4 --reaction \
     --object cylinder --object-at 105,-45,10 --yaw -1.3 --pitch 0.15 \
     --screenshot docs/images/grasp_cylinder.png
+# The mouse drags the panel's ball from under the palm up through the middle finger and away
+# (xdotool presses on it 50 s in, when the skin is up at about 5 frames a second, and moves it
+# 240 px up and right over 6 s); the screenshot is taken about 40 s later. Without septa the
+# pulp it pushed over its bone stays folded; with the viewer's default septa it recovers.
+drag_through() {
+    DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --object ball --object-at "$BALL_AT" \
+        --frames 330 "$@" &
+    local viewer=$!
+    sleep 50
+    DISPLAY=:97 xdotool mousemove 502 498 sleep 1 mousedown 1 sleep 1
+    for i in $(seq 1 20); do
+        DISPLAY=:97 xdotool mousemove $((502 + i * 12)) $((498 - i * 12)) sleep 0.3
+    done
+    DISPLAY=:97 xdotool sleep 1 mouseup 1 mousemove 1200 780
+    wait $viewer
+}
+drag_through --septum 0 --screenshot docs/images/drag_through_no_septa.png
+drag_through --screenshot docs/images/drag_through_septa.png
 ls -l docs/images

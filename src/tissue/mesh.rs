@@ -60,6 +60,11 @@ pub struct TissueMaterial {
     /// the volume is held by a force that contacts feel rather than by the projection alone.
     /// 0 (the paper's model) leaves the volume to the projection.
     pub bulk_modulus: f64,
+    /// Stiffness (N/m) of a zero-length spring from every node to its rest place on its bone:
+    /// the fibrous septa that tie the pulp's fat to the bone, and what keeps a mesh from
+    /// settling folded inside out once something has pushed it over its bone. 0 (the paper's
+    /// model) for none.
+    pub septum_stiffness: f64,
 }
 
 impl Default for TissueMaterial {
@@ -69,6 +74,7 @@ impl Default for TissueMaterial {
             density: 1100.0,
             damping_ratio: 1.0,
             bulk_modulus: 0.0,
+            septum_stiffness: 0.0,
         }
     }
 }
@@ -97,6 +103,8 @@ pub struct TissueMesh {
     /// Stiffness of the volume (N/m⁵): the energy ½·κ·(V − V₀)², κ = K / V₀ for the
     /// material's bulk modulus K. 0 for none.
     pub volume_stiffness: f64,
+    /// [`TissueMaterial::septum_stiffness`] (N/m).
+    pub septum_stiffness: f64,
 }
 
 fn shell(spec: &EllipsoidSpec, scale: f64) -> Vec<DVec3> {
@@ -222,6 +230,7 @@ impl TissueMesh {
             surface_count: n,
             rest_volume: volume,
             volume_stiffness: material.bulk_modulus / volume,
+            septum_stiffness: material.septum_stiffness,
         }
     }
 

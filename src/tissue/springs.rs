@@ -33,6 +33,11 @@ fn forces(mesh: &TissueMesh, x: &[DVec3], v: Option<&[DVec3]>, f: &mut [DVec3]) 
         f[b] -= force;
     }
     add_pressure_forces(mesh, x, f);
+    if mesh.septum_stiffness > 0.0 {
+        for ((f, x), rest) in f.iter_mut().zip(x).zip(&mesh.rest) {
+            *f -= (*x - *rest) * mesh.septum_stiffness;
+        }
+    }
 }
 
 /// Adds the tissue pressure's force p·∂V/∂xᵢ on every outer-surface node (N), with
@@ -129,6 +134,12 @@ pub fn stiffness_damping_product(
         out[a] -= y;
         out[b] += y;
     }
+    if mesh.septum_stiffness > 0.0 {
+        let k = mesh.septum_stiffness * k_scale;
+        for (o, d) in out.iter_mut().zip(dx) {
+            *o += *d * k;
+        }
+    }
 }
 
 /// Gershgorin bounds on the free nodes: `(ω²_max, γ_max)` with
@@ -161,7 +172,7 @@ pub fn stiffest_mode(mesh: &TissueMesh, scratch: &mut Vec<(f64, f64, DVec3)>) ->
         if mesh.attached[i] || mesh.masses[i] <= 0.0 {
             continue;
         }
-        w2 = w2.max(2.0 * k / mesh.masses[i]);
+        w2 = w2.max((2.0 * k + mesh.septum_stiffness) / mesh.masses[i]);
         g = g.max(2.0 * c / mesh.masses[i]);
         volume_mode += gradient.length_squared() / mesh.masses[i];
     }

@@ -95,7 +95,7 @@ pub enum TissueError {
 
 impl TissueMaterial {
     /// Checks every constant: E > 0 (Pa), density > 0 (kg/m³), damping ratio ≥ 0, bulk
-    /// modulus ≥ 0 (Pa).
+    /// modulus ≥ 0 (Pa), septum stiffness ≥ 0 (N/m).
     pub fn validate(&self) -> Result<(), TissueError> {
         let check = |field, value: f64, ok: bool, rule| {
             if value.is_finite() && ok {
@@ -122,6 +122,12 @@ impl TissueMaterial {
             self.bulk_modulus,
             self.bulk_modulus >= 0.0,
             "≥ 0 Pa",
+        )?;
+        check(
+            "septum_stiffness",
+            self.septum_stiffness,
+            self.septum_stiffness >= 0.0,
+            "≥ 0 N/m",
         )
     }
 }

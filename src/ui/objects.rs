@@ -156,18 +156,30 @@ pub(crate) fn object_section(
     if object.shape.is_none() {
         return;
     }
+    // Only a slider the user moved writes back: the mouse and the keys may take the object
+    // past a slider's range, which the slider would otherwise clamp it to.
     let mut mm = object.position * 1e3;
-    ui.add(egui::Slider::new(&mut mm.x, -40.0..=140.0).text("along the fingers (mm)"));
-    ui.add(egui::Slider::new(&mut mm.y, -80.0..=20.0).text("palmar − / dorsal + (mm)"));
-    ui.add(egui::Slider::new(&mut mm.z, -60.0..=60.0).text("across (mm)"));
-    ui.label("drag it with the mouse; keys: ← → along, ↑ ↓ dorsal / palmar, Page Up / Down across");
-    let mut scale = object.scale;
-    ui.add(egui::Slider::new(&mut scale, 0.5..=3.0).text("size ×"));
-    if scale != object.scale {
-        object.scale = scale;
+    let moved = [
+        ui.add(egui::Slider::new(&mut mm.x, -40.0..=140.0).text("along the fingers (mm)")),
+        ui.add(egui::Slider::new(&mut mm.y, -80.0..=20.0).text("palmar − / dorsal + (mm)")),
+        ui.add(egui::Slider::new(&mut mm.z, -60.0..=60.0).text("across (mm)")),
+    ]
+    .map(|r| r.changed());
+    for (axis, changed) in moved.into_iter().enumerate() {
+        if changed {
+            object.position[axis] = mm[axis] * 1e-3;
+        }
     }
-    if mm * 1e-3 != object.position {
-        object.position = mm * 1e-3;
+    ui.label(
+        "drag it with the mouse; keys: Left / Right along, Up / Down dorsal / palmar, \
+         Page Up / Down across",
+    );
+    let mut scale = object.scale;
+    if ui
+        .add(egui::Slider::new(&mut scale, 0.5..=3.0).text("size ×"))
+        .changed()
+    {
+        object.scale = scale;
     }
     if let Some(load) = load {
         ui.label(format!(
