@@ -300,7 +300,7 @@ fn implicit(
     // b = h·f(x, v) − h²·K·v, the spring part of the right-hand side.
     spring_forces(mesh, &mesh.positions, &mesh.velocities, &mut ws.f);
     spring_frames(mesh, &mesh.positions, &mut ws.frames);
-    pressure_gradient(mesh, &mesh.positions, &mut ws.volume_gradient);
+    pressure_gradient(mesh, &mut ws.volume_gradient);
     stiffness_damping_product(mesh, &ws.frames, h * h, 0.0, &mesh.velocities, &mut ws.x1);
     add_pressure_product(
         mesh,

@@ -73,17 +73,7 @@ impl TissuePart {
         h: f64,
         ws: &mut VolumeWorkspace,
     ) {
-        self.movable.clear();
-        self.movable
-            .extend((0..self.mesh.surface_count).map(|i| self.constraints[i].is_free()));
-        restore_volume_and_velocity(
-            &mut self.mesh,
-            &self.movable,
-            options.volume_tolerance,
-            options.volume_passes,
-            h,
-            ws,
-        );
+        self.restore_volume_moving(options, h, |_| false, ws);
         if h > 0.0 && self.constraints.iter().any(NodeConstraint::is_contact) {
             self.add_pressure_to_contacts(h, ws);
         }
@@ -98,6 +88,17 @@ impl TissuePart {
         held: impl Fn(usize) -> bool,
         ws: &mut VolumeWorkspace,
     ) {
+        self.restore_volume_moving(options, 0.0, held, ws);
+    }
+
+    /// The projection of the free surface nodes that `held` does not hold.
+    fn restore_volume_moving(
+        &mut self,
+        options: &TissueStepOptions,
+        h: f64,
+        held: impl Fn(usize) -> bool,
+        ws: &mut VolumeWorkspace,
+    ) {
         self.movable.clear();
         self.movable.extend(
             (0..self.mesh.surface_count).map(|i| self.constraints[i].is_free() && !held(i)),
@@ -107,7 +108,7 @@ impl TissuePart {
             &self.movable,
             options.volume_tolerance,
             options.volume_passes,
-            0.0,
+            h,
             ws,
         );
     }

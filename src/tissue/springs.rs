@@ -3,6 +3,7 @@
 use glam::DVec3;
 
 use super::mesh::{TissueMesh, enclosed_volume};
+use super::volume::volume_gradient;
 
 /// Adds the spring and damping forces (N) at `x`, `v` into `f` (which is zeroed first).
 pub fn spring_forces(mesh: &TissueMesh, x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {
@@ -57,25 +58,20 @@ fn add_pressure_forces(mesh: &TissueMesh, x: &[DVec3], f: &mut [DVec3]) {
     }
 }
 
-/// ∂V/∂xᵢ of the outer surface at `x` for every node (m², zero off the surface), into `out`:
-/// the direction of the volume's stiffness in the implicit solve. Empty when the mesh has no
-/// volume stiffness.
-pub fn pressure_gradient(mesh: &TissueMesh, x: &[DVec3], out: &mut Vec<DVec3>) {
-    out.clear();
-    if mesh.volume_stiffness <= 0.0 {
-        return;
-    }
-    out.resize(x.len(), DVec3::ZERO);
-    for t in &mesh.triangles {
-        let [a, b, c] = t.map(|i| x[i as usize]);
-        out[t[0] as usize] += b.cross(c) / 6.0;
-        out[t[1] as usize] += c.cross(a) / 6.0;
-        out[t[2] as usize] += a.cross(b) / 6.0;
+/// ∂V/∂xᵢ of the outer surface at the mesh's positions (m², one per surface node), into
+/// `out`: the direction of the volume's stiffness in the implicit solve. Empty when the mesh
+/// has no volume stiffness.
+pub fn pressure_gradient(mesh: &TissueMesh, out: &mut Vec<DVec3>) {
+    if mesh.volume_stiffness > 0.0 {
+        volume_gradient(mesh, out);
+    } else {
+        out.clear();
     }
 }
 
 /// Adds `scale`·κ·g·(g·dx) to `out`: the volume stiffness κ·g·gᵀ (rank one, g = ∂V/∂x from
-/// [`pressure_gradient`]) times `dx`. Nothing when `gradient` is empty.
+/// [`pressure_gradient`], zero past the surface nodes) times `dx`. Nothing when `gradient`
+/// is empty.
 pub fn add_pressure_product(
     mesh: &TissueMesh,
     gradient: &[DVec3],
