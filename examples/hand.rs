@@ -13,8 +13,8 @@
 //! `--no-tissue`, `--no-bones`, `--object ball|cube|cylinder|plate` with `--object-at X,Y,Z`
 //! (mm, hand frame: X along the fingers, −Y palmar) and `--object-scale S`, `--reaction` (the
 //! contacts push the joints; objects stop the bones), `--transition S` (seconds to reach the
-//! preset's forces; 0 by default), `--septum N` (N/m tying each tissue node to its bone; 50 by
-//! default here, 0 is the paper's tissue).
+//! preset's forces; 0 by default), `--septum N` (N/m per kg tying each tissue node to its bone;
+//! 1e6 by default here, 0 is the paper's tissue).
 
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
@@ -27,10 +27,11 @@ use bevy_hand::plugin::HandView;
 use bevy_hand::prelude::*;
 use bevy_hand::ui::HandPanelPlugin;
 
-/// The viewer ties each tissue node to its bone (N/m; the library's default is 0, the
-/// paper's): the mouse can drag an object through a finger, and without the septa the pulp it
-/// pushed over its bone settles folded inside out (12 mm off, README).
-const VIEWER_SEPTUM_STIFFNESS: f64 = 50.0;
+/// The viewer ties each tissue node to its bone (N/m per kg of node mass: about 10–60 N/m on
+/// a pulp's node at the default resolution; the library's default is 0, the paper's): the
+/// mouse can drag an object through a finger, and without the septa the pulp it pushed over
+/// its bone settles folded inside out (12 mm off, README).
+const VIEWER_SEPTUM_STIFFNESS: f64 = 1e6;
 
 /// Command-line options.
 #[derive(Resource, Default)]
@@ -61,7 +62,7 @@ struct Options {
     reaction: bool,
     /// Seconds to reach the preset's forces (0: at once).
     transition: f64,
-    /// Stiffness (N/m) tying each tissue node to its rest place on its bone.
+    /// Stiffness (N/m per kg of node mass) tying each tissue node to its rest place on its bone.
     septum: f64,
 }
 
@@ -120,7 +121,7 @@ fn options() -> Options {
                     .and_then(|s| s.parse().ok())
                     .filter(|v: &f64| v.is_finite() && *v >= 0.0)
                     .unwrap_or_else(|| {
-                        eprintln!("--septum takes a stiffness ≥ 0 (N/m)");
+                        eprintln!("--septum takes a stiffness ≥ 0 (N/m per kg)");
                         std::process::exit(2);
                     })
             }

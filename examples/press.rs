@@ -9,7 +9,7 @@
 //!
 //! ```sh
 //! cargo run --release --example press -- [--resolution 3] [--speed 1] [--angle 30] \
-//!     [--friction 0.8] [--youngs-modulus 50000] [--bulk-modulus 0] [--volume-passes 3] [--verbose] \
+//!     [--friction 0.8] [--youngs-modulus 50000] [--bulk-modulus 0] [--septum-stiffness 0] [--volume-passes 3] [--verbose] \
 //!     [--csv docs/perf/press.csv] [--plot docs/images/press.png]
 //! ```
 //!
@@ -47,6 +47,8 @@ struct Settings {
     volume_passes: Option<u32>,
     /// Bulk modulus of the tissue (Pa), or the default.
     bulk_modulus: Option<f64>,
+    /// Septum stiffness of the tissue (N/m per kg), or the default.
+    septum_stiffness: Option<f64>,
 }
 
 /// One step's reading.
@@ -115,6 +117,9 @@ fn run(settings: &Settings, inner_on_bone: bool) -> (usize, Vec<Reading>) {
             bulk_modulus: settings
                 .bulk_modulus
                 .unwrap_or(bevy_hand::tissue::TissueMaterial::default().bulk_modulus),
+            septum_stiffness: settings
+                .septum_stiffness
+                .unwrap_or(bevy_hand::tissue::TissueMaterial::default().septum_stiffness),
             ..Default::default()
         },
     };
@@ -283,6 +288,7 @@ fn main() {
         friction: None,
         youngs_modulus: None,
         bulk_modulus: None,
+        septum_stiffness: None,
         volume_passes: None,
         verbose: false,
     };
@@ -301,6 +307,7 @@ fn main() {
             "--verbose" => settings.verbose = true,
             "--youngs-modulus" => settings.youngs_modulus = Some(number(value())),
             "--bulk-modulus" => settings.bulk_modulus = Some(number(value())),
+            "--septum-stiffness" => settings.septum_stiffness = Some(number(value())),
             "--volume-passes" => settings.volume_passes = Some(number(value()) as u32),
             "--csv" => csv_path = Some(value()),
             "--plot" => plot_path = Some(value()),

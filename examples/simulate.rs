@@ -412,7 +412,9 @@ fn main() {
                 septum_stiffness = Some(
                     args.next()
                         .and_then(|s| s.parse::<f64>().ok())
-                        .unwrap_or_else(|| fail("--septum-stiffness takes a number (N/m)".into())),
+                        .unwrap_or_else(|| {
+                            fail("--septum-stiffness takes a number (N/m per kg)".into())
+                        }),
                 )
             }
             other if other.starts_with("--") => fail(format!("unknown argument {other:?}")),
@@ -421,7 +423,7 @@ fn main() {
     }
     if paths.is_empty() {
         fail(
-            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept] [--contacts pinned|frictional] [--inner-shell-attached] [--reaction] [--volume-passes N] [--bulk-modulus PA] [--septum-stiffness N_PER_M]"
+            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept] [--contacts pinned|frictional] [--inner-shell-attached] [--reaction] [--volume-passes N] [--bulk-modulus PA] [--septum-stiffness N_PER_M_PER_KG]"
                 .into(),
         );
     }
@@ -484,7 +486,7 @@ struct Flags {
     volume_passes: Option<u32>,
     /// Tissue bulk modulus (Pa), or the default.
     bulk_modulus: Option<f64>,
-    /// Tissue septum stiffness (N/m), or the default.
+    /// Tissue septum stiffness (N/m per kg), or the default.
     septum_stiffness: Option<f64>,
 }
 
@@ -748,7 +750,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         "inner_shell_attached": s.inner_shell_attached || inner_attached,
         "volume_passes": options.volume_passes,
         "bulk_modulus_pa": tissue.as_ref().map_or(0.0, |t| t.material.bulk_modulus),
-        "septum_stiffness_n_per_m": tissue.as_ref().map_or(0.0, |t| t.material.septum_stiffness),
+        "septum_stiffness_n_per_m_per_kg": tissue.as_ref().map_or(0.0, |t| t.material.septum_stiffness),
         "us_per_step": times.json(Series::median),
         "us_per_step_mean": times.json(Series::mean),
         "us_per_step_p95": times.json(Series::p95),

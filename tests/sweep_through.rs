@@ -61,11 +61,11 @@ fn drag_through(septum_stiffness: f64) -> (f64, f64, f64) {
 
 #[test]
 fn with_septa_the_tissue_recovers_after_a_ball_is_dragged_through_the_fingers() {
-    let (offset, penetration, volume) = drag_through(50.0);
+    let (offset, penetration, volume) = drag_through(1e6);
     let (paper, _, _) = drag_through(0.0);
     println!(
         "ball dragged through the middle finger: 1.5 s after, the largest node offset from rest \
-         is {:.2} mm with septa of 50 N/m ({:.2} mm without: a pulp folded over its bone); \
+         is {:.2} mm with septa of 1e6 N/m per kg ({:.2} mm without: a pulp folded over its bone); \
          penetration {:.3} mm while it moved, volume error {volume:.1e}",
         offset * 1e3,
         paper * 1e3,

@@ -60,10 +60,11 @@ pub struct TissueMaterial {
     /// the volume is held by a force that contacts feel rather than by the projection alone.
     /// 0 (the paper's model) leaves the volume to the projection.
     pub bulk_modulus: f64,
-    /// Stiffness (N/m) of a zero-length spring from every node to its rest place on its bone:
-    /// the fibrous septa that tie the pulp's fat to the bone, and what keeps a mesh from
-    /// settling folded inside out once something has pushed it over its bone. 0 (the paper's
-    /// model) for none.
+    /// Stiffness of a zero-length spring from every node to its rest place on its bone, per
+    /// kilogram of the node's mass (N/m per kg, i.e. 1/s²: a node of mass m gets m times
+    /// this), so the tissue's response does not change with the resolution: the fibrous septa
+    /// that tie the pulp's fat to the bone, and what keeps a mesh from settling folded inside
+    /// out once something has pushed it over its bone. 0 (the paper's model) for none.
     pub septum_stiffness: f64,
 }
 
@@ -103,7 +104,8 @@ pub struct TissueMesh {
     /// Stiffness of the volume (N/m⁵): the energy ½·κ·(V − V₀)², κ = K / V₀ for the
     /// material's bulk modulus K. 0 for none.
     pub volume_stiffness: f64,
-    /// [`TissueMaterial::septum_stiffness`] (N/m).
+    /// Stiffness (N/m) of each node's septum: [`TissueMaterial::septum_stiffness`] times the
+    /// node mass.
     pub septum_stiffness: f64,
 }
 
@@ -230,7 +232,7 @@ impl TissueMesh {
             surface_count: n,
             rest_volume: volume,
             volume_stiffness: material.bulk_modulus / volume,
-            septum_stiffness: material.septum_stiffness,
+            septum_stiffness: material.septum_stiffness * node_mass,
         }
     }
 

@@ -95,7 +95,7 @@ pub enum TissueError {
 
 impl TissueMaterial {
     /// Checks every constant: E > 0 (Pa), density > 0 (kg/m³), damping ratio ≥ 0, bulk
-    /// modulus ≥ 0 (Pa), septum stiffness ≥ 0 (N/m).
+    /// modulus ≥ 0 (Pa), septum stiffness ≥ 0 (N/m per kg).
     pub fn validate(&self) -> Result<(), TissueError> {
         let check = |field, value: f64, ok: bool, rule| {
             if value.is_finite() && ok {
@@ -127,7 +127,7 @@ impl TissueMaterial {
             "septum_stiffness",
             self.septum_stiffness,
             self.septum_stiffness >= 0.0,
-            "≥ 0 N/m",
+            "≥ 0 N/m per kg",
         )
     }
 }
