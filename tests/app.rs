@@ -376,22 +376,27 @@ fn stage_times_and_tissue_statistics_are_published_as_diagnostics() {
         .get_mut::<TendonForces>(hand)
         .unwrap()
         .target = Preset::Fist.forces();
-    run_steps(&mut app, hand, 40);
-    let store = app.world().resource::<DiagnosticsStore>();
-    let eq = store
-        .get(&HandDiagnostics::EQUILIBRIUM_US)
-        .and_then(|d| d.value())
-        .unwrap();
-    assert!(eq > 0.0);
-    let contacts = store
-        .get(&HandDiagnostics::CONTACTS)
-        .and_then(|d| d.value())
-        .unwrap();
-    assert_eq!(
-        contacts,
-        app.world().get::<HandStats>(hand).unwrap().tissue.contacts as f64
-    );
-    assert!(contacts > 0.0, "a fist has tissue contacts");
+    // New contacts are found while the fist closes; once it holds, they rest and none is new.
+    let mut most = 0.0_f64;
+    for _ in 0..40 {
+        run_steps(&mut app, hand, 1);
+        let store = app.world().resource::<DiagnosticsStore>();
+        let eq = store
+            .get(&HandDiagnostics::EQUILIBRIUM_US)
+            .and_then(|d| d.value())
+            .unwrap();
+        assert!(eq > 0.0);
+        let contacts = store
+            .get(&HandDiagnostics::CONTACTS)
+            .and_then(|d| d.value())
+            .unwrap();
+        assert_eq!(
+            contacts,
+            app.world().get::<HandStats>(hand).unwrap().tissue.contacts as f64
+        );
+        most = most.max(contacts);
+    }
+    assert!(most > 0.0, "a closing fist has tissue contacts");
 }
 
 #[test]

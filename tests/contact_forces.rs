@@ -17,7 +17,14 @@ fn pressed_mesh() -> (TissueMesh, usize, DVec3) {
         segments: 8,
         attach_above_y: 0.003,
     };
-    let mesh = TissueMesh::ellipsoid(&spec, &TissueMaterial::default());
+    // Without the pressure: its volume mode (about 8 kHz at the default bulk modulus) is
+    // past the explicit integrators' stable range at the fixed steps below, and the balance
+    // checked here is the springs'.
+    let material = TissueMaterial {
+        bulk_modulus: 0.0,
+        ..Default::default()
+    };
+    let mesh = TissueMesh::ellipsoid(&spec, &material);
     let lowest = (0..mesh.surface_count)
         .min_by(|&a, &b| mesh.positions[a].y.total_cmp(&mesh.positions[b].y))
         .unwrap();

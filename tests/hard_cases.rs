@@ -242,12 +242,6 @@ fn a_start_deep_in_contact_is_pushed_out() {
     sim.previous.clone_from(&sim.poses);
     sim.drive.retarget(&Preset::Fist.forces(), 0.0).unwrap();
     let options = TissueStepOptions::default();
-    let (_, first) = sim.step(0.01, &options);
-    println!(
-        "deep start: {:.2} mm before, {:.3} mm after the first step",
-        first.max_penetration_before * 1e3,
-        first.max_penetration_after * 1e3
-    );
     let layer = sim
         .tissue
         .as_ref()
@@ -257,10 +251,21 @@ fn a_start_deep_in_contact_is_pushed_out() {
         .iter()
         .map(|s| s.layer.thickness)
         .fold(f64::INFINITY, f64::min);
-    assert!(
-        first.max_penetration_before > layer,
-        "the case must start deeper than L"
+    let (_, first) = sim.step(0.01, &options);
+    println!(
+        "deep start: {:.2} mm before (thinnest layer {:.2} mm), {:.3} mm after the first \
+         step, {} nodes in contact",
+        first.max_penetration_before * 1e3,
+        layer * 1e3,
+        first.max_penetration_after * 1e3,
+        first.contacts
     );
+    // Nodes deeper than the layer are not seen at all (the paper's layer: a node facing the
+    // other surface is found only within L of it); those within it are resolved at once and
+    // the following steps stay within the bounds. Before the prisms were filtered by the way
+    // they face, nodes were also found in the far side's prisms, deeper than L.
+    assert!(first.contacts > 0, "the case must start in contact");
+    assert!(first.max_penetration_after <= 5e-5);
     let w = run(&mut sim, 30, 0.01, &options, |_, _| {});
     assert_bounded(&w, &sim, "deep start, following steps");
 }

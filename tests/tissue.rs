@@ -1,7 +1,7 @@
 //! Soft tissue: generation, rigid follow, prisms, contact in a fist, volume, convergence.
 
 use bevy_hand::anatomy::{Digit, HandModel};
-use bevy_hand::collision::Prism;
+use bevy_hand::collision::{CollisionLayer, Prism};
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{Preset, bone_layout};
 use bevy_hand::tissue::{
@@ -120,6 +120,38 @@ fn prism_contains_inside_points_and_rejects_outside_degenerate_and_inverted_case
 }
 
 #[test]
+fn a_node_on_a_sheet_thinner_than_its_layer_is_not_inside_the_far_side() {
+    // A slab 0.1 m thick with a 0.5 m layer: the prisms of its lower face reach 0.4 m above
+    // the upper one. A node of another surface facing down onto the slab, 0.05 m above it,
+    // is outside; only the upper face's prisms (the ones facing it) may claim it.
+    let w = 0.1;
+    let square =
+        |z: f64| [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)].map(|(x, y)| DVec3::new(x, y, z));
+    let positions: Vec<DVec3> = square(0.0).into_iter().chain(square(-w)).collect();
+    let triangles = [[0, 1, 2], [0, 2, 3], [4, 6, 5], [4, 7, 6]];
+    let normals: Vec<DVec3> = (0..8)
+        .map(|i| if i < 4 { DVec3::Z } else { -DVec3::Z })
+        .collect();
+    let layer = CollisionLayer::new(&positions, &triangles, &normals, 0.5);
+    let down = -DVec3::Z;
+    let above = DVec3::new(0.3, 0.3, 0.05);
+    assert_eq!(layer.penetration(above, down), None, "above the slab");
+    let (depth, _) = layer.penetration(above, DVec3::ZERO).expect("any prism");
+    assert!(
+        (depth - (w + 0.05)).abs() < 1e-9,
+        "without a facing the lower face's prism claims it: {depth}"
+    );
+    let (depth, normal) = layer
+        .penetration(DVec3::new(0.3, 0.3, -0.04), down)
+        .expect("inside the slab");
+    assert!((depth - 0.04).abs() < 1e-9, "{depth}");
+    assert!(
+        normal.z > 0.999,
+        "pushed out through the upper face: {normal}"
+    );
+}
+
+#[test]
 fn in_a_fist_penetration_stays_below_0_05_mm_and_volume_within_1e_3() {
     let mut rig = rig(&TissueConfig::default());
     rig.drive.retarget(&Preset::Fist.forces(), 0.4).unwrap();
@@ -166,7 +198,7 @@ fn in_a_fist_penetration_stays_below_0_05_mm_and_volume_within_1e_3() {
     );
 }
 
-fn test_mesh() -> TissueMesh {
+fn test_mesh(bulk_modulus: f64) -> TissueMesh {
     let spec = EllipsoidSpec {
         centre: DVec3::ZERO,
         radii: DVec3::new(0.01, 0.006, 0.007),
@@ -174,7 +206,11 @@ fn test_mesh() -> TissueMesh {
         segments: 6,
         attach_above_y: 0.003,
     };
-    let mut mesh = TissueMesh::ellipsoid(&spec, &TissueMaterial::default());
+    let material = TissueMaterial {
+        bulk_modulus,
+        ..Default::default()
+    };
+    let mut mesh = TissueMesh::ellipsoid(&spec, &material);
     // A smooth initial deformation: squash along y.
     for p in mesh.positions.iter_mut() {
         p.y *= 0.9;
@@ -187,8 +223,8 @@ fn test_mesh() -> TissueMesh {
     mesh
 }
 
-fn run(integrator: Integrator, h: f64, t_end: f64) -> Vec<DVec3> {
-    let mut mesh = test_mesh();
+fn run(integrator: Integrator, bulk_modulus: f64, h: f64, t_end: f64) -> Vec<DVec3> {
+    let mut mesh = test_mesh(bulk_modulus);
     let constraints: Vec<NodeConstraint> = mesh
         .attached
         .iter()
@@ -214,23 +250,31 @@ fn rms(a: &[DVec3], b: &[DVec3]) -> f64 {
 
 #[test]
 fn every_integrator_converges_at_its_order_as_dt_halves() {
-    let t_end = 2e-3;
-    let reference = run(Integrator::Rk4, 2.5e-7, t_end);
-    for integrator in Integrator::ALL {
-        let p = integrator.order() as f64;
-        // Steps inside the stable range of every explicit scheme, small enough for the
-        // asymptotic regime.
-        let h0 = if p > 1.0 { 2e-5 } else { 1e-5 };
-        let errors: Vec<f64> = (0..3)
-            .map(|k| rms(&run(integrator, h0 / 2f64.powi(k), t_end), &reference))
-            .collect();
-        for w in errors.windows(2) {
-            let observed = (w[0] / w[1]).log2();
-            assert!(
-                (observed - p).abs() < 0.35,
-                "{}: observed order {observed:.2}, expected {p} (errors {errors:?})",
-                integrator.name()
-            );
+    // The springs alone (the paper's model) over 2 ms, then with the default pressure over
+    // 0.2 ms: its volume mode (ω ≈ 5e4 rad/s) needs steps 32 times smaller to be inside the
+    // explicit schemes' stable range, and the paper's strongly damping scheme reaches its
+    // order only once h·ω²·t is small (at 8 times smaller steps over 2 ms it read 0.48).
+    let stiff = TissueMaterial::default().bulk_modulus;
+    for (bulk_modulus, scale, t_end) in [(0.0, 1.0, 2e-3), (stiff, 1.0 / 32.0, 2e-4)] {
+        let reference = run(Integrator::Rk4, bulk_modulus, 2.5e-7 * scale, t_end);
+        for integrator in Integrator::ALL {
+            let p = integrator.order() as f64;
+            let h0 = if p > 1.0 { 2e-5 } else { 1e-5 } * scale;
+            let errors: Vec<f64> = (0..3)
+                .map(|k| {
+                    let h = h0 / 2f64.powi(k);
+                    rms(&run(integrator, bulk_modulus, h, t_end), &reference)
+                })
+                .collect();
+            for w in errors.windows(2) {
+                let observed = (w[0] / w[1]).log2();
+                assert!(
+                    (observed - p).abs() < 0.35,
+                    "{} (K = {bulk_modulus} Pa): observed order {observed:.2}, expected {p} \
+                     (errors {errors:?})",
+                    integrator.name()
+                );
+            }
         }
     }
 }

@@ -121,12 +121,19 @@ impl CollisionLayer {
 
     /// The deepest penetration (m) of the local-frame point `p` into this mesh's prisms, with
     /// the prism's outward normal, or `None` if it lies in none.
-    pub fn penetration(&self, p: DVec3) -> Option<(f64, DVec3)> {
+    ///
+    /// Only prisms that face `facing` (the node's own outward normal, this frame; zero for
+    /// any) count: a prism whose normal agrees with it lies behind the node's own surface.
+    /// Where a pulp is crushed thinner than its layer the prisms of its two sides overlap,
+    /// and a node resting on one side sits inside the other side's prisms; pushed out of
+    /// those it is pushed back in by the first (a node of the saturated run stayed
+    /// 0.12 mm deep through every pass).
+    pub fn penetration(&self, p: DVec3, facing: DVec3) -> Option<(f64, DVec3)> {
         let q = aabb(p, p);
         let mut best: Option<(f64, DVec3)> = None;
         for leaf in self.bvh.intersect_aabb(&q) {
             let prism = &self.prisms[leaf as usize];
-            if prism.contains(p) {
+            if prism.normal().dot(facing) <= 0.0 && prism.contains(p) {
                 let d = prism.depth(p).max(0.0);
                 if best.is_none_or(|(b, _)| d > b) {
                     best = Some((d, prism.normal()));

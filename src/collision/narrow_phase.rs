@@ -83,8 +83,9 @@ impl Collision {
                 continue;
             }
             let local = inv * (w - pb.translation);
+            let facing = inv * surface_a.world_normals[i];
             // A node on the surface (within 1 nm) touches but does not penetrate.
-            if let Some((depth, _)) = surface_b.layer.penetration(local)
+            if let Some((depth, _)) = surface_b.layer.penetration(local, facing)
                 && depth > TOUCHING
             {
                 found.deepest = found.deepest.max(depth);

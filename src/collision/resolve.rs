@@ -88,11 +88,12 @@ impl Collision {
         };
         let other_pose = self.surfaces[c.other].pose(poses);
         let inverse = other_pose.rotation.inverse();
+        let facing = inverse * c.normal;
         // Out along the normal of the prism it is deepest in; where the layer is sheared (a
         // dent beside a joint) that can land it in the next prism, so repeat a few times.
         for _ in 0..self.push_out_tries.max(1) {
             let local = inverse * (target - other_pose.translation);
-            match self.surfaces[c.other].layer.penetration(local) {
+            match self.surfaces[c.other].layer.penetration(local, facing) {
                 Some((depth, other_normal)) if depth > 0.0 => {
                     target += other_pose.rotation * other_normal * depth;
                 }

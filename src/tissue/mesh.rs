@@ -58,7 +58,11 @@ pub struct TissueMaterial {
     /// rest volume V₀ is pushed back by the pressure p = −K·(V − V₀)/V₀ on its outer
     /// surface, a force inside the integration (and inside the implicit solve's matrix), so
     /// the volume is held by a force that contacts feel rather than by the projection alone.
-    /// 0 (the paper's model) leaves the volume to the projection.
+    /// 0 (the paper's model) leaves the volume to the projection. Default 1e8 Pa (a
+    /// twentieth of water's 2.2 GPa, stiff enough that the projection rarely has to act):
+    /// with the projection alone the springs of a crushed pulp undo the volume each step
+    /// and the projection puts it back, a cycle in which a mesh can fall asleep dented by
+    /// millimetres or creep, and the pulp carries 0.17 N where a fingertip carries newtons.
     pub bulk_modulus: f64,
     /// Stiffness of a zero-length spring from every node to its rest place on its bone, per
     /// kilogram of the node's mass (N/m per kg, i.e. 1/s²: a node of mass m gets m times
@@ -74,7 +78,7 @@ impl Default for TissueMaterial {
             youngs_modulus: 50e3,
             density: 1100.0,
             damping_ratio: 1.0,
-            bulk_modulus: 0.0,
+            bulk_modulus: 1e8,
             septum_stiffness: 0.0,
         }
     }

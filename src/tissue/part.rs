@@ -117,7 +117,7 @@ impl TissuePart {
     /// with no force of its own: a contact patch carries the pressure it stands for
     /// ([`projection_pressure`]), p·∂V/∂xᵢ on each contact node, besides the springs.
     fn add_pressure_to_contacts(&mut self, h: f64, ws: &mut VolumeWorkspace) {
-        let p = projection_pressure(&self.mesh, &self.movable, h, ws);
+        let p = projection_pressure(&self.mesh, h, ws);
         if p == 0.0 {
             return;
         }

@@ -32,6 +32,9 @@ const ACTIVE_SET_PASSES: usize = 4;
 /// Sweep samples per step: the relative path of a node is measured on this many chords.
 const SWEEP_SAMPLES: usize = 4;
 
+/// Most rounds of volume restore and push off the objects at the end of a step.
+const OBJECT_VOLUME_ROUNDS: usize = 4;
+
 /// The index of `id`'s parent bone in `layout`: a phalanx hangs from the bone before it in
 /// its digit, a metacarpal and a fixed bone from the hand frame.
 fn parent_index(layout: &[BoneId], id: BoneId) -> Option<usize> {
@@ -679,20 +682,32 @@ impl TissueSystem {
             // The push off the objects takes volume from the meshes it dents (2.9e-3 in the
             // power grasp, 3.5e-2 in the wrap): give it back to those alone, with the nodes on
             // an object held where they are (moved out with the rest they went back in, and
-            // the second push took 4.9e-3 again in the wrap), then push off once more.
-            for (part, surface) in self.parts.iter_mut().zip(&self.collision.surfaces) {
-                let on_object =
-                    (0..part.mesh.node_count()).any(|i| surface.resting_object(i).is_some());
-                if on_object && !part.sleeping {
-                    part.restore_volume_holding(
-                        options,
-                        |i| surface.resting_object(i).is_some(),
-                        &mut self.scratch.volume,
-                    );
+            // the second push took 4.9e-3 again in the wrap), then push off once more. The
+            // restore can move free nodes into the object too (a push that took 6.6e-2 of a
+            // pulp in the wrap test): alternate until the volume holds.
+            for _ in 0..OBJECT_VOLUME_ROUNDS {
+                let mut restored = false;
+                for (part, surface) in self.parts.iter_mut().zip(&self.collision.surfaces) {
+                    let on_object =
+                        (0..part.mesh.node_count()).any(|i| surface.resting_object(i).is_some());
+                    if on_object
+                        && !part.sleeping
+                        && part.mesh.volume_error() >= options.volume_tolerance
+                    {
+                        part.restore_volume_holding(
+                            options,
+                            |i| surface.resting_object(i).is_some(),
+                            &mut self.scratch.volume,
+                        );
+                        restored = true;
+                    }
                 }
+                if !restored {
+                    break;
+                }
+                self.sync(poses, true);
+                self.touch_objects(poses, 1.0, None);
             }
-            self.sync(poses, true);
-            self.touch_objects(poses, 1.0, None);
             after = after.max(self.touch_objects(poses, 1.0, None));
             self.sync(poses, true);
             objects_us += start.elapsed().as_secs_f64() * 1e6;

@@ -1,5 +1,7 @@
-//! Incompressibility (paper §3.4): translate the free surface nodes along their normals, all
-//! by the same amount, back to the rest volume V₀.
+//! Incompressibility (paper §3.4): move the free surface nodes back to the rest volume V₀,
+//! along ∂V/∂xᵢ weighted by 1/mᵢ (the paper translates them along their normals, all by the
+//! same amount: a correction that does work on the mesh, so a crushed pulp pumped energy
+//! into its springs step after step and one node circled its bone at 5 cm/s).
 
 // Kernels index several parallel arrays by node; ranges read clearer than zipped iterators.
 #![allow(clippy::needless_range_loop)]
@@ -11,11 +13,10 @@ use super::mesh::TissueMesh;
 /// Scratch for [`restore_volume`].
 #[derive(Clone, Debug, Default)]
 pub struct VolumeWorkspace {
-    normals: Vec<DVec3>,
     gradient: Vec<DVec3>,
     before: Vec<DVec3>,
-    /// How far the last [`restore_volume`] moved the free nodes along their normals, summed
-    /// over its passes (m).
+    /// The multipliers λ of the last [`restore_volume`]'s passes, summed (kg/m): node i
+    /// moved by λ·∂V/∂xᵢ/mᵢ.
     pub(crate) shift: f64,
 }
 
@@ -43,28 +44,21 @@ pub fn restore_volume(
         if ((v - v0) / v0).abs() < tolerance {
             break;
         }
-        mesh.surface_normals(&mut ws.normals);
-        // ∂V/∂xᵢ = (1/6) Σ over triangles (i, j, k) of xⱼ × xₖ.
-        ws.gradient.clear();
-        ws.gradient.resize(mesh.surface_count, DVec3::ZERO);
-        for t in &mesh.triangles {
-            let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
-            ws.gradient[t[0] as usize] += b.cross(c) / 6.0;
-            ws.gradient[t[1] as usize] += c.cross(a) / 6.0;
-            ws.gradient[t[2] as usize] += a.cross(b) / 6.0;
-        }
+        volume_gradient(mesh, &mut ws.gradient);
+        // Δxᵢ = λ·∂V/∂xᵢ/mᵢ: the nearest point of the volume constraint in the mass metric,
+        // so the correction's impulse mᵢΔxᵢ/h is a pressure, p·∂V/∂xᵢ, and does no net work.
         let slope: f64 = (0..mesh.surface_count)
             .filter(|&i| movable[i])
-            .map(|i| ws.gradient[i].dot(ws.normals[i]))
+            .map(|i| ws.gradient[i].length_squared() / mesh.masses[i])
             .sum();
-        if slope.abs() < 1e-18 {
+        if slope < 1e-30 {
             break;
         }
-        let delta = (v0 - v) / slope;
-        ws.shift += delta;
+        let lambda = (v0 - v) / slope;
+        ws.shift += lambda;
         for i in 0..mesh.surface_count {
             if movable[i] {
-                mesh.positions[i] += ws.normals[i] * delta;
+                mesh.positions[i] += ws.gradient[i] * (lambda / mesh.masses[i]);
             }
         }
     }
@@ -73,28 +67,16 @@ pub fn restore_volume(
 
 /// The pressure (Pa) the last [`restore_volume`] stood for, over an integration step of `h`
 /// (s): its shift of the free nodes read as forces mᵢ·Δxᵢ/h² (the position-based reading of
-/// a constraint, as XPBD does), fitted in least squares to a pressure p acting as p·∂V/∂xᵢ.
-/// Zero when the volume was not corrected.
-pub(crate) fn projection_pressure(
-    mesh: &TissueMesh,
-    movable: &[bool],
-    h: f64,
-    ws: &mut VolumeWorkspace,
-) -> f64 {
+/// a constraint, as XPBD does), which is a pressure p acting as p·∂V/∂xᵢ, p = Σλ/h². Zero
+/// when the volume was not corrected. Leaves ∂V/∂xᵢ in the workspace's gradient.
+pub(crate) fn projection_pressure(mesh: &TissueMesh, h: f64, ws: &mut VolumeWorkspace) -> f64 {
     if ws.shift == 0.0 || h <= 0.0 {
         return 0.0;
     }
+    // The callers read ∂V/∂xᵢ at the corrected positions from the workspace.
     volume_gradient(mesh, &mut ws.gradient);
-    mesh.surface_normals(&mut ws.normals);
-    let (mut work, mut norm) = (0.0, 0.0);
-    for i in 0..mesh.surface_count {
-        if movable[i] {
-            let f = ws.normals[i] * (mesh.masses[i] * ws.shift / (h * h));
-            work += f.dot(ws.gradient[i]);
-            norm += ws.gradient[i].length_squared();
-        }
-    }
-    if norm > 0.0 { work / norm } else { 0.0 }
+    // mᵢΔxᵢ/h² = λ·∂V/∂xᵢ/h²: the pressure is λ/h², summed over the passes.
+    ws.shift / (h * h)
 }
 
 /// ∂V/∂xᵢ for every surface node: (1/6) Σ over its triangles (i, j, k) of xⱼ × xₖ, the
