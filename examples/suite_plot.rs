@@ -67,7 +67,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let scenarios: Vec<String> = runs[0].means.iter().map(|(s, _)| s.clone()).collect();
     let root = BitMapBackend::new(&out, (1400, 650)).into_drawing_area();
     root.fill(&WHITE)?;
-    let (lo, hi) = (100.0, 1e6);
+    let (lo, hi) = (100.0, 1e7);
     let mut chart = ChartBuilder::on(&root)
         .caption(
             "Mean µs per whole step (δ = 10 ms, one thread, --release)",
@@ -96,6 +96,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         RGBColor(150, 150, 150),
         RGBColor(40, 110, 200),
         RGBColor(230, 120, 30),
+        RGBColor(120, 60, 160),
     ];
     let width = 0.8 / runs.len() as f64;
     for (r, run) in runs.iter().enumerate() {

@@ -216,19 +216,10 @@ fn an_instant_switch_between_full_flexion_and_extension_every_step_for_1000_step
         },
     );
     // Every step swings each joint through its whole range: collision substeps hit their cap
-    // and the tissue is dragged hard, so this case is held to looser penetration and volume
-    // bounds than the others (measured 0.31 mm and 6.2e-3); energy and finiteness are held to
-    // the same.
-    let ceiling = strain_energy_ceiling(&sim);
-    println!("instant switch: {w:?}; energy ceiling {ceiling:.3} J");
-    assert!(!w.nan, "NaN");
-    assert!(
-        w.penetration <= 1e-3,
-        "penetration {} mm",
-        w.penetration * 1e3
-    );
-    assert!(w.volume_error <= 0.02, "volume error {}", w.volume_error);
-    assert!(w.energy <= ceiling, "energy {} J", w.energy);
+    // and the tissue is dragged hard. Held to looser bounds than the others while the layer
+    // counted prisms that face away from a node and the volume was restored along normals
+    // (measured 0.31 mm and 6.2e-3 then); now to the same (0.000 mm, 1.0e-4).
+    assert_bounded(&w, &sim, "instant switch");
 }
 
 #[test]

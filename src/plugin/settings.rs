@@ -47,7 +47,7 @@ impl Default for HandSettings {
             solver_max_iterations: 50,
             integrator: Integrator::default(),
             tissue_substeps: 0,
-            tissue_schedule: CollisionSchedule::Global,
+            tissue_schedule: CollisionSchedule::Swept,
             tissue_contact_model: ContactModel::Pinned,
             tissue_reaction: false,
             parallel: true,

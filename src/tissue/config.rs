@@ -52,16 +52,17 @@ impl Default for TissueConfig {
 )]
 pub enum CollisionSchedule {
     /// Every surface pair at every substep, substeps from each bone's own rigid motion, each
-    /// bone interpolated on its own, every awake mesh integrated at every substep. The
-    /// default: the held-fist rest test and the hard cases were tuned on it.
-    #[default]
+    /// bone interpolated on its own, every awake mesh integrated at every substep: the
+    /// paper's schedule, and the default until the swept one kept the bounds. Its cost grows
+    /// with finger speed (7–11× the swept schedule's mean step on the suite's motion).
     Global,
     /// Only the pairs whose swept boxes meet, each at substeps from the nodes' motion
     /// *relative* to the other surface, bones interpolated joint by joint, and a mesh
     /// integrated once a step unless contact projections dent it by more than its layer
-    /// thickness first. A 2.3–9.0× lower mean step than `Global` on the scenario suite, but
-    /// three of its scenarios break the penetration or volume bound and a held fist does not
-    /// yet come fully to rest under it (see the README).
+    /// thickness first. The default: its cost follows contact, not finger speed, and it
+    /// keeps the penetration and volume bounds on the suite, its hard variants and the
+    /// object scenarios (see the README).
+    #[default]
     Swept,
 }
 
@@ -125,7 +126,7 @@ impl Default for TissueStepOptions {
             volume_passes: 3,
             collision_passes: 16,
             sleep_speed: 1e-4,
-            schedule: CollisionSchedule::Global,
+            schedule: CollisionSchedule::Swept,
             contact_model: ContactModel::Pinned,
         }
     }
