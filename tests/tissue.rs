@@ -349,6 +349,55 @@ fn fastest_node(sim: &HandSimulation) -> f64 {
         .fold(0.0, f64::max)
 }
 
+#[test]
+fn a_hand_at_rest_steps_for_free_until_a_bone_moves() {
+    // Once every mesh of a held fist sleeps and the bones stand still, a step can change
+    // nothing: it runs no collision pass. It must wake again as soon as the hand moves.
+    let mut sim = rig(&TissueConfig::default());
+    sim.drive.retarget(&Preset::Fist.forces(), 0.3).unwrap();
+    let options = TissueStepOptions::default();
+    let mut free = 0;
+    for _ in 0..150 {
+        let (_, s) = sim.step(0.01, &options);
+        if s.collision_substeps == 0 {
+            free += 1;
+        } else {
+            assert_eq!(free, 0, "a step at rest was followed by one with work");
+        }
+    }
+    let asleep = tissue(&sim).parts.iter().all(|p| p.sleeping);
+    println!("held fist: {free} of the last steps free, every mesh asleep: {asleep}");
+    assert!(
+        free > 10,
+        "the held fist never came to rest: {free} free steps"
+    );
+    let before: Vec<_> = tissue(&sim)
+        .parts
+        .iter()
+        .map(|p| p.mesh.positions.clone())
+        .collect();
+    let (_, s) = sim.step(0.01, &options);
+    assert_eq!(s.collision_substeps, 0);
+    for (p, b) in tissue(&sim).parts.iter().zip(&before) {
+        assert_eq!(&p.mesh.positions, b, "a free step moved a node");
+    }
+    // Opening the hand moves the bones (once the flexors have fallen enough to lift the
+    // joints off their limits): from that step on, collision runs again.
+    sim.drive.retarget(&Preset::Rest.forces(), 0.1).unwrap();
+    let mut moved = false;
+    for _ in 0..20 {
+        let (_, s) = sim.step(0.01, &options);
+        if sim.previous != sim.poses {
+            moved = true;
+            assert!(
+                s.collision_substeps > 0,
+                "the opening hand was not collided"
+            );
+        }
+    }
+    assert!(moved, "the hand never opened");
+}
+
 fn rig_at_rest() -> HandSimulation {
     let mut sim = rig(&TissueConfig::default());
     sim.drive.retarget(&Preset::Rest.forces(), 0.3).unwrap();

@@ -61,6 +61,10 @@ pub struct TissueSystem {
     sweep_samples: Vec<Vec<BonePose>>,
     /// Per part, how far its nodes may deform this step (m), for the sweep.
     margins: Vec<f64>,
+    /// Deepest penetration the last step left (m).
+    last_penetration: f64,
+    /// The bone poses the last full step ended at (empty before the first).
+    settled_poses: Vec<BonePose>,
 }
 
 fn interpolate(a: &BonePose, b: &BonePose, s: f64) -> BonePose {
@@ -169,6 +173,8 @@ impl TissueSystem {
             interpolated: Vec::new(),
             sweep_samples: Vec::new(),
             margins: Vec::new(),
+            last_penetration: 0.0,
+            settled_poses: Vec::new(),
         }
     }
 
@@ -239,7 +245,9 @@ impl TissueSystem {
     ///    mesh pairs in contact ([`Collision::touching_pairs`]).
     ///
     /// Tissue follows its bone rigidly for free: each mesh lives in its bone's frame, and a
-    /// mesh that touches nothing sleeps. So the cost follows contact, not finger speed.
+    /// mesh that touches nothing sleeps. So the cost follows contact, not finger speed; a
+    /// step in which nothing can change (every mesh asleep, no bone moved, no object) does
+    /// nothing.
     pub fn step(
         &mut self,
         previous: &[BonePose],
@@ -247,6 +255,9 @@ impl TissueSystem {
         dt: f64,
         options: &TissueStepOptions,
     ) -> TissueStepStats {
+        if self.at_rest(previous, poses) {
+            return self.rest_stats();
+        }
         let mut stats = TissueStepStats::default();
         for part in &mut self.parts {
             part.reattach();
@@ -320,7 +331,44 @@ impl TissueSystem {
             .iter()
             .map(|p| p.mesh.volume_error())
             .fold(0.0, f64::max);
+        self.last_penetration = stats.max_penetration_after;
+        self.settled_poses.clear();
+        self.settled_poses.extend_from_slice(poses);
         stats
+    }
+
+    /// Nothing can change this step: every mesh sleeps, the bones stand where the last full
+    /// step left them (a hand placed by hand, not stepped there, is collided), the last step
+    /// left no penetration, and there is no object (one may have been added or moved). A
+    /// held fist then costs nothing; before, it spent 100 µs a step syncing and testing every
+    /// pair.
+    fn at_rest(&self, previous: &[BonePose], poses: &[BonePose]) -> bool {
+        self.collision.objects.is_empty()
+            && self.last_penetration == 0.0
+            && previous == poses
+            && self.settled_poses == poses
+            && self.parts.iter().all(|p| p.sleeping)
+    }
+
+    /// The statistics of a step [`at_rest`](Self::at_rest): no collision pass ran, so no
+    /// substep; the meshes as the last step left them.
+    fn rest_stats(&mut self) -> TissueStepStats {
+        for part in &mut self.parts {
+            part.last_displacement = 0.0;
+        }
+        TissueStepStats {
+            max_contact_force: self
+                .parts
+                .iter()
+                .map(|p| p.net_contact_force().length())
+                .fold(0.0, f64::max),
+            max_volume_error: self
+                .parts
+                .iter()
+                .map(|p| p.mesh.volume_error())
+                .fold(0.0, f64::max),
+            ..Default::default()
+        }
     }
 
     /// The bone poses at fraction `t` of a step from `previous` to `poses`, into `out`. With
