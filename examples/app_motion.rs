@@ -7,6 +7,10 @@
 //! cargo run --release --example app_motion
 //! ```
 
+#[path = "common/rng.rs"]
+mod rng;
+use rng::Rng;
+
 use std::time::{Duration, Instant};
 
 use bevy::prelude::*;
@@ -35,14 +39,9 @@ fn main() {
     wait_for_skins(&mut app, &[hand]);
 
     let model = HandModel::generic();
-    // xorshift64*, seeded: every run is the same motion.
-    let mut state: u64 = 11;
-    let mut unit = move || {
-        state ^= state >> 12;
-        state ^= state << 25;
-        state ^= state >> 27;
-        (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    // Seeded: every run is the same motion.
+    let mut rng = Rng::new(11);
+    let mut unit = move || rng.unit();
     let mut times = Vec::with_capacity(UPDATES);
     for update in 0..UPDATES {
         let t = update as f32 * 0.01;

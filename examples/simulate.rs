@@ -11,6 +11,10 @@
 //! real-time factor, the largest substep counts, and the error bounds. A malformed file
 //! is reported with its line, column and field, and the exit code is 2.
 
+#[path = "common/rng.rs"]
+mod rng;
+use rng::Rng;
+
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -119,21 +123,6 @@ struct RandomForces {
     start: f64,
 }
 
-/// A small deterministic generator (xorshift64*): the runner needs no RNG crate.
-struct Rng(u64);
-
-impl Rng {
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        (x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 impl RandomForces {
     fn keyframes(&self, model: &HandModel, duration: f64, path: &str) -> Vec<Keyframe> {
         for (field, value, ok) in [
@@ -146,8 +135,7 @@ impl RandomForces {
                 fail(format!("{path}: random.{field} = {value} is out of range"));
             }
         }
-        // A zero seed would stay zero.
-        let mut rng = Rng(self.seed.max(1));
+        let mut rng = Rng::new(self.seed);
         let mut out = Vec::new();
         let mut k = 0;
         loop {

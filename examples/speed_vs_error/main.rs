@@ -30,9 +30,12 @@ use indicatif::{ProgressBar, ProgressStyle};
 #[path = "../common/font.rs"]
 mod font;
 mod plot;
+#[path = "../common/rng.rs"]
+mod rng;
 
 use font::register_font;
 use plot::{plot_cost, plot_speed_vs_error};
+use rng::Rng;
 
 const DT: f64 = 0.01;
 
@@ -40,6 +43,12 @@ const DT: f64 = 0.01;
 enum Scenario {
     FistRelease,
     Press,
+    /// The suite's `random_10n` motion, 1 s of it: every tendon uniform in [0, 10] N, a new
+    /// target every 0.1 s reached over 0.1 s.
+    Random10N,
+    /// The suite's saturated motion, 0.5 s of it: every tendon uniform in [0, 120] N, a new
+    /// target every 1/30 s with no transition (issue 11's case for the default's choice).
+    Random120N,
 }
 
 impl Scenario {
@@ -47,6 +56,8 @@ impl Scenario {
         match self {
             Scenario::FistRelease => "fist-release",
             Scenario::Press => "press",
+            Scenario::Random10N => "random-10n",
+            Scenario::Random120N => "random-120n",
         }
     }
 
@@ -54,11 +65,22 @@ impl Scenario {
         match self {
             Scenario::FistRelease => 80,
             Scenario::Press => 50,
+            Scenario::Random10N => 100,
+            Scenario::Random120N => 50,
         }
     }
 
-    /// Retargets the drive at the keyframes.
-    fn drive(self, step: usize, sim: &mut HandSimulation) {
+    /// Retargets the drive at the keyframes; the random ones draw from `rng`.
+    fn drive(self, step: usize, sim: &mut HandSimulation, rng: &mut Rng) {
+        let random = |rng: &mut Rng, model: &HandModel, max: f64| {
+            let mut forces = ForceTable::default();
+            for d in &model.digits {
+                for t in &d.tendons {
+                    forces[d.digit.index()][t.kind.index()] = max * rng.unit();
+                }
+            }
+            forces
+        };
         match (self, step) {
             (Scenario::FistRelease, 0) => sim.drive.retarget(&Preset::Fist.forces(), 0.3),
             (Scenario::FistRelease, 50) => sim.drive.retarget(&Preset::Rest.forces(), 0.3),
@@ -68,6 +90,14 @@ impl Scenario {
                 f[1][3] = 20.0;
                 f[1][4] = 15.0;
                 sim.drive.retarget(&f, 0.2)
+            }
+            (Scenario::Random10N, k) if k % 10 == 0 => {
+                let f = random(rng, &sim.model, 10.0);
+                sim.drive.retarget(&f, 0.1)
+            }
+            (Scenario::Random120N, k) if k % 3 == 0 => {
+                let f = random(rng, &sim.model, 120.0);
+                sim.drive.retarget(&f, 0.0)
             }
             _ => Ok(()),
         }
@@ -98,7 +128,8 @@ struct Run {
     nodes: Vec<Vec<DVec3>>,
     angles: Vec<[[f64; 4]; 5]>,
     energy: Vec<f64>,
-    us_per_step: f64,
+    /// Mean, p95 and largest µs per whole step.
+    us_per_step: (f64, f64, f64),
     max_volume: f64,
     max_penetration: f64,
     node_count: usize,
@@ -115,15 +146,17 @@ fn simulate(scenario: Scenario, resolution: usize, options: &TissueStepOptions) 
         nodes: Vec::new(),
         angles: Vec::new(),
         energy: Vec::new(),
-        us_per_step: 0.0,
+        us_per_step: (0.0, 0.0, 0.0),
         max_volume: 0.0,
         max_penetration: 0.0,
         node_count,
     };
     let mut times = Vec::new();
     let mut buf = Vec::new();
+    // The same seed for every run: the reference and each configuration see one motion.
+    let mut rng = Rng::new(7);
     for step in 0..scenario.steps() {
-        scenario.drive(step, &mut sim);
+        scenario.drive(step, &mut sim, &mut rng);
         let start = Instant::now();
         let (_, s) = sim.step(DT, options);
         times.push(start.elapsed().as_secs_f64() * 1e6);
@@ -136,8 +169,10 @@ fn simulate(scenario: Scenario, resolution: usize, options: &TissueStepOptions) 
         }));
         run.energy.push(tissue_energy(&sim));
     }
+    let mean = times.iter().sum::<f64>() / times.len() as f64;
     times.sort_by(f64::total_cmp);
-    run.us_per_step = times[times.len() / 2];
+    let p95 = times[(times.len() * 95 / 100).min(times.len() - 1)];
+    run.us_per_step = (mean, p95, times[times.len() - 1]);
     run
 }
 
@@ -185,7 +220,10 @@ struct Row {
     integrator: &'static str,
     substeps: String,
     nodes: usize,
+    /// Mean µs per whole step (what real time needs), then p95 and the largest.
     us: f64,
+    us_p95: f64,
+    us_max: f64,
     rms_mm: f64,
     max_mm: f64,
     rms_percent_of_peak: f64,
@@ -211,13 +249,15 @@ fn read_rows(path: &str) -> Vec<Row> {
                 substeps: f.get(2)?.to_string(),
                 nodes: f.get(3)?.parse().ok()?,
                 us: num(4)?,
-                rms_mm: num(5)?,
-                max_mm: num(6)?,
-                rms_percent_of_peak: num(7)?,
-                volume: num(8)?,
-                penetration_mm: num(9)?,
-                angle_rad: num(10)?,
-                energy_drift: num(11)?,
+                us_p95: num(5)?,
+                us_max: num(6)?,
+                rms_mm: num(7)?,
+                max_mm: num(8)?,
+                rms_percent_of_peak: num(9)?,
+                volume: num(10)?,
+                penetration_mm: num(11)?,
+                angle_rad: num(12)?,
+                energy_drift: num(13)?,
             })
         })
         .collect()
@@ -241,7 +281,12 @@ fn main() {
         .map(|&i| (i, 0))
         .collect();
     configs.extend([0, 2, 4, 8, 16, 64].map(|n| (Integrator::ImplicitEuler, n)));
-    let scenarios = [Scenario::FistRelease, Scenario::Press];
+    let scenarios = [
+        Scenario::FistRelease,
+        Scenario::Press,
+        Scenario::Random10N,
+        Scenario::Random120N,
+    ];
     let runs_total = scenarios.len() * resolutions.len() * (1 + configs.len());
     let bar = ProgressBar::new(runs_total as u64);
     bar.set_style(
@@ -282,7 +327,9 @@ fn main() {
                         integrator: integrator.name(),
                         substeps: if n == 0 { "auto".into() } else { n.to_string() },
                         nodes: run.node_count,
-                        us: run.us_per_step,
+                        us: run.us_per_step.0,
+                        us_p95: run.us_per_step.1,
+                        us_max: run.us_per_step.2,
                         rms_mm: rms,
                         max_mm: max,
                         rms_percent_of_peak: 100.0 * rms / peak.max(1e-9),
@@ -299,20 +346,22 @@ fn main() {
     bar.finish_with_message("done");
 
     let mut csv = String::from(
-        "scenario,integrator,substeps,nodes,us_per_step,rms_mm,max_mm,rms_percent_of_peak,max_volume_error,max_penetration_mm,joint_angle_error_rad,energy_drift\n",
+        "scenario,integrator,substeps,nodes,us_per_step_mean,us_per_step_p95,us_per_step_max,rms_mm,max_mm,rms_percent_of_peak,max_volume_error,max_penetration_mm,joint_angle_error_rad,energy_drift\n",
     );
     let mut md = String::from(
-        "| scenario | integrator | substeps | nodes | µs/step | RMS mm | max mm | RMS % of peak | volume err | penetration mm | angle err rad | energy drift |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| scenario | integrator | substeps | nodes | mean µs/step | p95 µs | max µs | RMS mm | max mm | RMS % of peak | volume err | penetration mm | angle err rad | energy drift |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in &rows {
         let _ = writeln!(
             csv,
-            "{},{},{},{},{:.1},{:.4},{:.4},{:.2},{:.2e},{:.4},{:.1e},{:.3}",
+            "{},{},{},{},{:.1},{:.1},{:.1},{:.4},{:.4},{:.2},{:.2e},{:.4},{:.1e},{:.3}",
             r.scenario,
             r.integrator,
             r.substeps,
             r.nodes,
             r.us,
+            r.us_p95,
+            r.us_max,
             r.rms_mm,
             r.max_mm,
             r.rms_percent_of_peak,
@@ -323,12 +372,14 @@ fn main() {
         );
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {:.0} | {:.3} | {:.2} | {:.1} | {:.1e} | {:.3} | {:.0e} | {:.2} |",
+            "| {} | {} | {} | {} | {:.0} | {:.0} | {:.0} | {:.3} | {:.2} | {:.1} | {:.1e} | {:.3} | {:.0e} | {:.2} |",
             r.scenario,
             r.integrator,
             r.substeps,
             r.nodes,
             r.us,
+            r.us_p95,
+            r.us_max,
             r.rms_mm,
             r.max_mm,
             r.rms_percent_of_peak,

@@ -21,11 +21,27 @@ fn pareto(points: &[(f64, f64)]) -> Vec<usize> {
     front
 }
 
+/// A log axis's label with two significant digits: its ticks are floats like
+/// 0.30000000000000004.
+fn significant(v: f64) -> String {
+    if v <= 0.0 {
+        return "0".into();
+    }
+    let digits = (1 - v.log10().floor() as i32).max(0) as usize;
+    format!("{v:.digits$}")
+}
+
 pub fn plot_speed_vs_error(rows: &[Row], path: &str) -> Result<(), Box<dyn std::error::Error>> {
-    let root = BitMapBackend::new(path, (1400, 650)).into_drawing_area();
+    let root = BitMapBackend::new(path, (1400, 1300)).into_drawing_area();
     root.fill(&WHITE)?;
-    let panels = root.split_evenly((1, 2));
-    for (panel, scenario) in panels.iter().zip([Scenario::FistRelease, Scenario::Press]) {
+    let panels = root.split_evenly((2, 2));
+    let scenarios = [
+        Scenario::FistRelease,
+        Scenario::Press,
+        Scenario::Random10N,
+        Scenario::Random120N,
+    ];
+    for (panel, scenario) in panels.iter().zip(scenarios) {
         // The reference itself (RK4 at its stable step) has zero error by definition.
         let rows: Vec<&Row> = rows
             .iter()
@@ -34,13 +50,16 @@ pub fn plot_speed_vs_error(rows: &[Row], path: &str) -> Result<(), Box<dyn std::
             .collect();
         let xs: Vec<f64> = rows.iter().map(|r| r.us).collect();
         let ys: Vec<f64> = rows.iter().map(|r| r.rms_mm.max(1e-4)).collect();
+        // Whole decades: plotters' log axis crowds its labels on a range that is not.
+        let decade_below = |v: f64| 10f64.powf(v.log10().floor());
+        let decade_above = |v: f64| 10f64.powf(v.log10().ceil());
         let (x0, x1) = (
-            xs.iter().copied().fold(f64::INFINITY, f64::min) * 0.7,
-            xs.iter().copied().fold(0.0, f64::max) * 1.4,
+            decade_below(xs.iter().copied().fold(f64::INFINITY, f64::min) * 0.9),
+            decade_above(xs.iter().copied().fold(0.0, f64::max) * 1.1),
         );
         let (y0, y1) = (
-            ys.iter().copied().fold(f64::INFINITY, f64::min) * 0.5,
-            ys.iter().copied().fold(0.0, f64::max) * 2.0,
+            decade_below(ys.iter().copied().fold(f64::INFINITY, f64::min) * 0.9),
+            decade_above(ys.iter().copied().fold(0.0, f64::max) * 1.1),
         );
         let mut chart = ChartBuilder::on(panel)
             .caption(
@@ -53,8 +72,10 @@ pub fn plot_speed_vs_error(rows: &[Row], path: &str) -> Result<(), Box<dyn std::
             .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())?;
         chart
             .configure_mesh()
-            .x_desc("µs per 10 ms step (median)")
+            .x_desc("mean µs per 10 ms step")
             .y_desc("RMS node error vs RK4 reference (mm)")
+            .x_label_formatter(&|x| significant(*x))
+            .y_label_formatter(&|y| significant(*y))
             .label_style(("sans-serif", 15))
             .draw()?;
         let colours = [RED, BLUE, GREEN, MAGENTA];
