@@ -1,7 +1,7 @@
 //! A kinematic ball dragged straight through the fingers (as the viewer's mouse can) and
-//! away: with the septa (`TissueMaterial::septum_stiffness`) the tissue it pushed over its
-//! bone comes back to its rest shape; without them (the paper's tissue) a pulp settles folded
-//! inside out, which the test prints.
+//! away: with the septa (`TissueMaterial::septum_stiffness`), or with the default tissue
+//! pressure alone, the tissue it pushed over its bone comes back to its rest shape; the
+//! paper's tissue (neither) settles with a pulp folded inside out, which the test prints.
 
 use bevy_hand::anatomy::HandModel;
 use bevy_hand::collision::ContactObject;
@@ -15,10 +15,11 @@ use parry3d::shape::SharedShape;
 /// phalanx to the back of the hand, removes it and lets the hand rest 1.5 s: the largest
 /// node offset from its rest place on its bone (m), the penetration left while it moved (m)
 /// and the final volume error.
-fn drag_through(septum_stiffness: f64) -> (f64, f64, f64) {
+fn drag_through(septum_stiffness: f64, bulk_modulus: f64) -> (f64, f64, f64) {
     let config = TissueConfig {
         material: TissueMaterial {
             septum_stiffness,
+            bulk_modulus,
             ..Default::default()
         },
         ..Default::default()
@@ -61,21 +62,30 @@ fn drag_through(septum_stiffness: f64) -> (f64, f64, f64) {
 
 #[test]
 fn with_septa_the_tissue_recovers_after_a_ball_is_dragged_through_the_fingers() {
-    let (offset, penetration, volume) = drag_through(1e6);
-    let (paper, _, _) = drag_through(0.0);
+    let pressure = TissueMaterial::default().bulk_modulus;
+    let (offset, penetration, volume) = drag_through(1e6, pressure);
+    let (unseptate, _, _) = drag_through(0.0, pressure);
+    let (paper, _, _) = drag_through(0.0, 0.0);
     println!(
         "ball dragged through the middle finger: 1.5 s after, the largest node offset from rest \
-         is {:.2} mm with septa of 1e6 N/m per kg ({:.2} mm without: a pulp folded over its bone); \
+         is {:.2} mm with septa of 1e6 N/m per kg, {:.2} mm without them (the default pressure \
+         alone), {:.2} mm with neither (the paper's tissue: a pulp folded over its bone); \
          penetration {:.3} mm while it moved, volume error {volume:.1e}",
         offset * 1e3,
+        unseptate * 1e3,
         paper * 1e3,
         penetration * 1e3
     );
-    assert!(
-        offset < 0.5e-3,
-        "a node is still {:.2} mm off",
-        offset * 1e3
-    );
+    for (label, offset) in [
+        ("with septa", offset),
+        ("with the pressure alone", unseptate),
+    ] {
+        assert!(
+            offset < 0.5e-3,
+            "{label}: a node is still {:.2} mm off",
+            offset * 1e3
+        );
+    }
     assert!(
         penetration <= 0.05e-3,
         "penetration {} mm",
