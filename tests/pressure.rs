@@ -3,24 +3,15 @@
 //! and a bad modulus is an error naming the field.
 
 use bevy_hand::tissue::{
-    EllipsoidSpec, Integrator, IntegratorWorkspace, NodeConstraint, TissueMaterial, TissueMesh,
-    spring_forces, substep,
+    Integrator, IntegratorWorkspace, NodeConstraint, TissueMaterial, TissueMesh, spring_forces,
+    substep,
 };
 use glam::DVec3;
 
+mod common;
+
 fn pulp(bulk_modulus: f64) -> TissueMesh {
-    let spec = EllipsoidSpec {
-        centre: DVec3::ZERO,
-        radii: DVec3::new(0.01, 0.006, 0.007),
-        rings: 3,
-        segments: 6,
-        attach_above_y: 0.003,
-    };
-    let material = TissueMaterial {
-        bulk_modulus,
-        ..Default::default()
-    };
-    TissueMesh::ellipsoid(&spec, &material)
+    common::test_pulp(bulk_modulus)
 }
 
 /// The pressure's energy ½·κ·(V − V₀)² at the mesh's positions (J).

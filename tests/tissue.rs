@@ -5,10 +5,12 @@ use bevy_hand::collision::{CollisionLayer, Prism};
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{Preset, bone_layout};
 use bevy_hand::tissue::{
-    CollisionSchedule, EllipsoidSpec, Integrator, IntegratorWorkspace, NodeConstraint,
-    TissueConfig, TissueMaterial, TissueMesh, TissueStepOptions, TissueSystem, substep,
+    CollisionSchedule, Integrator, IntegratorWorkspace, NodeConstraint, TissueConfig,
+    TissueMaterial, TissueMesh, TissueStepOptions, TissueSystem, substep,
 };
 use glam::DVec3;
+
+mod common;
 
 /// A hand with tissue, driven through the core's [`HandSimulation`].
 fn rig(config: &TissueConfig) -> HandSimulation {
@@ -199,18 +201,7 @@ fn in_a_fist_penetration_stays_below_0_05_mm_and_volume_within_1e_3() {
 }
 
 fn test_mesh(bulk_modulus: f64) -> TissueMesh {
-    let spec = EllipsoidSpec {
-        centre: DVec3::ZERO,
-        radii: DVec3::new(0.01, 0.006, 0.007),
-        rings: 3,
-        segments: 6,
-        attach_above_y: 0.003,
-    };
-    let material = TissueMaterial {
-        bulk_modulus,
-        ..Default::default()
-    };
-    let mut mesh = TissueMesh::ellipsoid(&spec, &material);
+    let mut mesh = common::test_pulp(bulk_modulus);
     // A smooth initial deformation: squash along y.
     for p in mesh.positions.iter_mut() {
         p.y *= 0.9;

@@ -3,6 +3,26 @@
 
 pub mod app;
 
+use bevy_hand::tissue::{EllipsoidSpec, TissueMaterial, TissueMesh};
+use glam::DVec3;
+
+/// A pulp-sized test mesh (20 × 12 × 14 mm, resolution 1, attached above y = 3 mm) of the
+/// default material with the given bulk modulus (Pa).
+pub fn test_pulp(bulk_modulus: f64) -> TissueMesh {
+    let spec = EllipsoidSpec {
+        centre: DVec3::ZERO,
+        radii: DVec3::new(0.01, 0.006, 0.007),
+        rings: 3,
+        segments: 6,
+        attach_above_y: 0.003,
+    };
+    let material = TissueMaterial {
+        bulk_modulus,
+        ..Default::default()
+    };
+    TissueMesh::ellipsoid(&spec, &material)
+}
+
 /// A small deterministic generator (xorshift64*), so tests need no RNG crate and are repeatable.
 pub struct Rng(pub u64);
 
