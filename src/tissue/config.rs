@@ -54,7 +54,7 @@ pub enum CollisionSchedule {
     /// Every surface pair at every substep, substeps from each bone's own rigid motion, each
     /// bone interpolated on its own, every awake mesh integrated at every substep: the
     /// paper's schedule, and the default until the swept one kept the bounds. Its cost grows
-    /// with finger speed (7–11× the swept schedule's mean step on the suite's motion).
+    /// with finger speed (2–12× the swept schedule's mean step on the scenario suite).
     Global,
     /// Only the pairs whose swept boxes meet, each at substeps from the nodes' motion
     /// *relative* to the other surface, bones interpolated joint by joint, and a mesh
