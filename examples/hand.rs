@@ -11,8 +11,8 @@
 //! `--screenshot FILE`, `--frames N`, `--yaw RAD`, `--pitch RAD`, `--wireframe`,
 //! `--triangles N` (skin budget, default 2000), `--skin-opacity A` (0–1), `--no-skin`,
 //! `--no-tissue`, `--no-bones`, `--object ball|cube|cylinder|plate` with `--object-at X,Y,Z`
-//! (mm, hand frame: X along the fingers, −Y palmar) and `--object-scale S`, `--reaction` (the
-//! contacts push the joints; objects stop the bones), `--transition S` (seconds to reach the
+//! (mm, hand frame: X along the fingers, −Y palmar) and `--object-scale S`, `--no-reaction` (the
+//! contacts no longer push the joints and objects no longer stop the bones: the paper's step), `--transition S` (seconds to reach the
 //! preset's forces; 0 by default), `--septum N` (N/m per kg tying each tissue node to its bone;
 //! 1e6 by default here, 0 is the paper's tissue).
 
@@ -78,6 +78,7 @@ fn options() -> Options {
         bones: true,
         object_scale: 1.0,
         septum: VIEWER_SEPTUM_STIFFNESS,
+        reaction: true,
         ..default()
     };
     let mut args = std::env::args().skip(1);
@@ -128,7 +129,7 @@ fn options() -> Options {
             "--object-scale" => {
                 o.object_scale = args.next().and_then(|s| s.parse().ok()).unwrap_or(1.0)
             }
-            "--reaction" => o.reaction = true,
+            "--no-reaction" => o.reaction = false,
             "--transition" => {
                 o.transition = args.next().and_then(|s| s.parse().ok()).unwrap_or(0.0)
             }

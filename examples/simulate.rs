@@ -90,7 +90,7 @@ impl Default for Settings {
             digits: [true; 5],
             skin: true,
             skin_triangles: 2000,
-            reaction: false,
+            reaction: true,
         }
     }
 }
@@ -357,7 +357,7 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let (mut paths, mut csv_path, mut schedule, mut contacts) = (Vec::new(), None, None, None);
     let mut inner_attached = false;
-    let mut reaction = false;
+    let mut reaction = None;
     let mut volume_passes = None;
     let mut bulk_modulus = None;
     let mut septum_stiffness = None;
@@ -381,7 +381,13 @@ fn main() {
                 })
             }
             "--inner-shell-attached" => inner_attached = true,
-            "--reaction" => reaction = true,
+            "--reaction" => {
+                reaction = Some(match args.next().as_deref() {
+                    Some("on") => true,
+                    Some("off") => false,
+                    other => fail(format!("--reaction takes on or off, not {other:?}")),
+                })
+            }
             "--volume-passes" => {
                 volume_passes = Some(
                     args.next()
@@ -411,7 +417,7 @@ fn main() {
     }
     if paths.is_empty() {
         fail(
-            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept] [--contacts pinned|frictional] [--inner-shell-attached] [--reaction] [--volume-passes N] [--bulk-modulus PA] [--septum-stiffness N_PER_M_PER_KG]"
+            "usage: simulate SCENARIO.ron [MORE.ron …] [--csv FILE] [--schedule global|swept] [--contacts pinned|frictional] [--inner-shell-attached] [--reaction on|off] [--volume-passes N] [--bulk-modulus PA] [--septum-stiffness N_PER_M_PER_KG]"
                 .into(),
         );
     }
@@ -470,7 +476,7 @@ struct Flags {
     schedule: Option<CollisionSchedule>,
     contacts: Option<ContactModel>,
     inner_attached: bool,
-    reaction: bool,
+    reaction: Option<bool>,
     volume_passes: Option<u32>,
     /// Tissue bulk modulus (Pa), or the default.
     bulk_modulus: Option<f64>,
@@ -524,7 +530,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         },
     });
     let mut sim = HandSimulation::new(model, None);
-    sim.reaction = s.reaction || flags.reaction;
+    sim.reaction = flags.reaction.unwrap_or(s.reaction);
     if let Err(e) = sim.set_tissue(tissue.as_ref()) {
         fail(format!("{path}: settings: {e}"));
     }

@@ -48,13 +48,13 @@ DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --object ball --object-at 
 # Grasps with the reaction on (the contacts push the joints, objects stop the bones): a fixed
 # 60 mm ball in a light power grasp, and a 30 mm cylinder wrapped (the scenarios'
 # power_grasp_ball.ron and wrap_cylinder.ron), seen from the little-finger side.
-DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset grasp --transition 0.4 --reaction --object ball \
+DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset grasp --transition 0.4 --object ball \
     --object-scale 2 --object-at 80,-55,5 --yaw -1.3 --pitch 0.15 \
     --screenshot docs/images/grasp_ball.png
-DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset grasp --transition 0.4 --reaction --object ball \
+DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset grasp --transition 0.4 --object ball \
     --object-scale 2 --object-at 80,-55,5 --yaw -1.3 --pitch 0.15 --no-skin \
     --screenshot docs/images/grasp_ball_contacts.png
-DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset grasp --transition 0.4 --reaction \
+DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset grasp --transition 0.4 \
     --object cylinder --object-at 105,-45,10 --yaw -1.3 --pitch 0.15 \
     --screenshot docs/images/grasp_cylinder.png
 # The mouse drags the panel's ball from under the palm up through the middle finger and away

@@ -318,6 +318,52 @@ fn grasp_object(object: ContactObject, reaction: bool) -> (f64, f64, f64, HandSi
 }
 
 #[test]
+fn a_held_power_grasp_settles_instead_of_cycling() {
+    // Taken as measured, the coupling cycled: the ring's pulp, one to three nodes on the palm
+    // pad, was measured 50× stiffer one step than the next, and the finger swung 6.2° a step
+    // for the whole hold (the relaxation's module doc). Relaxed, the hold settles.
+    assert!(
+        HandSimulation::new(HandModel::generic(), None).reaction,
+        "the reaction is on by default"
+    );
+    let (_, _, _, mut sim) = grasp_object(
+        ContactObject::new(
+            SharedShape::ball(0.03),
+            BonePose {
+                rotation: DQuat::IDENTITY,
+                translation: DVec3::new(0.08, -0.055, 0.005),
+            },
+        )
+        .unwrap(),
+        true,
+    );
+    let options = TissueStepOptions::default();
+    let mut largest_turn: f64 = 0.0;
+    let mut residual: f64 = 0.0;
+    for _ in 0..30 {
+        let before = sim.angles;
+        sim.step(0.01, &options);
+        for (new, old) in sim.angles.iter().zip(&before) {
+            for (a, b) in new.iter().zip(old) {
+                largest_turn = largest_turn.max((a - b).abs());
+            }
+        }
+        residual = residual.max(sim.reaction_residual);
+    }
+    println!(
+        "held grasp, 1.5 to 1.8 s: largest joint turn {:.4}° a step, largest coupling \
+         residual {residual:.2e} N·m",
+        largest_turn.to_degrees()
+    );
+    assert!(
+        largest_turn.to_degrees() < 0.25,
+        "a joint still turns {:.3}° a step",
+        largest_turn.to_degrees()
+    );
+    assert!(residual < 2e-3, "coupling residual {residual} N·m");
+}
+
+#[test]
 fn a_power_grasp_of_a_fixed_ball_stops_short_of_the_limits_with_the_tissue_whole() {
     let (dent, pen, vol, sim) = grasp(true);
     let (dent_off, _, vol_off, _) = grasp(false);

@@ -29,8 +29,8 @@ pub struct HandSettings {
     /// How resting tissue contacts hold their nodes.
     pub tissue_contact_model: ContactModel,
     /// The tissue's contact forces act on the joints, and rigid objects stop the bones
-    /// ([`HandSimulation::reaction`](crate::simulation::HandSimulation::reaction)). Off by
-    /// default, as in the paper.
+    /// ([`HandSimulation::reaction`](crate::simulation::HandSimulation::reaction)). On by
+    /// default; off is the paper's step.
     pub tissue_reaction: bool,
     /// Step hands in parallel on Bevy's compute pool (the default); `false` steps them one
     /// after another. The results are the same bit for bit either way.
@@ -49,7 +49,7 @@ impl Default for HandSettings {
             tissue_substeps: 0,
             tissue_schedule: CollisionSchedule::Swept,
             tissue_contact_model: ContactModel::Pinned,
-            tissue_reaction: false,
+            tissue_reaction: true,
             parallel: true,
         }
     }

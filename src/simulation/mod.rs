@@ -13,6 +13,7 @@
 //! 4. [`skin`](HandSimulation::skin): place the skin over the bones and the deformed tissue (§4).
 
 pub mod reaction;
+mod relaxation;
 mod timings;
 
 pub use timings::StageTimings;
@@ -31,6 +32,7 @@ use crate::skeleton::{
 use crate::skin::{SkinConfig, SkinError, SkinSurface, SkinTemplate};
 use crate::tissue::{TissueConfig, TissueError, TissueStepOptions, TissueStepStats, TissueSystem};
 use reaction::{ReactionScratch, gather_contact_loads, refresh_barriers, to_model_frame};
+use relaxation::CouplingRelaxation;
 use timings::micros_since;
 
 /// One hand's state between steps.
@@ -53,9 +55,9 @@ pub struct HandSimulation {
     pub solver: SolverOptions,
     /// What each stage of the last step cost.
     pub timings: StageTimings,
-    /// Whether the tissue's contact forces act on the joints (the paper's future work). Off by
-    /// default, as in the paper: on, the paper's soft pulp cannot carry a grasp and the
-    /// scenario suite's penetration bound breaks (README, "Reaction on the joints").
+    /// Whether the tissue's contact forces act on the joints and rigid objects stop the bones
+    /// (the paper's future work). On by default; off, the step is the paper's (the bones go
+    /// where the tendons put them and the tissue gives way).
     pub reaction: bool,
     /// Each digit's contact load, gathered after the last tissue stage (indexed by
     /// `Digit::index`); empty when the reaction is off or the hand has no tissue.
@@ -68,6 +70,28 @@ pub struct HandSimulation {
     /// (N·m), to measure the residual against.
     balanced: Vec<[f64; MAX_DOFS]>,
     reaction_scratch: ReactionScratch,
+    /// The loads the tissue measured after the last tissue stage, before relaxation.
+    measured: Vec<DigitLoad>,
+    relaxation: Vec<CouplingRelaxation>,
+}
+
+/// With the reaction on, a digit whose every joint would turn less than this keeps its
+/// angles (rad): a micrometre at a 10 cm lever. The contacts a held grasp rests on flicker by a node now and then, and
+/// the bones would follow by 1e-5 rad a step forever, never letting the tissue sleep.
+pub const STILL_ANGLE: f64 = 1e-5;
+
+/// Keeps each digit of `solved` (rad) that moved less than [`STILL_ANGLE`] from `last` at
+/// `last`, bit for bit.
+fn hold_still_digits(solved: &mut AngleTable, last: &AngleTable) {
+    for (new, old) in solved.iter_mut().zip(last) {
+        let turn = new
+            .iter()
+            .zip(old)
+            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+        if turn < STILL_ANGLE {
+            *new = *old;
+        }
+    }
 }
 
 /// `true` for a step length the simulation can take: finite and positive (s).
@@ -93,11 +117,13 @@ impl HandSimulation {
             skin: None,
             solver: SolverOptions::default(),
             timings: StageTimings::default(),
-            reaction: false,
+            reaction: true,
             loads: Vec::new(),
             reaction_residual: 0.0,
             balanced: Vec::new(),
             reaction_scratch: ReactionScratch::default(),
+            measured: Vec::new(),
+            relaxation: Vec::new(),
         }
     }
 
@@ -195,13 +221,16 @@ impl HandSimulation {
         } else if let Some(tissue) = &self.tissue {
             refresh_barriers(&self.model, tissue, &self.reaction_scratch, &mut self.loads);
         }
-        let solution = solve_loaded_hand(
+        let mut solution = solve_loaded_hand(
             &self.model,
             self.drive.current(),
             &self.loads,
             &self.angles,
             &self.solver,
         );
+        if self.reaction {
+            hold_still_digits(&mut solution.angles, &self.angles);
+        }
         // The tissue's part of the contact torque (the barriers' is exact, not measured).
         self.balanced.clear();
         for (digit, load) in self.model.digits.iter().zip(&self.loads) {
@@ -248,6 +277,7 @@ impl HandSimulation {
         let Some(tissue) = self.tissue.as_ref().filter(|_| self.reaction) else {
             // Off, nothing is gathered: the step is the paper's, bit for bit.
             self.loads.clear();
+            self.measured.clear();
             self.reaction_residual = 0.0;
             return;
         };
@@ -257,16 +287,32 @@ impl HandSimulation {
             &self.poses,
             &self.angles,
             &mut self.reaction_scratch,
-            &mut self.loads,
+            &mut self.measured,
         );
         let mut residual: f64 = 0.0;
-        for (k, load) in self.loads.iter().enumerate() {
+        for (k, load) in self.measured.iter().enumerate() {
             let balanced = self.balanced.get(k).copied().unwrap_or_default();
             for (measured, used) in load.torque.iter().zip(balanced) {
                 residual = residual.max((measured - used).abs());
             }
         }
         self.reaction_residual = residual;
+        // Each digit's load moves toward its measurement by its relaxation factor.
+        if self.loads.len() != self.measured.len() {
+            self.loads.clone_from(&self.measured);
+            self.relaxation.clear();
+            self.relaxation
+                .resize(self.loads.len(), CouplingRelaxation::default());
+        } else {
+            for ((load, measured), relaxation) in self
+                .loads
+                .iter_mut()
+                .zip(&self.measured)
+                .zip(&mut self.relaxation)
+            {
+                relaxation.update(load, measured);
+            }
+        }
     }
 
     /// Stage 4: places the skin over the bones and the deformed tissue, re-anchoring it if the

@@ -73,9 +73,13 @@ pub struct DigitLoad {
 }
 
 impl DigitLoad {
-    /// `true` when no contact pushes the digit and no object is near it.
+    /// `true` when no contact pushes the digit and no object is near it: no contact, torque or
+    /// stiffness (a relaxed load keeps some after its contacts end) and no barrier.
     pub fn is_empty(&self) -> bool {
-        self.contacts == 0 && self.barrier_count == 0
+        self.contacts == 0
+            && self.barrier_count == 0
+            && self.torque == [0.0; MAX_DOFS]
+            && self.stiffness == [[0.0; MAX_DOFS]; MAX_DOFS]
     }
 
     /// Drops every barrier, keeping the measured contact torque and stiffness.
@@ -215,6 +219,28 @@ impl DigitLoad {
         }
         self.force += force;
         self.contacts += 1;
+    }
+
+    /// Moves this load, the one the last equilibrium balanced, toward `measured`, the one the
+    /// tissue measured after it: torque and stiffness become `weight · measured + (1 − weight)
+    /// · self`, about the measured angles; the contact count, the net force and the barriers
+    /// are the measured ones.
+    pub fn relax_toward(&mut self, measured: &DigitLoad, weight: f64) {
+        let keep = 1.0 - weight;
+        for (t, m) in self.torque.iter_mut().zip(measured.torque) {
+            *t = weight * m + keep * *t;
+        }
+        for (row, m_row) in self.stiffness.iter_mut().zip(measured.stiffness) {
+            for (k, m) in row.iter_mut().zip(m_row) {
+                *k = weight * m + keep * *k;
+            }
+        }
+        let (torque, stiffness) = (self.torque, self.stiffness);
+        *self = DigitLoad {
+            torque,
+            stiffness,
+            ..*measured
+        };
     }
 
     /// The linearised torque at `angles` (rad): `τ₀ − K (a − a₀)` (N·m).

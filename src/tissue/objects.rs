@@ -26,6 +26,7 @@ impl TissueSystem {
     /// Adds a rigid object for the tissue to touch; returns its index.
     pub fn add_object(&mut self, object: ContactObject) -> usize {
         self.collision.objects.push(object);
+        self.objects_changed = true;
         self.collision.objects.len() - 1
     }
 
@@ -38,7 +39,12 @@ impl TissueSystem {
     /// or a non-finite pose is an error and nothing moves.
     pub fn move_object(&mut self, k: usize, pose: BonePose) -> Result<(), ObjectError> {
         match self.collision.objects.get_mut(k) {
-            Some(object) => object.set_pose(pose),
+            Some(object) if object.pose == pose => Ok(()),
+            Some(object) => {
+                object.set_pose(pose)?;
+                self.objects_changed = true;
+                Ok(())
+            }
             None => Err(ObjectError::Pose {
                 field: "object index",
                 value: k as f64,
@@ -62,6 +68,7 @@ impl TissueSystem {
                 }
             }
         }
+        self.objects_changed = true;
         Some(self.collision.objects.remove(k))
     }
 

@@ -65,6 +65,8 @@ pub struct TissueSystem {
     last_penetration: f64,
     /// The bone poses the last full step ended at (empty before the first).
     settled_poses: Vec<BonePose>,
+    /// An object was added, removed or moved since the last full step.
+    pub(crate) objects_changed: bool,
 }
 
 fn interpolate(a: &BonePose, b: &BonePose, s: f64) -> BonePose {
@@ -175,6 +177,7 @@ impl TissueSystem {
             margins: Vec::new(),
             last_penetration: 0.0,
             settled_poses: Vec::new(),
+            objects_changed: false,
         }
     }
 
@@ -256,7 +259,7 @@ impl TissueSystem {
         options: &TissueStepOptions,
     ) -> TissueStepStats {
         if self.at_rest(previous, poses) {
-            return self.rest_stats();
+            return self.rest_stats(poses);
         }
         let mut stats = TissueStepStats::default();
         for part in &mut self.parts {
@@ -310,6 +313,7 @@ impl TissueSystem {
         stats.objects_us += objects_us;
         self.collision.update_touching();
         stats.collision_us += start.elapsed().as_secs_f64() * 1e6;
+        let bones_still = previous == poses;
         for part in &mut self.parts {
             part.last_displacement = part
                 .mesh
@@ -318,6 +322,18 @@ impl TissueSystem {
                 .zip(&part.start)
                 .map(|(a, b)| a.distance(*b))
                 .fold(0.0, f64::max);
+            // A step that brought every node back to where it started, with the bones
+            // still, is a rest however its contacts flickered within it (measured: two
+            // nodes of a held fist's index pulp let go and pushed back 0.4 mm every step,
+            // ending 1e-12 m from where they began, so the mesh never slept).
+            if !part.sleeping
+                && bones_still
+                && part.last_displacement <= options.sleep_speed * dt
+                && part.mesh.volume_error() < options.volume_tolerance
+            {
+                part.sleeping = true;
+                part.mesh.velocities.fill(DVec3::ZERO);
+            }
         }
         self.object_loads(poses);
         stats.object_contacts = self.collision.objects.iter().map(|o| o.contacts).sum();
@@ -334,16 +350,17 @@ impl TissueSystem {
         self.last_penetration = stats.max_penetration_after;
         self.settled_poses.clear();
         self.settled_poses.extend_from_slice(poses);
+        self.objects_changed = false;
         stats
     }
 
     /// Nothing can change this step: every mesh sleeps, the bones stand where the last full
     /// step left them (a hand placed by hand, not stepped there, is collided), the last step
-    /// left no penetration, and there is no object (one may have been added or moved). A
-    /// held fist then costs nothing; before, it spent 100 µs a step syncing and testing every
-    /// pair.
+    /// left no penetration, and no object was added, removed or moved since. A held fist or
+    /// a held grasp then costs nothing; before, a fist spent 100 µs a step syncing and testing
+    /// every pair.
     fn at_rest(&self, previous: &[BonePose], poses: &[BonePose]) -> bool {
-        self.collision.objects.is_empty()
+        !self.objects_changed
             && self.last_penetration == 0.0
             && previous == poses
             && self.settled_poses == poses
@@ -351,12 +368,15 @@ impl TissueSystem {
     }
 
     /// The statistics of a step [`at_rest`](Self::at_rest): no collision pass ran, so no
-    /// substep; the meshes as the last step left them.
-    fn rest_stats(&mut self) -> TissueStepStats {
+    /// substep; the meshes as the last step left them, and so the loads on the objects.
+    fn rest_stats(&mut self, poses: &[BonePose]) -> TissueStepStats {
         for part in &mut self.parts {
             part.last_displacement = 0.0;
         }
+        // Summed afresh: the bones' push is added on top after each step.
+        self.object_loads(poses);
         TissueStepStats {
+            object_contacts: self.collision.objects.iter().map(|o| o.contacts).sum(),
             max_contact_force: self
                 .parts
                 .iter()
