@@ -64,7 +64,8 @@ pub struct HandSimulation {
     pub loads: Vec<DigitLoad>,
     /// The coupling's fixed-point residual after the last tissue stage (N·m): the largest
     /// difference between the contact torque the equilibrium balanced and the one the tissue
-    /// then measured at the solved angles. It falls to zero as a contact comes to rest.
+    /// then measured at the solved angles. It falls to zero as a contact comes to rest; a step
+    /// in which the tissue was at rest measures nothing and keeps it.
     pub reaction_residual: f64,
     /// The tissue's contact torque the last equilibrium balanced, per digit in DOF order
     /// (N·m), to measure the residual against.
@@ -281,6 +282,10 @@ impl HandSimulation {
             self.reaction_residual = 0.0;
             return;
         };
+        if tissue.last_step_rested() && self.measured.len() == self.model.digits.len() {
+            // Nothing moved: the tissue would measure the same loads at the same angles.
+            return;
+        }
         gather_contact_loads(
             &self.model,
             tissue,

@@ -67,6 +67,8 @@ pub struct TissueSystem {
     settled_poses: Vec<BonePose>,
     /// An object was added, removed or moved since the last full step.
     pub(crate) objects_changed: bool,
+    /// The last step was [`at_rest`](Self::at_rest): it changed nothing.
+    rested: bool,
 }
 
 fn interpolate(a: &BonePose, b: &BonePose, s: f64) -> BonePose {
@@ -178,6 +180,7 @@ impl TissueSystem {
             last_penetration: 0.0,
             settled_poses: Vec::new(),
             objects_changed: false,
+            rested: false,
         }
     }
 
@@ -258,7 +261,8 @@ impl TissueSystem {
         dt: f64,
         options: &TissueStepOptions,
     ) -> TissueStepStats {
-        if self.at_rest(previous, poses) {
+        self.rested = self.at_rest(previous, poses);
+        if self.rested {
             return self.rest_stats(poses);
         }
         let mut stats = TissueStepStats::default();
@@ -352,6 +356,12 @@ impl TissueSystem {
         self.settled_poses.extend_from_slice(poses);
         self.objects_changed = false;
         stats
+    }
+
+    /// Whether the last step changed nothing (see [`step`](Self::step)): every node, contact
+    /// and contact force is as the step before left it.
+    pub fn last_step_rested(&self) -> bool {
+        self.rested
     }
 
     /// Nothing can change this step: every mesh sleeps, the bones stand where the last full
