@@ -27,7 +27,8 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
 const DT: f64 = 0.01;
 
-/// A hand ramped into a fist over 0.3 s and held to 0.6 s.
+/// A hand ramped into a fist over 0.3 s and held to 1 s (with the reaction on, the bones are
+/// still settling at 0.6 s: the tissue stage timed there ran a full collision pass, 102 µs).
 fn held_fist(tissue: Option<&TissueConfig>, skin: Option<usize>) -> HandSimulation {
     let mut sim = HandSimulation::new(HandModel::generic(), tissue);
     if let Some(triangles) = skin {
@@ -40,7 +41,7 @@ fn held_fist(tissue: Option<&TissueConfig>, skin: Option<usize>) -> HandSimulati
     }
     sim.drive.retarget(&Preset::Fist.forces(), 0.3).unwrap();
     let options = TissueStepOptions::default();
-    for _ in 0..60 {
+    for _ in 0..100 {
         sim.step(DT, &options);
     }
     sim

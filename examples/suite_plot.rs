@@ -97,6 +97,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         RGBColor(40, 110, 200),
         RGBColor(230, 120, 30),
         RGBColor(120, 60, 160),
+        RGBColor(30, 150, 90),
+        RGBColor(200, 50, 90),
     ];
     let width = 0.8 / runs.len() as f64;
     for (r, run) in runs.iter().enumerate() {
