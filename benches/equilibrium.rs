@@ -8,7 +8,8 @@ use std::hint::black_box;
 
 use bevy_hand::anatomy::HandModel;
 use bevy_hand::skeleton::{
-    AngleTable, BonePose, ForceTransition, Preset, SolverOptions, pose_hand, solve_hand,
+    AngleTable, BonePose, ForceTransition, Preset, SolverOptions, TargetAngles, forces_for_targets,
+    pose_hand, solve_hand,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::DVec3;
@@ -68,6 +69,19 @@ fn skeleton(c: &mut Criterion) {
         })
     });
     group.finish();
+
+    // The inverse: every DOF of the hand targeted at the pinch's angles, from rest.
+    let pinch = solve_hand(
+        &model,
+        &Preset::Pinch.forces(),
+        &AngleTable::default(),
+        &options,
+    )
+    .angles;
+    let targets = TargetAngles::all(&model, &pinch);
+    c.bench_function("inverse, every DOF of a hand (pinch angles)", |b| {
+        b.iter(|| forces_for_targets(&model, black_box(&targets), &[], &rest, &options))
+    });
 
     let mut poses = vec![BonePose::default(); model.bone_count()];
     c.bench_function("forward kinematics, 29 bones", |b| {

@@ -80,7 +80,7 @@ pub mod prelude {
     pub use crate::plugin::{
         Bone, Hand, HandClock, HandDrive, HandInputError, HandModelAsset, HandModelHandle,
         HandObject, HandObjectLoad, HandPlugin, HandSettings, HandSkin, HandStats, HandStep,
-        HandSystems, HandTimings, HandTissue, JointAngles, ObjectContactEnded,
+        HandSystems, HandTimings, HandTissue, JointAngles, JointTargets, ObjectContactEnded,
         ObjectContactStarted, Phalanx, Skin, SoftTissue, TendonForces, TissueContactEnded,
         TissueContactStarted,
     };

@@ -512,3 +512,57 @@ fn a_new_model_replaces_the_skin_and_the_old_one_does_not_linger() {
         "fingertip skin at x = {reach} m"
     );
 }
+
+#[test]
+fn joint_targets_pose_the_hand_and_write_the_forces_they_take() {
+    let mut app = app();
+    let hand = spawn_hand(&mut app);
+    let targets = JointTargets::default()
+        .with_degrees(Digit::Index, DofKind::McpFlexion, 35.0)
+        .with_degrees(Digit::Index, DofKind::Pip, 50.0)
+        .with_degrees(Digit::Middle, DofKind::Dip, 20.0);
+    app.world_mut().entity_mut(hand).insert(targets);
+    run_steps(&mut app, hand, 5);
+    let angles = app.world().get::<JointAngles>(hand).unwrap();
+    let stats = app.world().get::<HandStats>(hand).unwrap();
+    let forces = app.world().get::<TendonForces>(hand).unwrap();
+    println!(
+        "index MCP {:.3}°, PIP {:.3}°, middle DIP {:.3}°; residual {:.2e} rad",
+        angles.degrees(Digit::Index, DofKind::McpFlexion),
+        angles.degrees(Digit::Index, DofKind::Pip),
+        angles.degrees(Digit::Middle, DofKind::Dip),
+        stats.target_residual
+    );
+    assert!(
+        stats.target_residual < 1e-4,
+        "{} rad",
+        stats.target_residual
+    );
+    assert!((angles.degrees(Digit::Index, DofKind::Pip) - 50.0).abs() < 0.01);
+    // The forces the targets took are on the hand, non-negative.
+    assert!(forces.target.iter().flatten().all(|f| *f >= 0.0));
+    assert!(
+        forces.get(Digit::Index, TendonKind::Fdp) + forces.get(Digit::Index, TendonKind::Fds) > 0.0
+    );
+    // A target that is not a number is an error message; the hand keeps its targets.
+    app.world_mut()
+        .entity_mut(hand)
+        .insert(JointTargets::default().with(Digit::Ring, DofKind::Pip, f64::NAN));
+    run_steps(&mut app, hand, 1);
+    let messages = app.world().resource::<Messages<HandInputError>>();
+    let mut cursor = messages.get_cursor();
+    let last = cursor
+        .read(messages)
+        .last()
+        .cloned()
+        .expect("an error message");
+    let text = last.error.to_string();
+    assert!(text.contains("Ring") && text.contains("Pip"), "{text}");
+    let angles = app.world().get::<JointAngles>(hand).unwrap();
+    assert!((angles.degrees(Digit::Index, DofKind::Pip) - 50.0).abs() < 0.01);
+    // Removed, the hand stays where the targets left it.
+    app.world_mut().entity_mut(hand).remove::<JointTargets>();
+    run_steps(&mut app, hand, 3);
+    let angles = app.world().get::<JointAngles>(hand).unwrap();
+    assert!((angles.degrees(Digit::Index, DofKind::Pip) - 50.0).abs() < 0.01);
+}

@@ -3,7 +3,7 @@
 use bevy::prelude::*;
 
 use crate::anatomy::{Digit, DofKind, HandModel, TendonKind};
-use crate::skeleton::{AngleTable, BoneId, ForceTable, ForceTransition};
+use crate::skeleton::{AngleTable, BoneId, ForceTable, ForceTransition, TargetAngles};
 
 use super::stats::{HandStats, HandTimings};
 
@@ -80,6 +80,33 @@ impl TendonForces {
     pub fn with_transition(mut self, seconds: f64) -> Self {
         self.transition = seconds;
         self
+    }
+}
+
+/// Joint angles for the hand to reach (rad, any subset of DOFs), on the [`Hand`] entity:
+/// while present, each step's tendon forces are the least-effort ones whose equilibrium
+/// stands there ([`forces_for_targets`](crate::skeleton::forces_for_targets)), with the
+/// contact load, and are written back to [`TendonForces::target`]; removed, the forces stay
+/// where the targets left them. A non-finite target is rejected with a
+/// [`HandInputError`](super::HandInputError) and the targets before are kept.
+/// [`HandStats::target_residual`](super::HandStats) is how far the hand stands from them.
+#[derive(Component, Clone, Debug, Default, PartialEq, Reflect)]
+#[reflect(Component)]
+pub struct JointTargets {
+    /// The target angles (rad).
+    pub angles: TargetAngles,
+}
+
+impl JointTargets {
+    /// Builder: one DOF's target (rad).
+    pub fn with(mut self, digit: Digit, dof: DofKind, radians: f64) -> Self {
+        self.angles.set(digit, dof, Some(radians));
+        self
+    }
+
+    /// Builder: one DOF's target (degrees).
+    pub fn with_degrees(self, digit: Digit, dof: DofKind, degrees: f64) -> Self {
+        self.with(digit, dof, degrees.to_radians())
     }
 }
 

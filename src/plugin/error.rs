@@ -4,7 +4,7 @@ use bevy::prelude::*;
 use thiserror::Error;
 
 use crate::anatomy::ModelError;
-use crate::skeleton::ForceError;
+use crate::skeleton::{ForceError, TargetError};
 use crate::skin::SkinError;
 use crate::tissue::TissueError;
 
@@ -24,6 +24,9 @@ pub enum HandError {
     /// Bad tendon forces or transition duration.
     #[error(transparent)]
     Force(#[from] ForceError),
+    /// A joint target that is not a number.
+    #[error(transparent)]
+    Target(#[from] TargetError),
     /// A hand model that does not validate.
     #[error(transparent)]
     Model(#[from] ModelError),

@@ -17,6 +17,9 @@ pub struct HandStats {
     /// The contact coupling's fixed-point residual after the last tissue step (N·m): how far
     /// the contact torque the equilibrium balanced is from the one the tissue then measured.
     pub reaction_residual: f64,
+    /// How far the hand stands from its [`JointTargets`](super::JointTargets) after the last
+    /// equilibrium (rad, the largest over the targeted DOFs); zero without targets.
+    pub target_residual: f64,
     /// Fraction of the current force transition done, in [0, 1].
     pub transition_progress: f64,
     /// Fixed steps simulated so far.

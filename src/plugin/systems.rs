@@ -6,32 +6,54 @@ use bevy::prelude::*;
 use crate::simulation::is_step;
 use crate::skeleton::SolverOptions;
 
-use super::components::{Bone, HandDrive, JointAngles, TendonForces};
+use super::components::{Bone, HandDrive, JointAngles, JointTargets, TendonForces};
 use super::error::{HandError, HandInputError};
 use super::rig::{HandRig, pose_to_transform};
 use super::settings::HandSettings;
 use super::stats::{HandStats, HandTimings};
 
-/// Stage 1: start a transition when the target changes, then take one sample of it. Serial:
-/// it is a few dozen floats per hand, and rejected input is written as messages.
+/// What the drive stage reads and writes of each hand.
+type DriveData = (
+    Entity,
+    &'static mut HandRig,
+    &'static mut TendonForces,
+    &'static mut HandDrive,
+    &'static mut HandTimings,
+    Option<Ref<'static, JointTargets>>,
+);
+
+/// Stage 1: turn joint targets into forces, or start a transition when the force target
+/// changes; then take one sample of it. Serial: it is a few dozen floats per hand, and
+/// rejected input is written as messages.
 pub(crate) fn drive(
     time: Res<Time>,
-    mut hands: Query<(
-        Entity,
-        &mut HandRig,
-        &mut TendonForces,
-        &mut HandDrive,
-        &mut HandTimings,
-    )>,
+    mut hands: Query<DriveData>,
     mut errors: MessageWriter<HandInputError>,
 ) {
     let dt = time.delta_secs_f64();
     if !is_step(dt) {
         return;
     }
-    for (hand, mut rig, mut forces, mut drive, mut timings) in &mut hands {
+    for (hand, mut rig, mut forces, mut drive, mut timings, targets) in &mut hands {
         let sim = &mut rig.sim;
-        if forces.target != *sim.drive.target()
+        match &targets {
+            Some(t) if t.is_changed() || sim.targets().is_none() => {
+                if let Err(error) = sim.set_targets(Some(t.angles)) {
+                    warn!("hand {hand}: {error}; keeping the previous targets");
+                    errors.write(HandInputError {
+                        hand,
+                        error: HandError::Target(error),
+                    });
+                }
+            }
+            None if sim.targets().is_some() => {
+                // Removed: the forces stay where the targets left them.
+                let _ = sim.set_targets(None);
+            }
+            _ => {}
+        }
+        if sim.targets().is_none()
+            && forces.target != *sim.drive.target()
             && let Err(error) = sim.drive.retarget(&forces.target, forces.transition)
         {
             warn!("hand {hand}: {error}; keeping the previous forces");
@@ -45,6 +67,10 @@ pub(crate) fn drive(
             }
         }
         sim.drive(dt);
+        if sim.targets().is_some() && forces.target != *sim.drive.target() {
+            // The forces the targets take, for the panel and for after they are removed.
+            forces.target = *sim.drive.target();
+        }
         drive.transition.clone_from(&sim.drive);
         timings.drive_us = sim.timings.drive_us;
     }
@@ -89,6 +115,7 @@ pub(crate) fn equilibrium(
         stats.solver_iterations = solution.iterations;
         stats.kkt_residual = solution.kkt_residual;
         stats.converged = solution.converged;
+        stats.target_residual = sim.target_residual;
         stats.transition_progress = sim.drive.progress();
         stats.steps += 1;
         timings.equilibrium_us = sim.timings.equilibrium_us;

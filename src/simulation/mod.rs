@@ -27,7 +27,8 @@ use glam::DVec3;
 use crate::anatomy::HandModel;
 use crate::skeleton::{
     AngleTable, BonePose, DigitLoad, ForceTable, ForceTransition, HandSolution, MAX_DOFS,
-    SolverOptions, bone_layout, digit_angles, pose_hand, solve_loaded_hand,
+    SolverOptions, TargetAngles, TargetError, TargetForces, bone_layout, digit_angles,
+    forces_for_targets, pose_hand, solve_loaded_hand,
 };
 use crate::skin::{SkinConfig, SkinError, SkinSurface, SkinTemplate};
 use crate::tissue::{TissueConfig, TissueError, TissueStepOptions, TissueStepStats, TissueSystem};
@@ -71,6 +72,13 @@ pub struct HandSimulation {
     /// (N·m), to measure the residual against.
     balanced: Vec<[f64; MAX_DOFS]>,
     reaction_scratch: ReactionScratch,
+    /// Joint targets the drive stage turns into tendon forces, if set.
+    targets: Option<TargetAngles>,
+    /// What the last drive stage found for the targets.
+    pub target_forces: TargetForces,
+    /// The largest distance of the last equilibrium's angles from the targets (rad), over the
+    /// targeted DOFs; zero without targets.
+    pub target_residual: f64,
     /// The loads the tissue measured after the last tissue stage, before relaxation.
     measured: Vec<DigitLoad>,
     relaxation: Vec<CouplingRelaxation>,
@@ -125,6 +133,9 @@ impl HandSimulation {
             reaction_scratch: ReactionScratch::default(),
             measured: Vec::new(),
             relaxation: Vec::new(),
+            targets: None,
+            target_forces: TargetForces::default(),
+            target_residual: 0.0,
         }
     }
 
@@ -205,10 +216,39 @@ impl HandSimulation {
         (solution, stats)
     }
 
+    /// Sets joint targets (rad) for the drive stage to reach, or clears them with `None` (the
+    /// forces then stay where the targets left them). A non-finite target is an error naming
+    /// it, and the targets before are kept.
+    pub fn set_targets(&mut self, targets: Option<TargetAngles>) -> Result<(), TargetError> {
+        if let Some(t) = &targets {
+            t.validate()?;
+        }
+        self.targets = targets;
+        Ok(())
+    }
+
+    /// The joint targets, if set.
+    pub fn targets(&self) -> Option<&TargetAngles> {
+        self.targets.as_ref()
+    }
+
     /// Stage 1: advances the force transition by `dt` (s) and returns the forces to apply (N).
+    /// With [`targets`](Self::set_targets) set, the forces are instead the least-effort ones
+    /// whose equilibrium stands at the targets, with the contact load and gravity
+    /// ([`forces_for_targets`]).
     pub fn drive(&mut self, dt: f64) -> &ForceTable {
         let start = Instant::now();
         self.drive.advance(dt);
+        if let Some(targets) = &self.targets {
+            self.target_forces = forces_for_targets(
+                &self.model,
+                targets,
+                &self.loads,
+                &self.angles,
+                &self.solver,
+            );
+            self.drive = ForceTransition::settled(self.target_forces.forces);
+        }
         self.timings.drive_us = micros_since(start);
         self.drive.current()
     }
@@ -239,6 +279,10 @@ impl HandSimulation {
                 .push(load.torque_at(&digit_angles(digit, &solution.angles)));
         }
         self.angles = solution.angles;
+        self.target_residual = self
+            .targets
+            .as_ref()
+            .map_or(0.0, |t| t.residual(&self.angles));
         self.previous.clone_from(&self.poses);
         pose_hand(&self.model, &self.angles, &mut self.poses);
         self.timings.equilibrium_us = micros_since(start);

@@ -243,6 +243,25 @@ impl DigitEnergy<'_> {
     }
 }
 
+/// The torque the tendons must apply about each DOF for the digit to stand at `angles` (rad)
+/// (N·m): the joint springs' pull less gravity's and the contact load's push, i.e. the
+/// energy's gradient without tendon forces.
+pub(super) fn required_drive(
+    model: &DigitModel,
+    load: Option<&DigitLoad>,
+    gravity: Option<DVec3>,
+    angles: &[f64; MAX_DOFS],
+) -> [f64; MAX_DOFS] {
+    let energy = DigitEnergy {
+        model,
+        forces: [0.0; TendonKind::COUNT],
+        gravity,
+        load: load.filter(|l| !l.is_empty()),
+        n: model.dofs.len().min(MAX_DOFS),
+    };
+    to_array(&energy.gradient(&Vec4::from_fn(|j, _| angles[j])))
+}
+
 fn to_array(a: &Vec4) -> [f64; MAX_DOFS] {
     [a[0], a[1], a[2], a[3]]
 }

@@ -3,6 +3,7 @@
 
 mod contact_load;
 mod equilibrium;
+mod inverse;
 mod kinematics;
 mod presets;
 mod tables;
@@ -13,6 +14,7 @@ pub use equilibrium::{
     DigitSolution, HandSolution, SolverOptions, solve_digit, solve_hand, solve_loaded_digit,
     solve_loaded_hand,
 };
+pub use inverse::{TargetAngles, TargetError, TargetForces, forces_for_targets};
 pub use kinematics::{
     BoneId, BonePose, DigitKinematics, MAX_DOFS, MAX_PHALANGES, bone_layout, digit_angles,
     digit_kinematics, fixed_bone_pose, frame_rotation, local_axis, metacarpal_pose, pose_hand,

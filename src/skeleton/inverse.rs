@@ -1,0 +1,358 @@
+//! Joint angles in, tendon forces out: the least-effort non-negative tendon forces whose
+//! equilibrium stands at target joint angles (issue 14's inverse; animation, motion capture
+//! and hand tracking give angles, not forces).
+//!
+//! At a target `a*` inside the limits the digit is in equilibrium when its tendons supply the
+//! torque its joint springs, gravity and contact load ask for there (`required_drive`):
+//! `R(a*) f = b(a*)`, with `Rⱼₜ = rₜⱼ(a*ⱼ)` the moment arms. A target at a limit only needs the
+//! tendons to push into it (`≥` or `≤` instead of `=`); a target past a limit is taken at the
+//! limit. The forces solve the bound-constrained convex quadratic
+//!
+//! ```text
+//! min_f  ρ Σⱼ ((R f − b)ⱼ / kⱼ)²  +  Σₜ fₜ²     subject to  f ≥ 0,
+//! ```
+//!
+//! where dividing by the joint stiffness `kⱼ` makes each residual an angle (rad) and `ρ`
+//! makes a residual of 1e-5 rad cost as much as 1 N of force: where a target is reachable
+//! the forces reach it to about that and are the least effort (Σ f², every tendon weighted
+//! alike, not by its cross-section) among those that do; where it is not, they come as near
+//! as the tendons can and the residual says how far off. Untargeted DOFs are left to the
+//! equilibrium. Each digit is a problem of at most seven unknowns, solved by a primal
+//! active-set method on stack-allocated matrices: exact in finitely many steps, no
+//! allocation.
+
+use bevy_reflect::Reflect;
+use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::anatomy::{Digit, DigitModel, DofKind, HandModel, Side, TendonKind};
+
+use super::contact_load::DigitLoad;
+use super::equilibrium::{SolverOptions, required_drive};
+use super::kinematics::MAX_DOFS;
+use super::tables::{AngleTable, ForceTable};
+
+const T: usize = TendonKind::COUNT;
+type VecT = SVector<f64, T>;
+type MatT = SMatrix<f64, T, T>;
+
+/// How much a squared angle residual (rad²) costs against a squared force (N²): 1e-5 rad of
+/// residual weighs as much as 1 N.
+const RESIDUAL_WEIGHT: f64 = 1e10;
+
+/// Most active-set changes per solve (each frees or fixes one tendon).
+const MAX_ACTIVE_SET_STEPS: usize = 64;
+
+/// Target joint angles (rad), per digit and DOF kind; `None` leaves a DOF to the
+/// equilibrium. In an App, the [`JointTargets`](crate::plugin::JointTargets) component holds
+/// one. Targets past a joint's limits are taken at the limit (and reported in the
+/// residual).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize, Reflect)]
+pub struct TargetAngles {
+    /// `[digit.index()][dof.index()]`: the target angle (rad), or `None`.
+    pub angles: [[Option<f64>; DofKind::COUNT]; Digit::COUNT],
+}
+
+/// A target that is not a number.
+#[derive(Clone, Copy, Debug, PartialEq, Error)]
+pub enum TargetError {
+    /// A target angle is NaN or infinite.
+    #[error("joint target {digit:?} {dof:?}: must be finite, got {value} rad")]
+    NonFinite {
+        /// The digit.
+        digit: Digit,
+        /// The DOF.
+        dof: DofKind,
+        /// The value (rad).
+        value: f64,
+    },
+}
+
+impl TargetAngles {
+    /// Every DOF of `model` targeted at `angles` (rad).
+    pub fn all(model: &HandModel, angles: &AngleTable) -> Self {
+        let mut targets = Self::default();
+        for (digit, d) in model.digits.iter().zip(Digit::ALL) {
+            for dof in &digit.dofs {
+                targets.angles[d.index()][dof.kind.index()] =
+                    Some(angles[d.index()][dof.kind.index()]);
+            }
+        }
+        targets
+    }
+
+    /// Sets one DOF's target (rad), or clears it with `None`.
+    pub fn set(&mut self, digit: Digit, dof: DofKind, angle: Option<f64>) -> &mut Self {
+        self.angles[digit.index()][dof.index()] = angle;
+        self
+    }
+
+    /// The target of one DOF (rad), if any.
+    pub fn get(&self, digit: Digit, dof: DofKind) -> Option<f64> {
+        self.angles[digit.index()][dof.index()]
+    }
+
+    /// A non-finite target is an error naming the digit, the DOF and the value.
+    pub fn validate(&self) -> Result<(), TargetError> {
+        for (d, row) in Digit::ALL.iter().zip(&self.angles) {
+            for (k, a) in DofKind::ALL.iter().zip(row) {
+                if let Some(value) = *a
+                    && !value.is_finite()
+                {
+                    return Err(TargetError::NonFinite {
+                        digit: *d,
+                        dof: *k,
+                        value,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The largest distance (rad) between `angles` and the targets, over the targeted DOFs.
+    pub fn residual(&self, angles: &AngleTable) -> f64 {
+        let mut worst: f64 = 0.0;
+        for (row, got) in self.angles.iter().zip(angles) {
+            for (t, a) in row.iter().zip(got) {
+                if let Some(t) = t {
+                    worst = worst.max((a - t).abs());
+                }
+            }
+        }
+        worst
+    }
+}
+
+/// The inverse's forces for a hand.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TargetForces {
+    /// Tendon forces (N, ≥ 0), indexed like a [`ForceTable`].
+    pub forces: ForceTable,
+    /// The largest residual the forces leave at a targeted DOF, predicted at the targets
+    /// (rad): about 1e-5 rad or less where the targets are reachable.
+    pub predicted_residual: f64,
+    /// Active-set steps, summed over digits.
+    pub steps: usize,
+}
+
+/// How a targeted DOF constrains the tendon torque.
+#[derive(Clone, Copy, PartialEq)]
+enum Row {
+    /// Inside the limits: the torque must balance exactly.
+    Equal,
+    /// At the upper limit: the tendons may push further into it.
+    AtLeast,
+    /// At the lower limit.
+    AtMost,
+}
+
+/// The least-effort non-negative forces (N) whose equilibrium stands at `targets`, for every
+/// digit of `model`, with each digit's contact load `loads` (indexed by [`Digit::index`],
+/// missing entries are none) and gravity from `options` (in this hand's frame, mirrored for a
+/// left hand as [`solve_loaded_hand`](super::solve_loaded_hand) does). Untargeted DOFs are
+/// taken at `current` (rad). Digits without a target get zero forces.
+pub fn forces_for_targets(
+    model: &HandModel,
+    targets: &TargetAngles,
+    loads: &[DigitLoad],
+    current: &AngleTable,
+    options: &SolverOptions,
+) -> TargetForces {
+    let gravity = options.gravity.map(|g| match model.side {
+        Side::Right => g,
+        Side::Left => glam::DVec3::new(g.x, g.y, -g.z),
+    });
+    let mut out = TargetForces::default();
+    for (digit, d) in model.digits.iter().zip(Digit::ALL) {
+        let row = d.index();
+        let (forces, residual, steps) = digit_forces(
+            digit,
+            &targets.angles[row],
+            loads.get(row),
+            &current[row],
+            gravity,
+        );
+        out.forces[row] = forces;
+        out.predicted_residual = out.predicted_residual.max(residual);
+        out.steps += steps;
+    }
+    out
+}
+
+/// One digit's forces, predicted residual (rad) and active-set steps.
+fn digit_forces(
+    digit: &DigitModel,
+    targets: &[Option<f64>; DofKind::COUNT],
+    load: Option<&DigitLoad>,
+    current: &[f64; DofKind::COUNT],
+    gravity: Option<glam::DVec3>,
+) -> ([f64; T], f64, usize) {
+    let n = digit.dofs.len().min(MAX_DOFS);
+    let mut angles = [0.0; MAX_DOFS];
+    for (a, dof) in angles.iter_mut().zip(&digit.dofs) {
+        *a = current[dof.kind.index()];
+    }
+    let mut rows = [None; MAX_DOFS];
+    for (j, dof) in digit.dofs.iter().enumerate().take(n) {
+        let Some(target) = targets[dof.kind.index()] else {
+            continue;
+        };
+        let (lo, hi) = (dof.limits.min, dof.limits.max);
+        let a = target.clamp(lo, hi);
+        angles[j] = a;
+        rows[j] = Some(if a >= hi {
+            Row::AtLeast
+        } else if a <= lo {
+            Row::AtMost
+        } else {
+            Row::Equal
+        });
+    }
+    if rows.iter().all(Option::is_none) {
+        return ([0.0; T], 0.0, 0);
+    }
+    let need = required_drive(digit, load, gravity, &angles);
+    // Moment arms at the targets, scaled by 1/k so each row's residual is an angle (rad).
+    let mut arms = [[0.0; T]; MAX_DOFS];
+    let mut scaled_need = [0.0; MAX_DOFS];
+    for (j, dof) in digit.dofs.iter().enumerate().take(n) {
+        let w = 1.0 / dof.stiffness.max(1e-12);
+        scaled_need[j] = w * need[j];
+        for tendon in &digit.tendons {
+            if let Some(arm) = tendon.moment_arms.get(j) {
+                arms[j][tendon.kind.index()] = w * arm.at(angles[j]);
+            }
+        }
+    }
+    let has = |t: usize| digit.tendons.iter().any(|x| x.kind.index() == t);
+    // The one-sided rows count only while violated: decide which, solve, repeat.
+    let mut counted = [false; MAX_DOFS];
+    for j in 0..n {
+        counted[j] = rows[j] == Some(Row::Equal);
+    }
+    let mut f = VecT::zeros();
+    let mut steps = 0;
+    for _ in 0..=MAX_DOFS {
+        let (h, c) = normal_equations(&arms, &scaled_need, &counted, n, &has);
+        let (solved, s) = nonnegative_quadratic(&h, &c, &has);
+        f = solved;
+        steps += s;
+        let mut changed = false;
+        for j in 0..n {
+            let violation = row_residual(&arms[j], scaled_need[j], &f);
+            let want = match rows[j] {
+                Some(Row::Equal) => true,
+                // Tendons short of the push the limit needs: the joint leaves the limit.
+                Some(Row::AtLeast) => violation < 0.0 || counted[j] && violation <= 0.0,
+                Some(Row::AtMost) => violation > 0.0 || counted[j] && violation >= 0.0,
+                None => false,
+            };
+            if want != counted[j] {
+                counted[j] = want;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    let mut residual: f64 = 0.0;
+    for j in 0..n {
+        let r = row_residual(&arms[j], scaled_need[j], &f);
+        let off = match rows[j] {
+            Some(Row::Equal) => r.abs(),
+            Some(Row::AtLeast) => (-r).max(0.0),
+            Some(Row::AtMost) => r.max(0.0),
+            None => 0.0,
+        };
+        residual = residual.max(off);
+    }
+    let mut forces = [0.0; T];
+    for (t, out) in forces.iter_mut().enumerate() {
+        *out = if has(t) { f[t].max(0.0) } else { 0.0 };
+    }
+    (forces, residual, steps)
+}
+
+/// (R f − b)ⱼ for one scaled row (rad).
+fn row_residual(arms: &[f64; T], need: f64, f: &VecT) -> f64 {
+    arms.iter().zip(f.iter()).map(|(a, x)| a * x).sum::<f64>() - need
+}
+
+/// `H = ρ RᵀR + I` and `c = ρ Rᵀb` over the counted rows; tendons the digit lacks are
+/// decoupled (a unit diagonal and no drive, so they stay at zero).
+fn normal_equations(
+    arms: &[[f64; T]; MAX_DOFS],
+    need: &[f64; MAX_DOFS],
+    counted: &[bool; MAX_DOFS],
+    n: usize,
+    has: &impl Fn(usize) -> bool,
+) -> (MatT, VecT) {
+    let mut h = MatT::identity();
+    let mut c = VecT::zeros();
+    for j in (0..n).filter(|&j| counted[j]) {
+        for s in (0..T).filter(|&s| has(s)) {
+            c[s] += RESIDUAL_WEIGHT * arms[j][s] * need[j];
+            for t in (0..T).filter(|&t| has(t)) {
+                h[(s, t)] += RESIDUAL_WEIGHT * arms[j][s] * arms[j][t];
+            }
+        }
+    }
+    (h, c)
+}
+
+/// Minimises `½ fᵀHf − cᵀf` subject to `f ≥ 0` (H symmetric positive definite) by the primal
+/// active-set method: start at zero, solve on the free tendons, step back to the first bound
+/// a free force would cross, free the bound tendon whose multiplier is most negative. Returns
+/// the minimiser and the number of steps.
+fn nonnegative_quadratic(h: &MatT, c: &VecT, has: &impl Fn(usize) -> bool) -> (VecT, usize) {
+    let mut f = VecT::zeros();
+    let mut free = [false; T];
+    let mut steps = 0;
+    while steps < MAX_ACTIVE_SET_STEPS {
+        steps += 1;
+        // Stationary point on the free set, the bound forces at zero.
+        let mut hr = MatT::identity();
+        let mut cr = VecT::zeros();
+        for s in (0..T).filter(|&s| free[s]) {
+            cr[s] = c[s];
+            for t in (0..T).filter(|&t| free[t]) {
+                hr[(s, t)] = h[(s, t)];
+            }
+        }
+        let Some(chol) = hr.cholesky() else {
+            break;
+        };
+        let target = chol.solve(&cr);
+        // Walk from f towards it until a free force would turn negative.
+        let mut alpha: f64 = 1.0;
+        let mut blocking = None;
+        for s in (0..T).filter(|&s| free[s]) {
+            if target[s] < 0.0 {
+                let reach = f[s] / (f[s] - target[s]);
+                if reach < alpha {
+                    alpha = reach;
+                    blocking = Some(s);
+                }
+            }
+        }
+        f += (target - f) * alpha;
+        if let Some(s) = blocking {
+            f[s] = 0.0;
+            free[s] = false;
+            continue;
+        }
+        // At the free set's optimum: a bound tendon whose gradient points inside frees.
+        let gradient = h * f - c;
+        let entering = (0..T)
+            .filter(|&t| has(t) && !free[t] && gradient[t] < -1e-12 * (1.0 + c[t].abs()))
+            .min_by(|&a, &b| gradient[a].total_cmp(&gradient[b]));
+        match entering {
+            Some(t) => free[t] = true,
+            None => break,
+        }
+    }
+    (f, steps)
+}

@@ -1,0 +1,246 @@
+//! Joint angles in, tendon forces out: the inverse against the forward equilibrium.
+
+use bevy_hand::anatomy::{Digit, DofKind, HandModel, TendonKind};
+use bevy_hand::simulation::HandSimulation;
+use bevy_hand::skeleton::{
+    AngleTable, ForceTable, SolverOptions, TargetAngles, TargetError, forces_for_targets,
+    solve_hand,
+};
+use bevy_hand::tissue::TissueStepOptions;
+
+/// Finger and thumb forces (N) that put every joint somewhere inside its range.
+fn mid_forces(scale: f64) -> ForceTable {
+    let mut f = ForceTable::default();
+    for (k, digit) in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little]
+        .into_iter()
+        .enumerate()
+    {
+        let row = &mut f[digit.index()];
+        row[TendonKind::Ext.index()] = 0.6 * scale;
+        row[TendonKind::Inl.index()] = (0.2 + 0.1 * k as f64) * scale;
+        row[TendonKind::Inr.index()] = 0.3 * scale;
+        row[TendonKind::Fdp.index()] = (0.8 + 0.2 * k as f64) * scale;
+        row[TendonKind::Fds.index()] = 0.5 * scale;
+    }
+    f[Digit::Thumb.index()][TendonKind::Fpl.index()] = 0.8 * scale;
+    f[Digit::Thumb.index()][TendonKind::Epl.index()] = 0.3 * scale;
+    f
+}
+
+fn effort(f: &ForceTable) -> f64 {
+    f.iter().flatten().map(|x| x * x).sum()
+}
+
+fn largest_difference(a: &AngleTable, b: &AngleTable) -> f64 {
+    a.iter()
+        .flatten()
+        .zip(b.iter().flatten())
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn forces_to_angles_to_forces_to_angles_comes_back_with_no_more_effort() {
+    let model = HandModel::generic();
+    let options = SolverOptions::default();
+    for scale in [0.5, 1.0, 2.0] {
+        let forces = mid_forces(scale);
+        let forward = solve_hand(&model, &forces, &AngleTable::default(), &options);
+        assert!(forward.converged);
+        let targets = TargetAngles::all(&model, &forward.angles);
+        let inverse = forces_for_targets(&model, &targets, &[], &forward.angles, &options);
+        assert!(
+            inverse
+                .forces
+                .iter()
+                .flatten()
+                .all(|f| f.is_finite() && *f >= 0.0),
+            "forces {:?}",
+            inverse.forces
+        );
+        let again = solve_hand(&model, &inverse.forces, &AngleTable::default(), &options);
+        let off = largest_difference(&again.angles, &forward.angles);
+        println!(
+            "×{scale}: effort {:.3} N² given, {:.3} N² found; angles back within {:.2e} rad \
+             (predicted {:.2e}); {} active-set steps",
+            effort(&forces),
+            effort(&inverse.forces),
+            off,
+            inverse.predicted_residual,
+            inverse.steps
+        );
+        assert!(off < 1e-4, "the pose came back {off} rad off");
+        assert!(
+            effort(&inverse.forces) <= effort(&forces) * (1.0 + 1e-6),
+            "the inverse spent more than the forces that made the pose"
+        );
+    }
+}
+
+#[test]
+fn a_subset_of_targets_is_met_and_the_rest_left_free() {
+    let model = HandModel::generic();
+    let options = SolverOptions::default();
+    let mut targets = TargetAngles::default();
+    targets
+        .set(Digit::Index, DofKind::Pip, Some(40f64.to_radians()))
+        .set(Digit::Ring, DofKind::McpFlexion, Some(30f64.to_radians()))
+        .set(
+            Digit::Little,
+            DofKind::McpAbduction,
+            Some(-5f64.to_radians()),
+        );
+    let rest = AngleTable::default();
+    let inverse = forces_for_targets(&model, &targets, &[], &rest, &options);
+    let reached = solve_hand(&model, &inverse.forces, &rest, &options);
+    let residual = targets.residual(&reached.angles);
+    println!(
+        "index PIP {:.3}°, ring MCP {:.3}°, little abduction {:.3}°: residual {residual:.2e} rad",
+        reached.angles[Digit::Index.index()][DofKind::Pip.index()].to_degrees(),
+        reached.angles[Digit::Ring.index()][DofKind::McpFlexion.index()].to_degrees(),
+        reached.angles[Digit::Little.index()][DofKind::McpAbduction.index()].to_degrees(),
+    );
+    assert!(residual < 1e-4, "targets missed by {residual} rad");
+    // Untargeted digits get no force.
+    assert!(
+        inverse.forces[Digit::Middle.index()]
+            .iter()
+            .all(|f| *f == 0.0)
+    );
+}
+
+#[test]
+fn an_unreachable_target_gives_the_nearest_pose_a_residual_and_no_nan() {
+    let model = HandModel::generic();
+    let mut sim = HandSimulation::new(model, None);
+    let mut targets = TargetAngles::default();
+    // Past the MCP's 90° limit, and a thumb IP held straight with its MCP bent 40°: its one
+    // flexor and one extensor turn both joints alike.
+    targets
+        .set(Digit::Index, DofKind::McpFlexion, Some(120f64.to_radians()))
+        .set(Digit::Thumb, DofKind::McpFlexion, Some(40f64.to_radians()))
+        .set(Digit::Thumb, DofKind::Ip, Some(0.0));
+    sim.set_targets(Some(targets)).unwrap();
+    let options = TissueStepOptions::default();
+    for _ in 0..5 {
+        sim.step(0.01, &options);
+    }
+    let forces = sim.drive.current();
+    assert!(forces.iter().flatten().all(|f| f.is_finite() && *f >= 0.0));
+    assert!(sim.angles.iter().flatten().all(|a| a.is_finite()));
+    let mcp = sim.angles[Digit::Index.index()][DofKind::McpFlexion.index()];
+    let thumb = &sim.angles[Digit::Thumb.index()];
+    println!(
+        "index MCP {:.2}° for 120°; thumb MCP {:.2}° / IP {:.2}° for 40° / 0°; residual \
+         {:.2}° reported, predicted at the targets {:.3} rad",
+        mcp.to_degrees(),
+        thumb[DofKind::McpFlexion.index()].to_degrees(),
+        thumb[DofKind::Ip.index()].to_degrees(),
+        sim.target_residual.to_degrees(),
+        sim.target_forces.predicted_residual
+    );
+    assert!(
+        (mcp - 90f64.to_radians()).abs() < 1e-6,
+        "the MCP stops at its limit"
+    );
+    assert!(
+        sim.target_residual >= 30f64.to_radians() - 1e-6,
+        "the residual reports the 30° the limit keeps"
+    );
+    assert!(
+        sim.target_forces.predicted_residual > 1e-2,
+        "the thumb's pair cannot hold MCP and IP apart"
+    );
+}
+
+#[test]
+fn a_hand_holds_its_targets_step_after_step() {
+    let mut sim = HandSimulation::new(HandModel::generic(), None);
+    let forward = solve_hand(
+        &sim.model,
+        &mid_forces(1.5),
+        &AngleTable::default(),
+        &SolverOptions::default(),
+    );
+    sim.set_targets(Some(TargetAngles::all(&sim.model, &forward.angles)))
+        .unwrap();
+    let options = TissueStepOptions::default();
+    for _ in 0..3 {
+        sim.step(0.01, &options);
+    }
+    println!("residual after 3 steps: {:.2e} rad", sim.target_residual);
+    assert!(sim.target_residual < 1e-4);
+}
+
+#[test]
+fn a_target_that_is_not_a_number_is_an_error_naming_it_and_the_old_targets_stay() {
+    let mut sim = HandSimulation::new(HandModel::generic(), None);
+    let mut good = TargetAngles::default();
+    good.set(Digit::Middle, DofKind::Pip, Some(0.5));
+    sim.set_targets(Some(good)).unwrap();
+    let mut bad = good;
+    bad.set(Digit::Ring, DofKind::Dip, Some(f64::NAN));
+    let err = sim.set_targets(Some(bad)).unwrap_err();
+    assert!(matches!(
+        err,
+        TargetError::NonFinite {
+            digit: Digit::Ring,
+            dof: DofKind::Dip,
+            ..
+        }
+    ));
+    let text = err.to_string();
+    assert!(text.contains("Ring") && text.contains("Dip"), "{text}");
+    assert_eq!(sim.targets(), Some(&good));
+}
+
+#[test]
+fn a_target_held_against_a_contact_takes_the_forces_that_balance_it() {
+    use bevy_hand::skeleton::{DigitLoad, solve_loaded_hand};
+    let model = HandModel::generic();
+    let options = SolverOptions::default();
+    let mut targets = TargetAngles::default();
+    targets
+        .set(Digit::Index, DofKind::McpFlexion, Some(30f64.to_radians()))
+        .set(Digit::Index, DofKind::Pip, Some(45f64.to_radians()))
+        .set(Digit::Index, DofKind::Dip, Some(20f64.to_radians()));
+    let rest = AngleTable::default();
+    let free = forces_for_targets(&model, &targets, &[], &rest, &options);
+    // Something pressing the fingertip back: 0.02 N·m against PIP flexion, 0.01 against DIP,
+    // stiff (N·m/rad) as a contact is.
+    let mut load = DigitLoad {
+        torque: [0.0, 0.0, -0.02, -0.01],
+        contacts: 1,
+        ..Default::default()
+    };
+    load.stiffness[2][2] = 0.5;
+    load.stiffness[3][3] = 0.5;
+    load.at = [
+        30f64.to_radians(),
+        0.0,
+        45f64.to_radians(),
+        20f64.to_radians(),
+    ];
+    let mut loads = vec![DigitLoad::default(); 5];
+    loads[Digit::Index.index()] = load;
+    let held = forces_for_targets(&model, &targets, &loads, &rest, &options);
+    let with = solve_loaded_hand(&model, &held.forces, &loads, &rest, &options);
+    let residual = targets.residual(&with.angles);
+    let i = Digit::Index.index();
+    let extra = |k: DofKind| {
+        with.drive_torque[i][k.index()]
+            - solve_hand(&model, &free.forces, &rest, &options).drive_torque[i][k.index()]
+    };
+    println!(
+        "held against the contact: residual {residual:.2e} rad; tendon torque added at PIP \
+         {:.4} N·m, DIP {:.4} N·m; contact torque there {:.4}, {:.4} N·m",
+        extra(DofKind::Pip),
+        extra(DofKind::Dip),
+        with.contact_torque[i][DofKind::Pip.index()],
+        with.contact_torque[i][DofKind::Dip.index()]
+    );
+    assert!(residual < 1e-4, "missed by {residual} rad");
+    // Where the pose is the same, the tendons make up exactly what the contact takes away.
+    assert!((extra(DofKind::Pip) - 0.02).abs() < 1e-5);
+    assert!((extra(DofKind::Dip) - 0.01).abs() < 1e-5);
+}
