@@ -1,3 +1,4 @@
+#![recursion_limit = "256"]
 //! Runs a scenario file headless and reports speed and error.
 //!
 //! ```sh
@@ -21,7 +22,7 @@ use std::time::Instant;
 use bevy_hand::anatomy::{Digit, HandModel, Side};
 use bevy_hand::collision::{ContactObject, Friction};
 use bevy_hand::simulation::HandSimulation;
-use bevy_hand::skeleton::{BonePose, ForceTable, Preset};
+use bevy_hand::skeleton::{BonePose, ForceTable, PoseLibrary, Preset, TargetAngles};
 use bevy_hand::skin::SkinConfig;
 use bevy_hand::tissue::{
     CollisionSchedule, ContactModel, Integrator, TissueConfig, TissueStepOptions,
@@ -37,9 +38,14 @@ struct Keyframe {
     /// A named pose...
     #[serde(default)]
     preset: Option<Preset>,
-    /// ...or an explicit force table (N), `[digit][tendon]`.
+    /// ...or an explicit force table (N), `[digit][tendon]`...
     #[serde(default)]
     forces: Option<ForceTable>,
+    /// ...or a pose of `assets/poses/library.poses.ron` by name: its joint angles become the
+    /// hand's targets (the inverse finds the forces), moved to linearly from the angles at the
+    /// keyframe over the transition.
+    #[serde(default)]
+    pose: Option<String>,
     /// Transition duration (s).
     #[serde(default)]
     transition: f64,
@@ -153,6 +159,7 @@ impl RandomForces {
                 time,
                 preset: None,
                 forces: Some(forces),
+                pose: None,
                 transition: self.transition,
             });
             k += 1;
@@ -582,17 +589,25 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
     let model = sim.model.clone();
     let steps = (scenario.duration / scenario.dt).round() as usize;
     let mut next_key = 0;
+    // The pose being moved to: (angles at its keyframe, its targets, start s, duration s).
+    let mut posing: Option<(TargetAngles, TargetAngles, f64, f64)> = None;
+    let library = std::sync::LazyLock::new(|| {
+        let text = std::fs::read_to_string("assets/poses/library.poses.ron")
+            .unwrap_or_else(|e| fail(format!("assets/poses/library.poses.ron: {e}")));
+        PoseLibrary::from_ron(&text).unwrap_or_else(|e| fail(e.to_string()))
+    });
     let mut times = StageSeries::default();
     let (mut max_collision_substeps, mut max_integration_substeps) = (0u32, 0u32);
     let (mut max_cg, mut solves, mut cg_total) = (0u32, 0u64, 0u64);
     let (mut max_pen, mut max_vol, mut max_violation): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let mut max_force: f64 = 0.0;
     let (mut max_dent, mut max_contact_torque, mut max_kkt): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let mut max_target_residual: f64 = 0.0;
     let mut residuals = Series::default();
     let (mut max_object_force, mut max_object_contacts): (f64, usize) = (0.0, 0);
     let mut nan = false;
     let mut csv = String::new();
-    csv.push_str("step,time_s,total_us,equilibrium_us,collision_us,deformation_us,skin_us,collision_substeps,integration_substeps,contacts,penetration_mm,volume_error,contact_force_n,tissue_dent_mm,reaction_residual_nm");
+    csv.push_str("step,time_s,total_us,equilibrium_us,collision_us,deformation_us,skin_us,collision_substeps,integration_substeps,contacts,penetration_mm,volume_error,contact_force_n,tissue_dent_mm,reaction_residual_nm,target_residual_deg");
     for d in &model.digits {
         for dof in &d.dofs {
             let _ = write!(
@@ -608,17 +623,51 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         let time = step as f64 * scenario.dt;
         while next_key < keyframes.len() && keyframes[next_key].time <= time + 1e-12 {
             let k = &keyframes[next_key];
-            let target = match (k.preset, k.forces) {
-                (Some(p), None) => p.forces(),
-                (None, Some(f)) => f,
+            let target = match (k.preset, k.forces, &k.pose) {
+                (Some(p), None, None) => Some(p.forces()),
+                (None, Some(f), None) => Some(f),
+                (None, None, Some(name)) => {
+                    let pose = library.get(name).unwrap_or_else(|| {
+                        fail(format!("{path}: keyframes[{next_key}]: no pose {name:?}"))
+                    });
+                    let to = pose.targets().unwrap_or_else(|e| fail(e.to_string()));
+                    let from = TargetAngles::all(&sim.model, &sim.angles);
+                    posing = Some((from, to, time, k.transition));
+                    None
+                }
                 _ => fail(format!(
-                    "{path}: keyframes[{next_key}]: give exactly one of preset or forces"
+                    "{path}: keyframes[{next_key}]: give exactly one of preset, forces or pose"
                 )),
             };
-            if let Err(e) = sim.drive.retarget(&target, k.transition) {
-                fail(format!("{path}: keyframes[{next_key}]: {e}"));
+            if let Some(target) = target {
+                posing = None;
+                sim.set_targets(None).ok();
+                if let Err(e) = sim.drive.retarget(&target, k.transition) {
+                    fail(format!("{path}: keyframes[{next_key}]: {e}"));
+                }
             }
             next_key += 1;
+        }
+        if let Some((from, to, start, duration)) = &posing {
+            let s = if *duration > 0.0 {
+                ((time + scenario.dt - start) / duration).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            let mut now = *to;
+            for (row, (a, b)) in now
+                .angles
+                .iter_mut()
+                .zip(from.angles.iter().zip(&to.angles))
+            {
+                for (slot, (x, y)) in row.iter_mut().zip(a.iter().zip(b)) {
+                    if let (Some(x), Some(y)) = (x, y) {
+                        *slot = Some(x + (y - x) * s);
+                    }
+                }
+            }
+            sim.set_targets(Some(now))
+                .unwrap_or_else(|e| fail(format!("{path}: {e}")));
         }
         if let Some(tissue) = sim.tissue.as_mut() {
             for (k, spec) in scenario.objects.iter().enumerate() {
@@ -632,6 +681,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         let start = Instant::now();
         let (solution, stats) = sim.step(scenario.dt, &options);
         max_kkt = max_kkt.max(solution.kkt_residual);
+        max_target_residual = max_target_residual.max(sim.target_residual);
         residuals.push(sim.reaction_residual);
         max_contact_torque = solution
             .contact_torque
@@ -686,7 +736,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         if csv_path.is_some() {
             let _ = write!(
                 csv,
-                "{step},{time:.4},{total:.2},{eq_us:.2},{:.2},{:.2},{skin_us:.2},{},{},{},{:.5},{:.3e},{:.4},{:.4},{:.3e}",
+                "{step},{time:.4},{total:.2},{eq_us:.2},{:.2},{:.2},{skin_us:.2},{},{},{},{:.5},{:.3e},{:.4},{:.4},{:.3e},{:.4}",
                 stats.collision_us,
                 stats.deformation_us,
                 stats.collision_substeps,
@@ -696,7 +746,8 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
                 stats.max_volume_error,
                 stats.max_contact_force,
                 sim.tissue.as_ref().map_or(0.0, |t| t.deepest_dent()) * 1e3,
-                sim.reaction_residual
+                sim.reaction_residual,
+                sim.target_residual.to_degrees()
             );
             for d in &model.digits {
                 for dof in &d.dofs {
@@ -765,6 +816,8 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         "final_tissue_dent_mm": sim.tissue.as_ref().map_or(0.0, |t| t.deepest_dent()) * 1e3,
         "max_contact_torque_nm": max_contact_torque,
         "max_kkt_residual_nm": max_kkt,
+        "max_target_residual_deg": max_target_residual.to_degrees(),
+        "final_target_residual_deg": sim.target_residual.to_degrees(),
         // Contact torque balanced vs measured after the tissue step (N·m): the coupling's
         // fixed-point residual, at the last step and its worst.
         "final_reaction_residual_nm": residuals.0.last().copied().unwrap_or(0.0),

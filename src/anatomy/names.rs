@@ -86,7 +86,9 @@ pub enum DofAxis {
 }
 
 /// A named joint degree of freedom. Angles are in rad; 0 is the straight, flat hand.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Reflect)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, Reflect,
+)]
 pub enum DofKind {
     /// Metacarpophalangeal flexion (positive = flexion).
     McpFlexion,

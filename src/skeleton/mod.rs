@@ -5,6 +5,7 @@ mod contact_load;
 mod equilibrium;
 mod inverse;
 mod kinematics;
+mod poses;
 mod presets;
 mod tables;
 mod transition;
@@ -20,6 +21,7 @@ pub use kinematics::{
     digit_kinematics, fixed_bone_pose, frame_rotation, local_axis, metacarpal_pose, pose_hand,
     pose_of,
 };
+pub use poses::{NamedPose, PoseError, PoseLibrary};
 pub use presets::Preset;
 pub use tables::{AngleTable, ForceError, ForceTable, lerp_forces, validate_forces};
 pub use transition::ForceTransition;

@@ -1,0 +1,103 @@
+//! Named poses: joint-angle targets (degrees in the file, rad in [`TargetAngles`]) read from
+//! RON (`assets/poses/library.poses.ron` is the library), for [`forces_for_targets`] and the
+//! [`JointTargets`](crate::plugin::JointTargets) component.
+//!
+//! [`forces_for_targets`]: super::forces_for_targets
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::anatomy::{Digit, DofKind};
+
+use super::inverse::TargetAngles;
+
+/// One named pose.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NamedPose {
+    /// Its name, unique in a library.
+    pub name: String,
+    /// Its grasp type's number in Feix et al. 2016's taxonomy, if it is one.
+    #[serde(default)]
+    pub feix: Option<u32>,
+    /// Target angles (degrees) per digit and DOF; DOFs left out are left to the equilibrium.
+    pub degrees: BTreeMap<Digit, BTreeMap<DofKind, f64>>,
+}
+
+/// A set of named poses, as its RON file holds them.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoseLibrary {
+    /// The poses, in the file's order.
+    pub poses: Vec<NamedPose>,
+}
+
+/// Why a pose library was rejected.
+#[derive(Clone, Debug, PartialEq, Error)]
+pub enum PoseError {
+    /// The RON text does not parse (the message names the line and the field).
+    #[error("pose library: {0}")]
+    Parse(String),
+    /// An angle is NaN or infinite.
+    #[error("pose {pose:?}: {digit:?} {dof:?} must be finite, got {value}°")]
+    NonFinite {
+        /// The pose's name.
+        pose: String,
+        /// The digit.
+        digit: Digit,
+        /// The DOF.
+        dof: DofKind,
+        /// The value (degrees).
+        value: f64,
+    },
+    /// Two poses share a name.
+    #[error("pose library: the name {0:?} is used twice")]
+    Duplicate(String),
+}
+
+impl NamedPose {
+    /// Its targets (rad); a non-finite angle is an error naming the pose, digit and DOF.
+    pub fn targets(&self) -> Result<TargetAngles, PoseError> {
+        let mut targets = TargetAngles::default();
+        for (digit, dofs) in &self.degrees {
+            for (dof, degrees) in dofs {
+                if !degrees.is_finite() {
+                    return Err(PoseError::NonFinite {
+                        pose: self.name.clone(),
+                        digit: *digit,
+                        dof: *dof,
+                        value: *degrees,
+                    });
+                }
+                targets.set(*digit, *dof, Some(degrees.to_radians()));
+            }
+        }
+        Ok(targets)
+    }
+}
+
+impl PoseLibrary {
+    /// Parses and checks a library: every angle finite, every name once.
+    pub fn from_ron(text: &str) -> Result<Self, PoseError> {
+        let library: Self = ron::from_str(text).map_err(|e| PoseError::Parse(e.to_string()))?;
+        for (i, pose) in library.poses.iter().enumerate() {
+            pose.targets()?;
+            if library.poses[..i].iter().any(|p| p.name == pose.name) {
+                return Err(PoseError::Duplicate(pose.name.clone()));
+            }
+        }
+        Ok(library)
+    }
+
+    /// The pose called `name`, if there is one.
+    pub fn get(&self, name: &str) -> Option<&NamedPose> {
+        self.poses.iter().find(|p| p.name == name)
+    }
+
+    /// The library as RON text, for saving.
+    pub fn to_ron(&self) -> String {
+        ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default()).unwrap_or_default()
+    }
+}
