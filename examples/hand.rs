@@ -7,7 +7,8 @@
 //! ```
 //!
 //! Drag with the left mouse button to orbit (or, pressed on the panel's object, to move it),
-//! scroll to zoom. Options: `--preset NAME`,
+//! scroll to zoom. Options: `--preset NAME`, `--pose NAME` (a pose of
+//! `assets/poses/library.poses.ron`, held by joint targets),
 //! `--screenshot FILE`, `--frames N`, `--yaw RAD`, `--pitch RAD`, `--wireframe`,
 //! `--triangles N` (skin budget, default 2000), `--skin-opacity A` (0–1), `--no-skin`,
 //! `--no-tissue`, `--no-bones`, `--object ball|cube|cylinder|plate` with `--object-at X,Y,Z`
@@ -25,6 +26,7 @@ use bevy_egui::input::EguiWantsInput;
 use bevy_hand::debug::HandDebugPlugin;
 use bevy_hand::plugin::HandView;
 use bevy_hand::prelude::*;
+use bevy_hand::skeleton::PoseLibrary;
 use bevy_hand::ui::HandPanelPlugin;
 
 /// The viewer ties each tissue node to its bone (N/m per kg of node mass: about 10–60 N/m on
@@ -37,6 +39,8 @@ const VIEWER_SEPTUM_STIFFNESS: f64 = 1e6;
 #[derive(Resource, Default)]
 struct Options {
     preset: Option<Preset>,
+    /// A pose of `assets/poses/library.poses.ron`, as the hand's joint targets.
+    pose: Option<JointTargets>,
     screenshot: Option<String>,
     /// Frames to wait before the screenshot, so the pipelines have compiled.
     frames: u32,
@@ -93,6 +97,22 @@ fn options() -> Options {
                     );
                     std::process::exit(2);
                 }
+            }
+            "--pose" => {
+                let name = args.next().unwrap_or_default();
+                let library = std::fs::read_to_string("assets/poses/library.poses.ron")
+                    .map_err(|e| e.to_string())
+                    .and_then(|t| PoseLibrary::from_ron(&t).map_err(|e| e.to_string()))
+                    .unwrap_or_else(|e| {
+                        eprintln!("assets/poses/library.poses.ron: {e}");
+                        std::process::exit(2);
+                    });
+                let Some(angles) = library.get(&name).and_then(|p| p.targets().ok()) else {
+                    let names: Vec<_> = library.poses.iter().map(|p| p.name.as_str()).collect();
+                    eprintln!("unknown pose {name:?}; the library has {names:?}");
+                    std::process::exit(2);
+                };
+                o.pose = Some(JointTargets { angles });
             }
             "--screenshot" => o.screenshot = args.next(),
             "--frames" => o.frames = args.next().and_then(|s| s.parse().ok()).unwrap_or(150),
@@ -227,26 +247,31 @@ fn setup(
     } else {
         forces.target = Preset::Rest.forces();
     }
-    commands.spawn((
-        Hand::default(),
-        HandTissue {
-            config: bevy_hand::tissue::TissueConfig {
-                material: bevy_hand::tissue::TissueMaterial {
-                    septum_stiffness: options.septum,
+    let hand = commands
+        .spawn((
+            Hand::default(),
+            HandTissue {
+                config: bevy_hand::tissue::TissueConfig {
+                    material: bevy_hand::tissue::TissueMaterial {
+                        septum_stiffness: options.septum,
+                        ..default()
+                    },
                     ..default()
                 },
-                ..default()
             },
-        },
-        HandSkin {
-            config: SkinConfig {
-                triangles: options.triangles,
-                ..default()
+            HandSkin {
+                config: SkinConfig {
+                    triangles: options.triangles,
+                    ..default()
+                },
             },
-        },
-        forces,
-        Transform::from_rotation(rotation),
-    ));
+            forces,
+            Transform::from_rotation(rotation),
+        ))
+        .id();
+    if let Some(targets) = options.pose.clone() {
+        commands.entity(hand).insert(targets);
+    }
 
     let orbit = Orbit {
         // Left of the hand's centre, so the hand sits right of the panel.

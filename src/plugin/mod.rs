@@ -10,6 +10,7 @@ mod diagnostics;
 mod error;
 mod mesh;
 mod objects;
+mod pose_asset;
 #[cfg(feature = "render")]
 mod render;
 mod rig;
@@ -35,6 +36,7 @@ pub use mesh::{to_bevy_mesh, write_vertices};
 pub use objects::{
     HandObject, HandObjectLoad, ObjectContactEnded, ObjectContactStarted, ObjectShape,
 };
+pub use pose_asset::{PoseLibraryAsset, PoseLibraryLoader, PoseLibraryLoaderError};
 #[cfg(feature = "render")]
 pub use render::{HandMaterials, HandView};
 #[cfg(feature = "debug")]
@@ -237,6 +239,8 @@ impl Plugin for HandPlugin {
         if app.is_plugin_added::<AssetPlugin>() {
             app.init_asset::<HandModelAsset>()
                 .init_asset_loader::<HandModelLoader>()
+                .init_asset::<PoseLibraryAsset>()
+                .init_asset_loader::<PoseLibraryLoader>()
                 .register_type::<HandModelHandle>()
                 .add_systems(
                     PreUpdate,

@@ -2,8 +2,10 @@
 //! the tissue with, the joint-angle readout and stage timings.
 
 mod objects;
+mod poses;
 
 pub use objects::{PanelObject, PanelShape};
+pub use poses::PanelPoses;
 
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
@@ -11,7 +13,7 @@ use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 use crate::anatomy::{Digit, TendonKind};
 use crate::geometry::BONE_TRIANGLES;
 use crate::plugin::{
-    Hand, HandSettings, HandStats, HandTimings, HandView, JointAngles, TendonForces,
+    Hand, HandSettings, HandStats, HandTimings, HandView, JointAngles, JointTargets, TendonForces,
 };
 use crate::skeleton::Preset;
 use crate::tissue::{ContactModel, Integrator};
@@ -25,7 +27,9 @@ pub struct HandPanelPlugin;
 impl Plugin for HandPanelPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<PanelObject>()
+            .init_resource::<PanelPoses>()
             .register_type::<PanelObject>()
+            .add_systems(Startup, poses::load_library)
             .add_systems(EguiPrimaryContextPass, panel)
             .add_systems(
                 Update,
@@ -39,16 +43,23 @@ impl Plugin for HandPanelPlugin {
     }
 }
 
+/// What the panel reads and writes of the first hand.
+type PanelHand = (
+    Entity,
+    &'static Hand,
+    &'static mut TendonForces,
+    &'static JointAngles,
+    &'static HandStats,
+    &'static HandTimings,
+);
+
 #[allow(clippy::too_many_arguments)]
 fn panel(
     mut contexts: EguiContexts,
-    mut hands: Query<(
-        &Hand,
-        &mut TendonForces,
-        &JointAngles,
-        &HandStats,
-        &HandTimings,
-    )>,
+    mut hands: Query<PanelHand>,
+    mut commands: Commands,
+    mut poses: ResMut<PanelPoses>,
+    libraries: Option<Res<Assets<crate::plugin::PoseLibraryAsset>>>,
     mut settings: ResMut<HandSettings>,
     mut view: ResMut<HandView>,
     mut object: ResMut<PanelObject>,
@@ -56,7 +67,7 @@ fn panel(
     #[cfg(feature = "debug")] mut gizmos: ResMut<crate::debug::HandGizmos>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
-    let Some((hand, mut forces, angles, stats, timings)) = hands.iter_mut().next() else {
+    let Some((entity, hand, mut forces, angles, stats, timings)) = hands.iter_mut().next() else {
         return Ok(());
     };
     let ctx = ctx.clone();
@@ -80,9 +91,18 @@ fn panel(
                     for preset in Preset::ALL {
                         if ui.button(preset.name()).clicked() {
                             forces.target = preset.forces();
+                            // Forces again, not angles.
+                            commands.entity(entity).remove::<JointTargets>();
                         }
                     }
                 });
+                poses::pose_row(
+                    ui,
+                    &mut poses,
+                    libraries.as_deref(),
+                    (&hand.model, angles, stats),
+                    &mut commands.entity(entity),
+                );
                 let mut duration = forces.transition;
                 ui.add(egui::Slider::new(&mut duration, 0.0..=2.0).text("transition (s)"));
                 if duration != forces.transition {

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Renders every pose of assets/poses/library.poses.ron with the skin (the viewer under Xvfb
+# on Mesa's software Vulkan, as scripts/screenshots.sh does), held by joint targets: one PNG
+# per pose in docs/images/poses/.
+#
+#   bash scripts/pose_sheet.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if ! command -v Xvfb >/dev/null || ! ldconfig -p | grep -q libvulkan.so.1; then
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq mesa-vulkan-drivers libvulkan1 xvfb
+fi
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-/var/tmp/bevy_hand-target}"
+cargo build --release --features viewer --example hand
+Xvfb :98 -screen 0 1280x800x24 >/dev/null 2>&1 &
+xvfb=$!
+trap 'kill $xvfb' EXIT
+sleep 1
+mkdir -p docs/images/poses
+grep -o 'name: "[^"]*"' assets/poses/library.poses.ron | sed 's/name: "\(.*\)"/\1/' |
+    while read -r pose; do
+        slug=$(echo "$pose" | tr ' ' '_')
+        DISPLAY=:98 "$CARGO_TARGET_DIR/release/examples/hand" --pose "$pose" --frames 90 \
+            --screenshot "docs/images/poses/$slug.png"
+    done
