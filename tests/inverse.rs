@@ -27,8 +27,17 @@ fn mid_forces(scale: f64) -> ForceTable {
     f
 }
 
+/// Σ (f / F_max)² over the model's tendons: what the inverse minimises.
 fn effort(f: &ForceTable) -> f64 {
-    f.iter().flatten().map(|x| x * x).sum()
+    let model = HandModel::generic();
+    let mut sum = 0.0;
+    for (digit, d) in model.digits.iter().zip(Digit::ALL) {
+        for t in &digit.tendons {
+            let x = f[d.index()][t.kind.index()] / t.max_force.unwrap_or(1.0);
+            sum += x * x;
+        }
+    }
+    sum
 }
 
 fn largest_difference(a: &AngleTable, b: &AngleTable) -> f64 {
@@ -61,7 +70,7 @@ fn forces_to_angles_to_forces_to_angles_comes_back_with_no_more_effort() {
         let again = solve_hand(&model, &inverse.forces, &AngleTable::default(), &options);
         let off = largest_difference(&again.angles, &forward.angles);
         println!(
-            "×{scale}: effort {:.3} N² given, {:.3} N² found; angles back within {:.2e} rad \
+            "×{scale}: effort Σ(f/F_max)² {:.3e} given, {:.3e} found; angles back within {:.2e} rad \
              (predicted {:.2e}); {} active-set steps",
             effort(&forces),
             effort(&inverse.forces),

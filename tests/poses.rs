@@ -47,7 +47,7 @@ fn every_library_pose_is_reached_by_the_inverse_within_2_degrees_rms() {
         let rms = (sum / count as f64).sqrt();
         let effort: f64 = forces.forces.iter().flatten().map(|f| f * f).sum();
         println!(
-            "{:<24} feix {:>4}: RMS {rms:.3}°, worst {:.2}° ({}), effort {effort:.2} N²",
+            "{:<24} feix {:>4}: RMS {rms:.3}°, worst {:.2}° ({}), Σf² {effort:.2} N²",
             pose.name,
             pose.feix.map_or("-".into(), |n| n.to_string()),
             worst.0,

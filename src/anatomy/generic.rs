@@ -8,6 +8,11 @@
 //!   Hollister, *Clinical Mechanics of the Hand*.
 //! - Extensor, interosseus and thumb moment arms: estimates to be refined against An et al.
 //!   (1983), J. Biomech. 16(6).
+//! - Maximum muscle forces (the inverse's effort weights): MyoHand 0.1 (Caggiano et al. 2022,
+//!   MyoSuite; `hand/assets/myohand_assets.xml`), converted from the MoBL-ARMS upper
+//!   extremity model (Saul et al. 2015) and the 2nd-Hand model (McFarland et al. 2019) and
+//!   tuned there to their force data. EXT is EDC; INL the radial interosseus (RI), INR the
+//!   ulnar one with its band (UI_UB).
 //! - Passive stiffness: about 0.04 N·m/rad at the MCP (measured); 0.03 at the PIP and 0.02 at
 //!   the DIP are estimates.
 //!
@@ -116,13 +121,26 @@ fn dof(kind: DofKind, segment: usize, limits_deg: (f64, f64), stiffness: f64) ->
     }
 }
 
-fn tendon(kind: TendonKind, arms_mm: &[f64]) -> TendonModel {
+/// Maximum muscle force (N) per finger, index to little: EXT (EDC), INL (RI), INR (UI_UB),
+/// FDP, FDS (MyoHand 0.1's `force`).
+const MAX_FORCE_N: [[f64; 5]; 4] = [
+    [48.8, 61.2, 61.2, 197.3, 162.5],
+    [94.4, 61.2, 98.0, 212.4, 258.8],
+    [109.2, 97.0, 76.9, 172.9, 171.2],
+    [139.4, 59.9, 47.9, 236.8, 75.3],
+];
+
+/// Maximum force of the thumb's FPL and EPL (N), MyoHand 0.1.
+const THUMB_MAX_FORCE_N: [f64; 2] = [201.0, 88.3];
+
+fn tendon(kind: TendonKind, arms_mm: &[f64], max_force: f64) -> TendonModel {
     TendonModel {
         kind,
         moment_arms: arms_mm
             .iter()
             .map(|&r| MomentArm::constant(r * MM))
             .collect(),
+        max_force: Some(max_force),
     }
 }
 
@@ -151,12 +169,13 @@ fn generic_digit(digit: Digit) -> DigitModel {
             ],
             // DOF order: MCP, IP. Estimated arms: MCP ±8 mm, IP ±6 mm.
             tendons: vec![
-                tendon(TendonKind::Fpl, &[8.0, 6.0]),
-                tendon(TendonKind::Epl, &[-8.0, -6.0]),
+                tendon(TendonKind::Fpl, &[8.0, 6.0], THUMB_MAX_FORCE_N[0]),
+                tendon(TendonKind::Epl, &[-8.0, -6.0], THUMB_MAX_FORCE_N[1]),
             ],
         };
     }
     let [fdp_dip, fdp_pip, fdp_mcp, fds_pip, fds_mcp] = FLEXOR_ARMS_MM[i - 1];
+    let max_force = MAX_FORCE_N[i - 1];
     DigitModel {
         digit,
         metacarpal,
@@ -178,12 +197,16 @@ fn generic_digit(digit: Digit) -> DigitModel {
         ],
         // DOF order: MCP flexion, MCP abduction, PIP, DIP.
         tendons: vec![
-            tendon(TendonKind::Ext, &[-9.0, 0.0, -4.0, -3.0]),
+            tendon(TendonKind::Ext, &[-9.0, 0.0, -4.0, -3.0], max_force[0]),
             // INL pulls towards −Z (the thumb side of a right hand), INR towards +Z.
-            tendon(TendonKind::Inl, &[7.0, -5.0, -4.0, -3.0]),
-            tendon(TendonKind::Inr, &[7.0, 5.0, -4.0, -3.0]),
-            tendon(TendonKind::Fdp, &[fdp_mcp, 0.0, fdp_pip, fdp_dip]),
-            tendon(TendonKind::Fds, &[fds_mcp, 0.0, fds_pip, 0.0]),
+            tendon(TendonKind::Inl, &[7.0, -5.0, -4.0, -3.0], max_force[1]),
+            tendon(TendonKind::Inr, &[7.0, 5.0, -4.0, -3.0], max_force[2]),
+            tendon(
+                TendonKind::Fdp,
+                &[fdp_mcp, 0.0, fdp_pip, fdp_dip],
+                max_force[3],
+            ),
+            tendon(TendonKind::Fds, &[fds_mcp, 0.0, fds_pip, 0.0], max_force[4]),
         ],
     }
 }

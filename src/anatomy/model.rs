@@ -90,6 +90,12 @@ pub struct TendonModel {
     pub kind: TendonKind,
     /// One moment arm per entry of [`DigitModel::dofs`], in the same order (m, m/rad).
     pub moment_arms: Vec<MomentArm>,
+    /// The most its muscle pulls with (N). The inverse
+    /// ([`forces_for_targets`](crate::skeleton::forces_for_targets)) spends effort as
+    /// Σ (f / F_max)²; a tendon without one weighs as one of 1 N, so a model without any is
+    /// Σ f².
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_force: Option<f64>,
 }
 
 /// A phalanx: a movable bone of a digit.

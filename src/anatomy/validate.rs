@@ -25,6 +25,14 @@ pub enum ModelError {
         /// The value (m).
         value: f64,
     },
+    /// A tendon's maximum force is zero, negative or not finite (N).
+    #[error("{field}: must be a force > 0 N, got {value}")]
+    NonPositiveForce {
+        /// Path of the field.
+        field: String,
+        /// The value (N).
+        value: f64,
+    },
     /// A mass is negative (kg).
     #[error("{field}: must be a mass ≥ 0 kg, got {value}")]
     NegativeMass {
@@ -279,6 +287,14 @@ impl HandModel {
                 for (j, arm) in tendon.moment_arms.iter().enumerate() {
                     finite(|| format!("{}.moment_arms[{j}].r0", f()), arm.r0)?;
                     finite(|| format!("{}.moment_arms[{j}].r1", f()), arm.r1)?;
+                }
+                if let Some(value) = tendon.max_force
+                    && !(value.is_finite() && value > 0.0)
+                {
+                    return Err(ModelError::NonPositiveForce {
+                        field: format!("{}.max_force", f()),
+                        value,
+                    });
                 }
             }
         }

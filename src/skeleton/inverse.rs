@@ -9,14 +9,17 @@
 //! limit. The forces solve the bound-constrained convex quadratic
 //!
 //! ```text
-//! min_f  ρ Σⱼ ((R f − b)ⱼ / kⱼ)²  +  Σₜ fₜ²     subject to  f ≥ 0,
+//! min_f  ρ Σⱼ ((R f − b)ⱼ / kⱼ)²  +  Σₜ (fₜ / Fₜ)²     subject to  f ≥ 0,
 //! ```
 //!
-//! where dividing by the joint stiffness `kⱼ` makes each residual an angle (rad) and `ρ`
-//! makes a residual of 1e-5 rad cost as much as 1 N of force: where a target is reachable
-//! the forces reach it to about that and are the least effort (Σ f², every tendon weighted
-//! alike, not by its cross-section) among those that do; where it is not, they come as near
-//! as the tendons can and the residual says how far off. Untargeted DOFs are left to the
+//! where dividing by the joint stiffness `kⱼ` makes each residual an angle (rad), `Fₜ` is the
+//! tendon's maximum force ([`TendonModel::max_force`](crate::anatomy::TendonModel), 1 N where
+//! a model gives none) so the effort is Σ(f/F_max)², the squared activations (Crowninshield &
+//! Brand 1981 use a power of the muscle stress f/PCSA, which F_max is proportional to), and
+//! `ρ` makes a residual of 1e-5 rad cost as much as 1 % of a maximum force: where a target
+//! is reachable the forces reach it to far less than that and are the least effort among those
+//! that do; where it is not, they come as near as the tendons can and the residual says how
+//! far off. Untargeted DOFs are left to the
 //! equilibrium. Each digit is a problem of at most seven unknowns, solved by a primal
 //! active-set method on stack-allocated matrices: exact in finitely many steps, no
 //! allocation.
@@ -37,9 +40,9 @@ const T: usize = TendonKind::COUNT;
 type VecT = SVector<f64, T>;
 type MatT = SMatrix<f64, T, T>;
 
-/// How much a squared angle residual (rad²) costs against a squared force (N²): 1e-5 rad of
-/// residual weighs as much as 1 N.
-const RESIDUAL_WEIGHT: f64 = 1e10;
+/// How much a squared angle residual (rad²) costs against a squared activation: 1e-5 rad of
+/// residual weighs as much as 1 % of a maximum force.
+const RESIDUAL_WEIGHT: f64 = 1e6;
 
 /// Most active-set changes per solve (each frees or fixes one tendon).
 const MAX_ACTIVE_SET_STEPS: usize = 64;
@@ -227,6 +230,12 @@ fn digit_forces(
         }
     }
     let has = |t: usize| digit.tendons.iter().any(|x| x.kind.index() == t);
+    // Effort weights 1/F_max² (1/N²).
+    let mut effort = [1.0; T];
+    for tendon in &digit.tendons {
+        let f_max = tendon.max_force.unwrap_or(1.0);
+        effort[tendon.kind.index()] = 1.0 / (f_max * f_max);
+    }
     // The one-sided rows count only while violated: decide which, solve, repeat.
     let mut counted = [false; MAX_DOFS];
     for j in 0..n {
@@ -235,7 +244,7 @@ fn digit_forces(
     let mut f = VecT::zeros();
     let mut steps = 0;
     for _ in 0..=MAX_DOFS {
-        let (h, c) = normal_equations(&arms, &scaled_need, &counted, n, &has);
+        let (h, c) = normal_equations(&arms, &scaled_need, &counted, (n, &effort), &has);
         let (solved, s) = nonnegative_quadratic(&h, &c, &has);
         f = solved;
         steps += s;
@@ -281,16 +290,16 @@ fn row_residual(arms: &[f64; T], need: f64, f: &VecT) -> f64 {
     arms.iter().zip(f.iter()).map(|(a, x)| a * x).sum::<f64>() - need
 }
 
-/// `H = ρ RᵀR + I` and `c = ρ Rᵀb` over the counted rows; tendons the digit lacks are
-/// decoupled (a unit diagonal and no drive, so they stay at zero).
+/// `H = ρ RᵀR + diag(effort)` and `c = ρ Rᵀb` over the counted rows; tendons the digit lacks
+/// are decoupled (no drive, so they stay at zero).
 fn normal_equations(
     arms: &[[f64; T]; MAX_DOFS],
     need: &[f64; MAX_DOFS],
     counted: &[bool; MAX_DOFS],
-    n: usize,
+    (n, effort): (usize, &[f64; T]),
     has: &impl Fn(usize) -> bool,
 ) -> (MatT, VecT) {
-    let mut h = MatT::identity();
+    let mut h = MatT::from_diagonal(&VecT::from_column_slice(effort));
     let mut c = VecT::zeros();
     for j in (0..n).filter(|&j| counted[j]) {
         for s in (0..T).filter(|&s| has(s)) {
