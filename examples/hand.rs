@@ -112,7 +112,10 @@ fn options() -> Options {
                     eprintln!("unknown pose {name:?}; the library has {names:?}");
                     std::process::exit(2);
                 };
-                o.pose = Some(JointTargets { angles });
+                o.pose = Some(JointTargets {
+                    angles,
+                    transition: 0.0,
+                });
             }
             "--screenshot" => o.screenshot = args.next(),
             "--frames" => o.frames = args.next().and_then(|s| s.parse().ok()).unwrap_or(150),

@@ -22,7 +22,7 @@ use std::time::Instant;
 use bevy_hand::anatomy::{Digit, HandModel, Side};
 use bevy_hand::collision::{ContactObject, Friction};
 use bevy_hand::simulation::HandSimulation;
-use bevy_hand::skeleton::{BonePose, ForceTable, PoseLibrary, Preset, TargetAngles};
+use bevy_hand::skeleton::{BonePose, ForceTable, PoseLibrary, Preset};
 use bevy_hand::skin::SkinConfig;
 use bevy_hand::tissue::{
     CollisionSchedule, ContactModel, Integrator, TissueConfig, TissueStepOptions,
@@ -589,8 +589,6 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
     let model = sim.model.clone();
     let steps = (scenario.duration / scenario.dt).round() as usize;
     let mut next_key = 0;
-    // The pose being moved to: (angles at its keyframe, its targets, start s, duration s).
-    let mut posing: Option<(TargetAngles, TargetAngles, f64, f64)> = None;
     let library = std::sync::LazyLock::new(|| {
         let text = std::fs::read_to_string("assets/poses/library.poses.ron")
             .unwrap_or_else(|e| fail(format!("assets/poses/library.poses.ron: {e}")));
@@ -631,8 +629,8 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
                         fail(format!("{path}: keyframes[{next_key}]: no pose {name:?}"))
                     });
                     let to = pose.targets().unwrap_or_else(|e| fail(e.to_string()));
-                    let from = TargetAngles::all(&sim.model, &sim.angles);
-                    posing = Some((from, to, time, k.transition));
+                    sim.move_to_targets(to, k.transition)
+                        .unwrap_or_else(|e| fail(format!("{path}: keyframes[{next_key}]: {e}")));
                     None
                 }
                 _ => fail(format!(
@@ -640,34 +638,12 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
                 )),
             };
             if let Some(target) = target {
-                posing = None;
                 sim.set_targets(None).ok();
                 if let Err(e) = sim.drive.retarget(&target, k.transition) {
                     fail(format!("{path}: keyframes[{next_key}]: {e}"));
                 }
             }
             next_key += 1;
-        }
-        if let Some((from, to, start, duration)) = &posing {
-            let s = if *duration > 0.0 {
-                ((time + scenario.dt - start) / duration).clamp(0.0, 1.0)
-            } else {
-                1.0
-            };
-            let mut now = *to;
-            for (row, (a, b)) in now
-                .angles
-                .iter_mut()
-                .zip(from.angles.iter().zip(&to.angles))
-            {
-                for (slot, (x, y)) in row.iter_mut().zip(a.iter().zip(b)) {
-                    if let (Some(x), Some(y)) = (x, y) {
-                        *slot = Some(x + (y - x) * s);
-                    }
-                }
-            }
-            sim.set_targets(Some(now))
-                .unwrap_or_else(|e| fail(format!("{path}: {e}")));
         }
         if let Some(tissue) = sim.tissue.as_mut() {
             for (k, spec) in scenario.objects.iter().enumerate() {

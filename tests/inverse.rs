@@ -253,3 +253,36 @@ fn a_target_held_against_a_contact_takes_the_forces_that_balance_it() {
     assert!((extra(DofKind::Pip) - 0.02).abs() < 1e-5);
     assert!((extra(DofKind::Dip) - 0.01).abs() < 1e-5);
 }
+
+#[test]
+fn targets_moved_to_over_a_transition_pass_halfway_at_half_time() {
+    let mut sim = HandSimulation::new(HandModel::generic(), None);
+    let mut targets = TargetAngles::default();
+    targets.set(Digit::Middle, DofKind::Pip, Some(60f64.to_radians()));
+    sim.move_to_targets(targets, 0.2).unwrap();
+    let options = TissueStepOptions::default();
+    let pip =
+        |sim: &HandSimulation| sim.angles[Digit::Middle.index()][DofKind::Pip.index()].to_degrees();
+    let start = pip(&sim);
+    let mut halfway = 0.0;
+    for step in 1..=30 {
+        sim.step(0.01, &options);
+        if step == 10 {
+            halfway = pip(&sim);
+        }
+    }
+    println!(
+        "middle PIP {start:.2}° → {halfway:.2}° at 0.1 s → {:.3}° at 0.3 s; residual {:.1e} rad",
+        pip(&sim),
+        sim.target_residual
+    );
+    assert!((halfway - (start + 60.0) / 2.0).abs() < 0.01, "{halfway}°");
+    assert!((pip(&sim) - 60.0).abs() < 1e-3);
+    for bad in [-0.1, f64::NAN] {
+        assert!(matches!(
+            sim.move_to_targets(targets, bad),
+            Err(TargetError::BadDuration { .. })
+        ));
+    }
+    assert_eq!(sim.targets(), Some(&targets));
+}

@@ -95,6 +95,9 @@ impl TendonForces {
 pub struct JointTargets {
     /// The target angles (rad).
     pub angles: TargetAngles,
+    /// How long the joints take to move there from where they stand when the targets change
+    /// (s, ≥ 0; 0 is at once): the targets move linearly, and the forces follow each step.
+    pub transition: f64,
 }
 
 impl JointTargets {
@@ -107,6 +110,12 @@ impl JointTargets {
     /// Builder: one DOF's target (degrees).
     pub fn with_degrees(self, digit: Digit, dof: DofKind, degrees: f64) -> Self {
         self.with(digit, dof, degrees.to_radians())
+    }
+
+    /// Builder: the transition (s).
+    pub fn with_transition(mut self, seconds: f64) -> Self {
+        self.transition = seconds;
+        self
     }
 }
 

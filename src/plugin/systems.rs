@@ -38,7 +38,7 @@ pub(crate) fn drive(
         let sim = &mut rig.sim;
         match &targets {
             Some(t) if t.is_changed() || sim.targets().is_none() => {
-                if let Err(error) = sim.set_targets(Some(t.angles)) {
+                if let Err(error) = sim.move_to_targets(t.angles, t.transition) {
                     warn!("hand {hand}: {error}; keeping the previous targets");
                     errors.write(HandInputError {
                         hand,

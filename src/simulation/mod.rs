@@ -27,8 +27,8 @@ use glam::DVec3;
 use crate::anatomy::HandModel;
 use crate::skeleton::{
     AngleTable, BonePose, DigitLoad, ForceTable, ForceTransition, HandSolution, MAX_DOFS,
-    SolverOptions, TargetAngles, TargetError, TargetForces, bone_layout, digit_angles,
-    forces_for_targets, pose_hand, solve_loaded_hand,
+    SolverOptions, TargetAngles, TargetError, TargetForces, TargetTransition, bone_layout,
+    digit_angles, forces_for_targets, pose_hand, solve_loaded_hand,
 };
 use crate::skin::{SkinConfig, SkinError, SkinSurface, SkinTemplate};
 use crate::tissue::{TissueConfig, TissueError, TissueStepOptions, TissueStepStats, TissueSystem};
@@ -73,11 +73,11 @@ pub struct HandSimulation {
     balanced: Vec<[f64; MAX_DOFS]>,
     reaction_scratch: ReactionScratch,
     /// Joint targets the drive stage turns into tendon forces, if set.
-    targets: Option<TargetAngles>,
+    targets: Option<TargetTransition>,
     /// What the last drive stage found for the targets.
     pub target_forces: TargetForces,
-    /// The largest distance of the last equilibrium's angles from the targets (rad), over the
-    /// targeted DOFs; zero without targets.
+    /// The largest distance of the last equilibrium's angles from the targets it held (rad,
+    /// the moving ones during a transition), over the targeted DOFs; zero without targets.
     pub target_residual: f64,
     /// The loads the tissue measured after the last tissue stage, before relaxation.
     measured: Vec<DigitLoad>,
@@ -220,16 +220,30 @@ impl HandSimulation {
     /// forces then stay where the targets left them). A non-finite target is an error naming
     /// it, and the targets before are kept.
     pub fn set_targets(&mut self, targets: Option<TargetAngles>) -> Result<(), TargetError> {
-        if let Some(t) = &targets {
-            t.validate()?;
+        match targets {
+            Some(t) => self.move_to_targets(t, 0.0),
+            None => {
+                self.targets = None;
+                Ok(())
+            }
         }
-        self.targets = targets;
+    }
+
+    /// Moves the joint targets linearly from the angles now to `targets` (rad) over
+    /// `duration` (s). A non-finite target or a bad duration is an error naming it, and the
+    /// targets before are kept.
+    pub fn move_to_targets(
+        &mut self,
+        targets: TargetAngles,
+        duration: f64,
+    ) -> Result<(), TargetError> {
+        self.targets = Some(TargetTransition::new(&self.angles, targets, duration)?);
         Ok(())
     }
 
-    /// The joint targets, if set.
+    /// Where the joint targets are going (rad), if set.
     pub fn targets(&self) -> Option<&TargetAngles> {
-        self.targets.as_ref()
+        self.targets.as_ref().map(TargetTransition::target)
     }
 
     /// Stage 1: advances the force transition by `dt` (s) and returns the forces to apply (N).
@@ -239,7 +253,8 @@ impl HandSimulation {
     pub fn drive(&mut self, dt: f64) -> &ForceTable {
         let start = Instant::now();
         self.drive.advance(dt);
-        if let Some(targets) = &self.targets {
+        if let Some(transition) = &mut self.targets {
+            let targets = transition.advance(dt);
             self.target_forces = forces_for_targets(
                 &self.model,
                 targets,
@@ -282,7 +297,7 @@ impl HandSimulation {
         self.target_residual = self
             .targets
             .as_ref()
-            .map_or(0.0, |t| t.residual(&self.angles));
+            .map_or(0.0, |t| t.current().residual(&self.angles));
         self.previous.clone_from(&self.poses);
         pose_hand(&self.model, &self.angles, &mut self.poses);
         self.timings.equilibrium_us = micros_since(start);

@@ -57,9 +57,15 @@ pub struct TargetAngles {
     pub angles: [[Option<f64>; DofKind::COUNT]; Digit::COUNT],
 }
 
-/// A target that is not a number.
+/// A target that is not a number, or a transition that is not a duration.
 #[derive(Clone, Copy, Debug, PartialEq, Error)]
 pub enum TargetError {
+    /// A transition duration is NaN, infinite or negative.
+    #[error("joint target transition: must be finite and ≥ 0 s, got {value} s")]
+    BadDuration {
+        /// The value (s).
+        value: f64,
+    },
     /// A target angle is NaN or infinite.
     #[error("joint target {digit:?} {dof:?}: must be finite, got {value} rad")]
     NonFinite {
@@ -125,6 +131,80 @@ impl TargetAngles {
             }
         }
         worst
+    }
+}
+
+/// A linear move of the joint targets from where the joints stood to new targets over a
+/// duration: the joint-angle twin of [`ForceTransition`](super::ForceTransition).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TargetTransition {
+    from: TargetAngles,
+    to: TargetAngles,
+    current: TargetAngles,
+    /// Length of the move (s).
+    duration: f64,
+    /// Time into it (s).
+    elapsed: f64,
+}
+
+impl TargetTransition {
+    /// A move from `angles` (rad) to `to` over `duration` (s; 0 is at once). A non-finite
+    /// target or a duration that is not finite and ≥ 0 is an error naming it.
+    pub fn new(angles: &AngleTable, to: TargetAngles, duration: f64) -> Result<Self, TargetError> {
+        to.validate()?;
+        if !(duration.is_finite() && duration >= 0.0) {
+            return Err(TargetError::BadDuration { value: duration });
+        }
+        let mut from = to;
+        for (row, now) in from.angles.iter_mut().zip(angles) {
+            for (slot, a) in row.iter_mut().zip(now) {
+                if slot.is_some() {
+                    *slot = Some(*a);
+                }
+            }
+        }
+        let mut transition = Self {
+            from,
+            to,
+            current: from,
+            duration,
+            elapsed: 0.0,
+        };
+        transition.advance(0.0);
+        Ok(transition)
+    }
+
+    /// Advances by `dt` (s) and returns the targets to hold now.
+    pub fn advance(&mut self, dt: f64) -> &TargetAngles {
+        self.elapsed = (self.elapsed + dt.max(0.0)).min(self.duration);
+        let s = if self.duration > 0.0 {
+            self.elapsed / self.duration
+        } else {
+            1.0
+        };
+        for ((now, a), b) in self
+            .current
+            .angles
+            .iter_mut()
+            .flatten()
+            .zip(self.from.angles.iter().flatten())
+            .zip(self.to.angles.iter().flatten())
+        {
+            if let (Some(x), Some(y)) = (a, b) {
+                *now = Some(x + (y - x) * s);
+            }
+        }
+        &self.current
+    }
+
+    /// The targets held now (rad).
+    pub fn current(&self) -> &TargetAngles {
+        &self.current
+    }
+
+    /// Where the move ends (rad).
+    pub fn target(&self) -> &TargetAngles {
+        &self.to
     }
 }
 

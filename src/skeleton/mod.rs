@@ -15,7 +15,7 @@ pub use equilibrium::{
     DigitSolution, HandSolution, SolverOptions, solve_digit, solve_hand, solve_loaded_digit,
     solve_loaded_hand,
 };
-pub use inverse::{TargetAngles, TargetError, TargetForces, forces_for_targets};
+pub use inverse::{TargetAngles, TargetError, TargetForces, TargetTransition, forces_for_targets};
 pub use kinematics::{
     BoneId, BonePose, DigitKinematics, MAX_DOFS, MAX_PHALANGES, bone_layout, digit_angles,
     digit_kinematics, fixed_bone_pose, frame_rotation, local_axis, metacarpal_pose, pose_hand,

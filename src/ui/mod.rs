@@ -101,6 +101,7 @@ fn panel(
                     &mut poses,
                     libraries.as_deref(),
                     (&hand.model, angles, stats),
+                    forces.transition,
                     &mut commands.entity(entity),
                 );
                 let mut duration = forces.transition;

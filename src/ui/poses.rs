@@ -42,6 +42,7 @@ pub(crate) fn pose_row(
     poses: &mut PanelPoses,
     libraries: Option<&Assets<PoseLibraryAsset>>,
     (model, angles, stats): (&HandModel, &JointAngles, &HandStats),
+    transition: f64,
     hand: &mut EntityCommands,
 ) {
     let library = poses
@@ -80,7 +81,7 @@ pub(crate) fn pose_row(
     if let Some(pose) = picked {
         match pose.targets() {
             Ok(angles) => {
-                hand.insert(JointTargets { angles });
+                hand.insert(JointTargets { angles, transition });
                 poses.selected = Some(pose.name);
             }
             Err(e) => poses.status = e.to_string(),
