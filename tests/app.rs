@@ -544,7 +544,12 @@ fn joint_targets_pose_the_hand_and_write_the_forces_they_take() {
     assert!(
         forces.get(Digit::Index, TendonKind::Fdp) + forces.get(Digit::Index, TendonKind::Fds) > 0.0
     );
-    // A target that is not a number is an error message; the hand keeps its targets.
+    // Removed, the hand stays where the targets left it.
+    app.world_mut().entity_mut(hand).remove::<JointTargets>();
+    run_steps(&mut app, hand, 3);
+    let angles = app.world().get::<JointAngles>(hand).unwrap();
+    assert!((angles.degrees(Digit::Index, DofKind::Pip) - 50.0).abs() < 0.01);
+    // A target that is not a number is an error message, said once; the hand stays.
     app.world_mut()
         .entity_mut(hand)
         .insert(JointTargets::default().with(Digit::Ring, DofKind::Pip, f64::NAN));
@@ -558,11 +563,13 @@ fn joint_targets_pose_the_hand_and_write_the_forces_they_take() {
         .expect("an error message");
     let text = last.error.to_string();
     assert!(text.contains("Ring") && text.contains("Pip"), "{text}");
-    let angles = app.world().get::<JointAngles>(hand).unwrap();
-    assert!((angles.degrees(Digit::Index, DofKind::Pip) - 50.0).abs() < 0.01);
-    // Removed, the hand stays where the targets left it.
-    app.world_mut().entity_mut(hand).remove::<JointTargets>();
-    run_steps(&mut app, hand, 3);
+    let mut repeats = 0;
+    for _ in 0..5 {
+        app.update();
+        let messages = app.world().resource::<Messages<HandInputError>>();
+        repeats += cursor.read(messages).count();
+    }
+    assert_eq!(repeats, 0, "the rejected targets were reported again");
     let angles = app.world().get::<JointAngles>(hand).unwrap();
     assert!((angles.degrees(Digit::Index, DofKind::Pip) - 50.0).abs() < 0.01);
 }

@@ -17,6 +17,8 @@ pub(crate) struct HandRig {
     pub bones: Vec<Entity>,
     /// Changes whenever the bones are respawned, so dependent parts rebuild.
     pub generation: u64,
+    /// The hand's `JointTargets` were rejected and have not changed since: not retried.
+    pub targets_rejected: bool,
 }
 
 impl HandRig {
@@ -113,6 +115,7 @@ pub(crate) fn rebuild_rig(world: &mut World, hand: Entity) {
         sim,
         bones,
         generation,
+        targets_rejected: false,
     });
 }
 

@@ -35,15 +35,22 @@ pub(crate) fn drive(
         return;
     }
     for (hand, mut rig, mut forces, mut drive, mut timings, targets) in &mut hands {
-        let sim = &mut rig.sim;
+        let HandRig {
+            sim,
+            targets_rejected,
+            ..
+        } = &mut *rig;
         match &targets {
-            Some(t) if t.is_changed() || sim.targets().is_none() => {
+            // Changed, or the simulation was rebuilt without them (once per rejection).
+            Some(t) if t.is_changed() || (sim.targets().is_none() && !*targets_rejected) => {
+                *targets_rejected = false;
                 if let Err(error) = sim.move_to_targets(t.angles, t.transition) {
                     warn!("hand {hand}: {error}; keeping the previous targets");
                     errors.write(HandInputError {
                         hand,
                         error: HandError::Target(error),
                     });
+                    *targets_rejected = true;
                 }
             }
             None if sim.targets().is_some() => {
