@@ -40,7 +40,7 @@ const VIEWER_SEPTUM_STIFFNESS: f64 = 1e6;
 struct Options {
     preset: Option<Preset>,
     /// A pose of `assets/poses/library.poses.ron`, as the hand's joint targets.
-    pose: Option<JointTargets>,
+    pose: Option<(String, JointTargets)>,
     screenshot: Option<String>,
     /// Frames to wait before the screenshot, so the pipelines have compiled.
     frames: u32,
@@ -112,10 +112,13 @@ fn options() -> Options {
                     eprintln!("unknown pose {name:?}; the library has {names:?}");
                     std::process::exit(2);
                 };
-                o.pose = Some(JointTargets {
-                    angles,
-                    transition: 0.0,
-                });
+                o.pose = Some((
+                    name,
+                    JointTargets {
+                        angles,
+                        transition: 0.0,
+                    },
+                ));
             }
             "--screenshot" => o.screenshot = args.next(),
             "--frames" => o.frames = args.next().and_then(|s| s.parse().ok()).unwrap_or(150),
@@ -229,6 +232,7 @@ fn setup(
     mut view: ResMut<HandView>,
     mut object: ResMut<bevy_hand::ui::PanelObject>,
     mut settings: ResMut<HandSettings>,
+    mut poses: ResMut<bevy_hand::ui::PanelPoses>,
 ) {
     if let Some(shape) = options.object {
         *object = bevy_hand::ui::PanelObject::new(shape, options.object_at);
@@ -272,8 +276,9 @@ fn setup(
             Transform::from_rotation(rotation),
         ))
         .id();
-    if let Some(targets) = options.pose.clone() {
+    if let Some((name, targets)) = options.pose.clone() {
         commands.entity(hand).insert(targets);
+        poses.selected = Some(name);
     }
 
     let orbit = Orbit {

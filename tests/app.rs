@@ -573,3 +573,65 @@ fn joint_targets_pose_the_hand_and_write_the_forces_they_take() {
     let angles = app.world().get::<JointAngles>(hand).unwrap();
     assert!((angles.degrees(Digit::Index, DofKind::Pip) - 50.0).abs() < 0.01);
 }
+
+#[test]
+fn the_pose_library_loads_as_an_asset_and_a_pose_of_it_holds_the_hand() {
+    use bevy_hand::plugin::PoseLibraryAsset;
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        TransformPlugin,
+        AssetPlugin {
+            file_path: concat!(env!("CARGO_MANIFEST_DIR"), "/assets").into(),
+            ..default()
+        },
+        HandPlugin::default(),
+    ));
+    let handle: Handle<PoseLibraryAsset> = app
+        .world()
+        .resource::<AssetServer>()
+        .load("poses/library.poses.ron");
+    let mut library = None;
+    for _ in 0..500 {
+        app.update();
+        if let Some(asset) = app
+            .world()
+            .resource::<Assets<PoseLibraryAsset>>()
+            .get(&handle)
+        {
+            library = Some(asset.library.clone());
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    let library = library.expect("the pose library never loaded");
+    assert_eq!(library.poses.len(), 15);
+    let pose = library.get("power sphere").expect("power sphere");
+    let angles = pose.targets().unwrap();
+    let hand = app
+        .world_mut()
+        .spawn((
+            Hand::default(),
+            JointTargets {
+                angles,
+                transition: 0.0,
+            },
+        ))
+        .id();
+    // This App runs on the real clock: wait for a few fixed steps.
+    for _ in 0..200 {
+        app.update();
+        if steps(&app, hand) >= 3 {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert!(steps(&app, hand) >= 3, "fixed steps are not running");
+    let stats = app.world().get::<HandStats>(hand).unwrap();
+    println!("power sphere held {:.2e} rad off", stats.target_residual);
+    assert!(
+        stats.target_residual < 1e-4,
+        "{} rad",
+        stats.target_residual
+    );
+}
