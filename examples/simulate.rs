@@ -16,10 +16,11 @@
 mod rng;
 use rng::Rng;
 
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::time::Instant;
 
-use bevy_hand::anatomy::{Digit, HandModel, Side};
+use bevy_hand::anatomy::{Digit, HandModel, Side, TendonKind};
 use bevy_hand::collision::{ContactObject, Friction};
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{BonePose, ForceTable, PoseLibrary, Preset};
@@ -38,9 +39,10 @@ struct Keyframe {
     /// A named pose...
     #[serde(default)]
     preset: Option<Preset>,
-    /// ...or an explicit force table (N), `[digit][tendon]`...
+    /// ...or explicit forces (N), by digit and tendon name (`{Index: {Fdp: 3.0, Fds: 2.0}}`,
+    /// tendons left out pull nothing) or as the positional table `[digit][tendon]`...
     #[serde(default)]
-    forces: Option<ForceTable>,
+    forces: Option<ForcesSpec>,
     /// ...or a pose of `assets/poses/library.poses.ron` by name: its joint angles become the
     /// hand's targets (the inverse finds the forces), moved to linearly from the angles at the
     /// keyframe over the transition.
@@ -49,6 +51,31 @@ struct Keyframe {
     /// Transition duration (s).
     #[serde(default)]
     transition: f64,
+}
+
+/// A keyframe's forces (N): named, which survives new tendons in the model, or positional.
+#[derive(Deserialize, Clone)]
+#[serde(untagged)]
+enum ForcesSpec {
+    Named(BTreeMap<Digit, BTreeMap<TendonKind, f64>>),
+    Table(Box<ForceTable>),
+}
+
+impl ForcesSpec {
+    fn table(&self) -> ForceTable {
+        match self {
+            ForcesSpec::Table(t) => **t,
+            ForcesSpec::Named(named) => {
+                let mut t = ForceTable::default();
+                for (digit, tendons) in named {
+                    for (tendon, f) in tendons {
+                        t[digit.index()][tendon.index()] = *f;
+                    }
+                }
+                t
+            }
+        }
+    }
 }
 
 #[derive(Deserialize)]
@@ -158,7 +185,7 @@ impl RandomForces {
             out.push(Keyframe {
                 time,
                 preset: None,
-                forces: Some(forces),
+                forces: Some(ForcesSpec::Table(Box::new(forces))),
                 pose: None,
                 transition: self.transition,
             });
@@ -621,9 +648,9 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         let time = step as f64 * scenario.dt;
         while next_key < keyframes.len() && keyframes[next_key].time <= time + 1e-12 {
             let k = &keyframes[next_key];
-            let target = match (k.preset, k.forces, &k.pose) {
+            let target = match (k.preset, &k.forces, &k.pose) {
                 (Some(p), None, None) => Some(p.forces()),
-                (None, Some(f), None) => Some(f),
+                (None, Some(f), None) => Some(f.table()),
                 (None, None, Some(name)) => {
                     let pose = library.get(name).unwrap_or_else(|| {
                         fail(format!("{path}: keyframes[{next_key}]: no pose {name:?}"))

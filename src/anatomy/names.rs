@@ -141,7 +141,9 @@ impl DofKind {
 
 /// A tendon. The fingers have EXT, INL, INR, FDP and FDS (paper §2.1); the thumb has a
 /// flexor (FPL) and an extensor (EPL).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Reflect)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, Reflect,
+)]
 pub enum TendonKind {
     /// Extensor (digitorum): extends all three finger joints.
     Ext,
