@@ -21,6 +21,21 @@ fn app_with_meshes() -> App {
     headless_app(Duration::from_millis(10), true)
 }
 
+/// An App on the real clock that reads the crate's `assets/` folder.
+fn app_with_assets() -> App {
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        TransformPlugin,
+        AssetPlugin {
+            file_path: concat!(env!("CARGO_MANIFEST_DIR"), "/assets").into(),
+            ..default()
+        },
+        HandPlugin::default(),
+    ));
+    app
+}
+
 fn spawn_hand(app: &mut App) -> Entity {
     let hand = app.world_mut().spawn(Hand::default()).id();
     app.update();
@@ -265,16 +280,7 @@ fn gravity_flexes_a_relaxed_palm_down_hand_and_not_a_palm_up_one() {
 
 #[test]
 fn a_hand_model_loads_from_its_ron_asset() {
-    let mut app = App::new();
-    app.add_plugins((
-        MinimalPlugins,
-        TransformPlugin,
-        AssetPlugin {
-            file_path: concat!(env!("CARGO_MANIFEST_DIR"), "/assets").into(),
-            ..default()
-        },
-        HandPlugin::default(),
-    ));
+    let mut app = app_with_assets();
     let handle: Handle<HandModelAsset> = app
         .world()
         .resource::<AssetServer>()
@@ -577,16 +583,7 @@ fn joint_targets_pose_the_hand_and_write_the_forces_they_take() {
 #[test]
 fn the_pose_library_loads_as_an_asset_and_a_pose_of_it_holds_the_hand() {
     use bevy_hand::plugin::PoseLibraryAsset;
-    let mut app = App::new();
-    app.add_plugins((
-        MinimalPlugins,
-        TransformPlugin,
-        AssetPlugin {
-            file_path: concat!(env!("CARGO_MANIFEST_DIR"), "/assets").into(),
-            ..default()
-        },
-        HandPlugin::default(),
-    ));
+    let mut app = app_with_assets();
     let handle: Handle<PoseLibraryAsset> = app
         .world()
         .resource::<AssetServer>()
