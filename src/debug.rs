@@ -70,7 +70,11 @@ fn draw_joints(
         let digit = hand.model.digit(phalanx.digit);
         let row = phalanx.digit.index();
         let radius = digit.phalanges[phalanx.segment].radius as f32;
-        for dof in digit.dofs.iter().filter(|d| d.segment == phalanx.segment) {
+        // The thumb's CMC turns the metacarpal, which is no phalanx: it is not drawn here.
+        let at_this_joint = |d: &&crate::anatomy::DofModel| {
+            d.segment == phalanx.segment && d.kind.joint() == crate::anatomy::JointKind::Phalangeal
+        };
+        for dof in digit.dofs.iter().filter(at_this_joint) {
             let k = dof.kind.index();
             let at_limit = angles.limit_torque[row][k] != 0.0;
             if settings.joints {

@@ -123,8 +123,9 @@ fn an_unreachable_target_gives_the_nearest_pose_a_residual_and_no_nan() {
     let model = HandModel::generic();
     let mut sim = HandSimulation::new(model, None);
     let mut targets = TargetAngles::default();
-    // Past the MCP's 90° limit, and a thumb IP held straight with its MCP bent 40°: its one
-    // flexor and one extensor turn both joints alike.
+    // Past the MCP's 90° limit; and a thumb IP held straight with its MCP bent 40°, which a
+    // thumb of one flexor and one extensor could not hold (they turn both joints alike) and
+    // the five thumb muscles can.
     targets
         .set(Digit::Index, DofKind::McpFlexion, Some(120f64.to_radians()))
         .set(Digit::Thumb, DofKind::McpFlexion, Some(40f64.to_radians()))
@@ -157,8 +158,9 @@ fn an_unreachable_target_gives_the_nearest_pose_a_residual_and_no_nan() {
         "the residual reports the 30° the limit keeps"
     );
     assert!(
-        sim.target_forces.predicted_residual > 1e-2,
-        "the thumb's pair cannot hold MCP and IP apart"
+        (thumb[DofKind::McpFlexion.index()] - 40f64.to_radians()).abs() < 1e-3
+            && thumb[DofKind::Ip.index()].abs() < 1e-3,
+        "the thumb's muscles hold its MCP and IP apart"
     );
 }
 

@@ -9,14 +9,14 @@ use bevy_hand::skeleton::{
 };
 
 #[test]
-fn generic_hand_has_29_bones_18_dofs_and_22_tendons() {
+fn generic_hand_has_29_bones_20_dofs_and_25_tendons() {
     let m = HandModel::generic();
     m.validate().unwrap();
     assert_eq!(m.bone_count(), 29);
     assert_eq!(m.fixed_bones.len(), 10, "8 carpals + radius + ulna");
-    assert_eq!(m.dof_count(), 4 * 4 + 2);
+    assert_eq!(m.dof_count(), 4 * 4 + 4, "the thumb: CMC 2, MCP, IP");
     let tendons: usize = m.digits.iter().map(|d| d.tendons.len()).sum();
-    assert_eq!(tendons, 4 * 5 + 2);
+    assert_eq!(tendons, 4 * 5 + 5);
     // Bone lengths from Buryanov & Kotiuk 2010, Table I (index: 68.12, 39.78, 22.38, 15.82 mm).
     let index = m.digit(Digit::Index);
     assert!((index.metacarpal.length - 0.06812).abs() < 1e-12);

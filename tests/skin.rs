@@ -221,13 +221,13 @@ fn a_film_skin_keeps_the_pressed_tissue_inside() {
 fn the_skin_follows_the_tissue_where_it_is_pressed() {
     // In a fist the fingertip pulps flatten on the palm: the skin over them moves with the
     // tissue, not rigidly with the bone.
+    // The rigid skin is posed on the same bones: the tissue's reaction moves them too (the
+    // thumb's CMC gives way to the pressed pulps), and that is not what is measured here.
     let mut sim = hand_with_skin(HandModel::generic(), 2000);
-    let mut rigid = hand_with_skin(HandModel::generic(), 2000);
-    rigid.tissue = None;
-    rigid.skin.as_mut().unwrap().update(&rigid.poses, None);
     run_fist(&mut sim, 60);
-    run_fist(&mut rigid, 60);
-    let (a, b) = (skin(&sim), skin(&rigid));
+    let mut rigid = skin(&sim).clone();
+    rigid.update(&sim.poses, None);
+    let (a, b) = (skin(&sim), &rigid);
     let mut moved: Vec<f32> = a
         .positions
         .iter()

@@ -1,6 +1,6 @@
 //! Soft tissue: generation, rigid follow, prisms, contact in a fist, volume, convergence.
 
-use bevy_hand::anatomy::{Digit, HandModel};
+use bevy_hand::anatomy::{Digit, HandModel, TendonKind};
 use bevy_hand::collision::{CollisionLayer, Prism};
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{Preset, bone_layout};
@@ -67,7 +67,7 @@ fn rigid_follow_keeps_the_shape_exactly_when_nothing_collides() {
         .map(|p| p.mesh.positions.clone())
         .collect();
     let mut target = Preset::Rest.forces();
-    target[Digit::Index.index()] = [0.0; 7];
+    target[Digit::Index.index()] = [0.0; TendonKind::COUNT];
     target[Digit::Index.index()][3] = 0.6;
     rig.drive.retarget(&target, 0.1).unwrap();
     for _ in 0..20 {
@@ -443,7 +443,7 @@ fn under_the_swept_schedule_a_finger_that_touches_nothing_needs_no_collision_sub
         t.collision.surfaces.truncate(3);
         t.collision.surfaces.remove(1);
         let mut target = Preset::Rest.forces();
-        target[Digit::Index.index()] = [0.0; 7];
+        target[Digit::Index.index()] = [0.0; TendonKind::COUNT];
         target[Digit::Index.index()][1] = 8.0;
         rig.drive.retarget(&target, 0.02).unwrap();
         let options = TissueStepOptions {

@@ -6,8 +6,15 @@
 //!   Measuring and Recording*).
 //! - Flexor moment arms: Ketchum et al. (1978), J. Hand Surg. 3(6), as tabulated by Brand &
 //!   Hollister, *Clinical Mechanics of the Hand*.
-//! - Extensor, interosseus and thumb moment arms: estimates to be refined against An et al.
+//! - Extensor and interosseus moment arms: estimates to be refined against An et al.
 //!   (1983), J. Biomech. 16(6).
+//! - The thumb: a CMC saddle of 2 DOF (flexion in the plane of the palm, palmar abduction out
+//!   of it; Cooney et al. 1981, J. Bone Joint Surg. 63-A, ranges of 53° and 42° of arc), MCP
+//!   and IP flexion. Its muscles are MyoHand 0.1's reduced thumb set, FPL, EPL, EPB, APL and
+//!   OP (their F_max from there); the role of each at each joint, and so the sign of each
+//!   moment arm, from Smutz et al. (1998), "Mechanical advantage of the thumb muscles",
+//!   J. Biomech. 31(6); the magnitudes are this crate's estimates, chosen so the five
+//!   tendons span every direction of the thumb's four DOFs (each DOF can move alone).
 //! - Maximum muscle forces (the inverse's effort weights): MyoHand 0.1 (Caggiano et al. 2022,
 //!   MyoSuite; `hand/assets/myohand_assets.xml`), converted from the MoBL-ARMS upper
 //!   extremity model (Saul et al. 2015) and the 2nd-Hand model (McFarland et al. 2019) and
@@ -55,9 +62,9 @@ type MetacarpalLayout = ([f64; 3], [f64; 3], [f64; 3], f64);
 
 const METACARPAL_LAYOUT: [MetacarpalLayout; 5] = [
     // Thumb: points distally, palmarly (−Y) and radially (−Z), its nail facing radially, so
-    // flexion curls it across the palm. With only the paper's two thumb DOFs the metacarpal is
-    // fixed, so it is set in partial opposition: the orientation was searched so that the
-    // pinch preset brings the thumb and index pads together.
+    // flexion curls it across the palm. This is the CMC's zero, in partial opposition (the
+    // orientation was searched, when the metacarpal was fixed, so that a pinch brings the
+    // thumb and index pads together).
     (
         [24.0, -8.0, -26.0],
         [0.788, -0.498, -0.363],
@@ -79,10 +86,12 @@ const STIFFNESS_MCP_ABDUCTION: f64 = 0.04;
 const STIFFNESS_PIP: f64 = 0.03;
 const STIFFNESS_DIP: f64 = 0.02;
 const STIFFNESS_THUMB_IP: f64 = 0.03;
+/// The thumb CMC's passive stiffness (N·m/rad), both DOFs: an estimate.
+const STIFFNESS_CMC: f64 = 0.1;
 
 impl HandModel {
-    /// The generic adult right hand: 29 bones, 5 digits (4 DOF per finger, 2 for the thumb),
-    /// 5 tendons per finger and 2 for the thumb. Needs no asset files.
+    /// The generic adult right hand: 29 bones, 5 digits (4 DOF each: the thumb's CMC 2, MCP
+    /// and IP), 5 tendons per finger and 5 for the thumb. Needs no asset files.
     pub fn generic() -> Self {
         let digits = Digit::ALL.iter().map(|&d| generic_digit(d)).collect();
         Self {
@@ -130,8 +139,18 @@ const MAX_FORCE_N: [[f64; 5]; 4] = [
     [139.4, 59.9, 47.9, 236.8, 75.3],
 ];
 
-/// Maximum force of the thumb's FPL and EPL (N), MyoHand 0.1.
-const THUMB_MAX_FORCE_N: [f64; 2] = [201.0, 88.3];
+/// The thumb's tendons: kind, moment arms (mm) about CMC flexion, CMC palmar abduction, MCP
+/// and IP, and maximum force (N, MyoHand 0.1). Signs from Smutz et al. (1998): FPL a pure
+/// flexor; EPL an extensor and adductor; EPB an extensor and mild abductor; APL an extensor
+/// of the CMC and abductor; OP a flexor and abductor of the CMC (it inserts on the
+/// metacarpal, so it has no arm about the MCP or IP).
+const THUMB_TENDONS: [(TendonKind, [f64; 4], f64); 5] = [
+    (TendonKind::Fpl, [7.0, 0.0, 12.0, 7.0], 201.0),
+    (TendonKind::Epl, [-7.0, -5.0, -8.0, -6.0], 88.3),
+    (TendonKind::Epb, [-8.0, 3.0, -8.0, 0.0], 46.0),
+    (TendonKind::Apl, [-9.0, 10.0, 0.0, 0.0], 116.7),
+    (TendonKind::Op, [10.0, 8.0, 0.0, 0.0], 180.0),
+];
 
 fn tendon(kind: TendonKind, arms_mm: &[f64], max_force: f64) -> TendonModel {
     TendonModel {
@@ -163,15 +182,21 @@ fn generic_digit(digit: Digit) -> DigitModel {
                 segment(lengths[1], PHALANX_RADII_MM[0] + 0.4),
                 segment(lengths[3], PHALANX_RADII_MM[2] + 0.4),
             ],
+            // The CMC DOFs turn the metacarpal; their segment is 0, the first phalanx they
+            // carry. Their zero is the layout's partial opposition, so the arcs of Cooney et
+            // al. (1981), 53 ± 11° and 42 ± 4°, are split around it: flexion −15°…40° (the
+            // little finger's pad needs the 40°: at 28° the thumb meets its side, 108° from
+            // facing), palmar abduction −17°…25°.
             dofs: vec![
+                dof(DofKind::CmcFlexion, 0, (-15.0, 40.0), STIFFNESS_CMC),
+                dof(DofKind::CmcAbduction, 0, (-17.0, 25.0), STIFFNESS_CMC),
                 dof(DofKind::McpFlexion, 0, (-10.0, 60.0), STIFFNESS_MCP),
                 dof(DofKind::Ip, 1, (-15.0, 80.0), STIFFNESS_THUMB_IP),
             ],
-            // DOF order: MCP, IP. Estimated arms: MCP ±8 mm, IP ±6 mm.
-            tendons: vec![
-                tendon(TendonKind::Fpl, &[8.0, 6.0], THUMB_MAX_FORCE_N[0]),
-                tendon(TendonKind::Epl, &[-8.0, -6.0], THUMB_MAX_FORCE_N[1]),
-            ],
+            tendons: THUMB_TENDONS
+                .iter()
+                .map(|(kind, arms, max_force)| tendon(*kind, arms, *max_force))
+                .collect(),
         };
     }
     let [fdp_dip, fdp_pip, fdp_mcp, fds_pip, fds_mcp] = FLEXOR_ARMS_MM[i - 1];

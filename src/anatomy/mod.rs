@@ -21,6 +21,6 @@ pub use model::{
     DigitModel, DofModel, FixedBoneModel, FixedBoneShape, HandModel, JointLimits, MetacarpalModel,
     MomentArm, SegmentModel, TendonModel,
 };
-pub use names::{Digit, DofAxis, DofKind, Side, TendonKind};
+pub use names::{Digit, DofAxis, DofKind, JointKind, Side, TendonKind};
 pub use ron_io::HandModelReadError;
 pub use validate::ModelError;

@@ -71,7 +71,8 @@ pub struct DofModel {
     /// Which DOF this is; it fixes the axis of rotation.
     pub kind: DofKind,
     /// Index into [`DigitModel::phalanges`] of the phalanx this DOF turns, about that
-    /// phalanx's proximal joint.
+    /// phalanx's proximal joint. A CMC DOF turns the metacarpal about its base and so every
+    /// phalanx: its segment is 0.
     pub segment: usize,
     /// Range of motion (rad).
     pub limits: JointLimits,
@@ -110,7 +111,8 @@ pub struct SegmentModel {
     pub mass: f64,
 }
 
-/// The fixed metacarpal of a digit, which also sets the digit's base frame.
+/// The metacarpal of a digit, which also sets the digit's base frame: fixed, unless the digit
+/// has CMC DOFs (the thumb), which turn it about its base from this pose.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Reflect)]
 #[serde(deny_unknown_fields)]
 pub struct MetacarpalModel {

@@ -29,7 +29,7 @@ impl Side {
     Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, Reflect,
 )]
 pub enum Digit {
-    /// The thumb (pollex): two phalanxes, two flexion DOFs.
+    /// The thumb (pollex): a metacarpal that turns at the CMC (2 DOF) and two phalanxes.
     Thumb,
     /// The index finger.
     Index,
@@ -69,7 +69,7 @@ impl Digit {
         }
     }
 
-    /// `true` for the thumb, which has no middle phalanx and no abduction DOF in this model.
+    /// `true` for the thumb, which has no middle phalanx and whose metacarpal moves.
     pub fn is_thumb(self) -> bool {
         self == Digit::Thumb
     }
@@ -83,6 +83,18 @@ pub enum DofAxis {
     /// Abduction–adduction: a positive angle moves the fingertip towards +Z of a right hand
     /// (ulnar, towards the little finger).
     Abduction,
+    /// Palmar abduction of the thumb at the CMC: a positive angle moves the thumb tip away
+    /// from the palm, towards the bone's local −Z.
+    PalmarAbduction,
+}
+
+/// The joint a degree of freedom belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    /// Carpometacarpal: it turns the metacarpal about its base (the thumb's only).
+    Cmc,
+    /// Metacarpophalangeal, interphalangeal: it turns a phalanx about its proximal joint.
+    Phalangeal,
 }
 
 /// A named joint degree of freedom. Angles are in rad; 0 is the straight, flat hand.
@@ -100,18 +112,27 @@ pub enum DofKind {
     Dip,
     /// Interphalangeal flexion of the thumb.
     Ip,
+    /// Carpometacarpal flexion of the thumb, in the plane of the palm (positive = across the
+    /// palm towards the little finger; negative = radial abduction, "extension").
+    CmcFlexion,
+    /// Carpometacarpal palmar abduction of the thumb, out of the plane of the palm (positive
+    /// = away from the palm; negative = adduction onto it).
+    CmcAbduction,
 }
 
 impl DofKind {
     /// Number of DOF kinds; per-digit angle arrays have this many slots.
-    pub const COUNT: usize = 5;
-    /// All kinds, in index order.
+    pub const COUNT: usize = 7;
+    /// All kinds, in index order (new kinds are added at the end, so the indices of the
+    /// older ones never change).
     pub const ALL: [DofKind; DofKind::COUNT] = [
         DofKind::McpFlexion,
         DofKind::McpAbduction,
         DofKind::Pip,
         DofKind::Dip,
         DofKind::Ip,
+        DofKind::CmcFlexion,
+        DofKind::CmcAbduction,
     ];
 
     /// Position in per-digit angle arrays.
@@ -123,7 +144,16 @@ impl DofKind {
     pub fn axis(self) -> DofAxis {
         match self {
             DofKind::McpAbduction => DofAxis::Abduction,
+            DofKind::CmcAbduction => DofAxis::PalmarAbduction,
             _ => DofAxis::Flexion,
+        }
+    }
+
+    /// The joint this DOF belongs to.
+    pub fn joint(self) -> JointKind {
+        match self {
+            DofKind::CmcFlexion | DofKind::CmcAbduction => JointKind::Cmc,
+            _ => JointKind::Phalangeal,
         }
     }
 
@@ -135,12 +165,15 @@ impl DofKind {
             DofKind::Pip => "PIP",
             DofKind::Dip => "DIP",
             DofKind::Ip => "IP",
+            DofKind::CmcFlexion => "CMC",
+            DofKind::CmcAbduction => "CMC abd",
         }
     }
 }
 
-/// A tendon. The fingers have EXT, INL, INR, FDP and FDS (paper §2.1); the thumb has a
-/// flexor (FPL) and an extensor (EPL).
+/// A tendon. The fingers have EXT, INL, INR, FDP and FDS (paper §2.1); the thumb has
+/// MyoHand 0.1's reduced set of its muscles: the extrinsic FPL, EPL, EPB and APL and the
+/// thenar OP (the other three thenar muscles, APB, FPB and ADP, are left out there too).
 #[derive(
     Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, Reflect,
 )]
@@ -160,12 +193,18 @@ pub enum TendonKind {
     Fpl,
     /// Extensor pollicis longus (thumb extensor).
     Epl,
+    /// Extensor pollicis brevis: extends CMC and MCP, mildly abducts.
+    Epb,
+    /// Abductor pollicis longus: abducts and extends the CMC.
+    Apl,
+    /// Opponens pollicis: flexes and abducts the CMC (it inserts on the metacarpal).
+    Op,
 }
 
 impl TendonKind {
     /// Number of tendon kinds; per-digit force arrays have this many slots.
-    pub const COUNT: usize = 7;
-    /// All kinds, in index order.
+    pub const COUNT: usize = 10;
+    /// All kinds, in index order (new kinds are added at the end).
     pub const ALL: [TendonKind; TendonKind::COUNT] = [
         TendonKind::Ext,
         TendonKind::Inl,
@@ -174,6 +213,9 @@ impl TendonKind {
         TendonKind::Fds,
         TendonKind::Fpl,
         TendonKind::Epl,
+        TendonKind::Epb,
+        TendonKind::Apl,
+        TendonKind::Op,
     ];
     /// The finger tendons, in the paper's order.
     pub const FINGER: [TendonKind; 5] = [
@@ -184,7 +226,13 @@ impl TendonKind {
         TendonKind::Fds,
     ];
     /// The thumb tendons.
-    pub const THUMB: [TendonKind; 2] = [TendonKind::Fpl, TendonKind::Epl];
+    pub const THUMB: [TendonKind; 5] = [
+        TendonKind::Fpl,
+        TendonKind::Epl,
+        TendonKind::Epb,
+        TendonKind::Apl,
+        TendonKind::Op,
+    ];
 
     /// Position in per-digit force arrays.
     pub fn index(self) -> usize {
@@ -201,6 +249,9 @@ impl TendonKind {
             TendonKind::Fds => "FDS",
             TendonKind::Fpl => "FPL",
             TendonKind::Epl => "EPL",
+            TendonKind::Epb => "EPB",
+            TendonKind::Apl => "APL",
+            TendonKind::Op => "OP",
         }
     }
 

@@ -3,7 +3,7 @@
 use thiserror::Error;
 
 use super::model::{FixedBoneShape, HandModel, JointLimits};
-use super::names::Digit;
+use super::names::{Digit, JointKind};
 
 /// A problem with a [`HandModel`]. Each variant names the field (a path such as
 /// `digits[1] (index).dofs[2] (PIP).limits`) and the offending value.
@@ -245,6 +245,16 @@ impl HandModel {
                             "segment {} does not exist ({} phalanges)",
                             dof.segment,
                             d.phalanges.len()
+                        ),
+                    });
+                }
+                if dof.kind.joint() == JointKind::Cmc && dof.segment != 0 {
+                    return Err(ModelError::BadStructure {
+                        field: format!("{}.segment", f()),
+                        problem: format!(
+                            "a CMC DOF turns the metacarpal and carries every phalanx: its \
+                             segment must be 0, got {}",
+                            dof.segment
                         ),
                     });
                 }

@@ -7,7 +7,7 @@
 use glam::{DQuat, DVec3};
 
 use crate::anatomy::{
-    Digit, DigitModel, DofAxis, FixedBoneModel, HandModel, MetacarpalModel, Side,
+    Digit, DigitModel, DofAxis, FixedBoneModel, HandModel, JointKind, MetacarpalModel, Side,
 };
 
 use super::tables::AngleTable;
@@ -74,7 +74,8 @@ pub fn frame_rotation(axis: DVec3, dorsal: DVec3) -> DQuat {
     DQuat::from_mat3(&glam::DMat3::from_cols(x, y, z))
 }
 
-/// The fixed pose of a digit's metacarpal; its head is the MCP joint centre.
+/// The pose of a digit's metacarpal with its CMC angles at 0 (the only pose of a fixed
+/// metacarpal); its head is the MCP joint centre.
 pub fn metacarpal_pose(mc: &MetacarpalModel) -> BonePose {
     BonePose {
         rotation: frame_rotation(DVec3::from_array(mc.axis), DVec3::from_array(mc.dorsal)),
@@ -104,6 +105,8 @@ pub fn local_axis(axis: DofAxis) -> DVec3 {
         DofAxis::Flexion => DVec3::NEG_Z,
         // Ry(−a): +X turns towards +Z (ulnar, for a right hand).
         DofAxis::Abduction => DVec3::NEG_Y,
+        // Ry(a): +X turns towards −Z, which the thumb's layout points away from the palm.
+        DofAxis::PalmarAbduction => DVec3::Y,
     }
 }
 
@@ -122,19 +125,39 @@ pub struct DigitKinematics {
     pub tip: DVec3,
 }
 
-/// Forward kinematics of a digit. `angles[j]` (rad) belongs to `model.dofs[j]`. At one joint,
-/// abduction is applied before flexion, so flexion turns about the abducted axis.
+/// Forward kinematics of a digit. `angles[j]` (rad) belongs to `model.dofs[j]`. At an MCP,
+/// abduction is applied before flexion, so flexion turns about the abducted axis. At the
+/// thumb's CMC, flexion turns first and palmar abduction about the flexed axis, as the
+/// saddle's flexion axis lies in the trapezium and its abduction axis in the metacarpal
+/// (Hollister et al. 1992).
 pub fn digit_kinematics(model: &DigitModel, angles: &[f64; MAX_DOFS]) -> DigitKinematics {
     let mut k = DigitKinematics::default();
     let base = metacarpal_pose(&model.metacarpal);
-    k.bones[0] = base;
     let mut rotation = base.rotation;
-    let mut joint = base.transform_point(DVec3::X * model.metacarpal.length);
+    for pass in [DofAxis::Flexion, DofAxis::PalmarAbduction] {
+        for (j, dof) in model.dofs.iter().enumerate().take(MAX_DOFS) {
+            if dof.kind.joint() != JointKind::Cmc || dof.kind.axis() != pass {
+                continue;
+            }
+            let local = local_axis(pass);
+            k.pivots[j] = base.translation;
+            k.axes[j] = rotation * local;
+            rotation *= DQuat::from_axis_angle(local, angles[j]);
+        }
+    }
+    k.bones[0] = BonePose {
+        rotation,
+        translation: base.translation,
+    };
+    let mut joint = k.bones[0].transform_point(DVec3::X * model.metacarpal.length);
     let count = model.phalanges.len().min(MAX_PHALANGES);
     for (s, segment) in model.phalanges.iter().take(count).enumerate() {
         for pass in [DofAxis::Abduction, DofAxis::Flexion] {
             for (j, dof) in model.dofs.iter().enumerate().take(MAX_DOFS) {
-                if dof.segment != s || dof.kind.axis() != pass {
+                if dof.kind.joint() != JointKind::Phalangeal
+                    || dof.segment != s
+                    || dof.kind.axis() != pass
+                {
                     continue;
                 }
                 let local = local_axis(pass);

@@ -5,6 +5,7 @@ mod contact_load;
 mod equilibrium;
 mod inverse;
 mod kinematics;
+mod opposition;
 mod poses;
 mod presets;
 mod tables;
@@ -21,6 +22,7 @@ pub use kinematics::{
     digit_kinematics, fixed_bone_pose, frame_rotation, local_axis, metacarpal_pose, pose_hand,
     pose_of,
 };
+pub use opposition::{Opposition, opposition, pad};
 pub use poses::{NamedPose, PoseError, PoseLibrary};
 pub use presets::Preset;
 pub use tables::{AngleTable, ForceError, ForceTable, lerp_forces, validate_forces};

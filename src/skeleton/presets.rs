@@ -10,14 +10,15 @@ use super::tables::ForceTable;
 pub enum Preset {
     /// Relaxed: a little tone in the flexors gives the natural resting curl (about 15–25°).
     Rest,
-    /// Every flexor hard on: all joints at their flexion limits.
+    /// Every finger flexor hard on: all finger joints at their flexion limits, and the
+    /// thumb's MCP and IP; its CMC held at 0°.
     Fist,
     /// Index straight, the other fingers in a fist, the thumb half flexed.
     Point,
     /// Open hand: extensors on, fingers spread by the interossei.
     Extend,
-    /// Index pad and thumb pad brought together: index MCP 54°, PIP 70°, DIP 20°, thumb MCP
-    /// and IP 28.6° (0.5 rad).
+    /// Index pad and thumb pad brought together: index MCP 54°, PIP 70°, DIP 20°, thumb CMC
+    /// at 0°, MCP and IP 28.6° (0.5 rad).
     Pinch,
     /// A light power grasp: 3 N of FDP and 2 N of FDS on every finger, to close on an object
     /// (with the reaction on) rather than into a fist; the grasp scenarios' forces.
@@ -74,7 +75,12 @@ impl Preset {
                 for d in fingers {
                     fist(&mut set, d);
                 }
-                set(Digit::Thumb, Fpl, 12.0);
+                // EPL and APL hold the CMC at 0° (FPL alone would flex it to its 40° limit and
+                // press the thumb into the index), and FPL still drives the MCP and IP to
+                // their limits: the thumb curls over the fingers, held there.
+                set(Digit::Thumb, Fpl, 16.0);
+                set(Digit::Thumb, Epl, 9.74);
+                set(Digit::Thumb, Apl, 4.87);
             }
             Preset::Point => {
                 for d in [Digit::Middle, Digit::Ring, Digit::Little] {
@@ -99,8 +105,11 @@ impl Preset {
                 for d in [Digit::Middle, Digit::Ring, Digit::Little] {
                     rest(&mut set, d);
                 }
-                set(Digit::Thumb, Fpl, 2.7);
-                set(Digit::Thumb, Epl, 0.2);
+                // The inverse's least-effort forces for CMC 0°, 0°, MCP and IP 0.5 rad.
+                set(Digit::Thumb, Fpl, 3.5132);
+                set(Digit::Thumb, Epl, 1.5988);
+                set(Digit::Thumb, Epb, 1.1711);
+                set(Digit::Thumb, Apl, 0.4481);
             }
             Preset::Grasp => {
                 for d in fingers {

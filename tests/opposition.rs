@@ -1,0 +1,85 @@
+//! The thumb opposes: Kapandji's test, pad to pad with each fingertip, reached through the
+//! tendons.
+
+use bevy_hand::anatomy::{Digit, DofKind, HandModel};
+use bevy_hand::skeleton::{
+    SolverOptions, TargetAngles, digit_angles, forces_for_targets, opposition, pad, solve_hand,
+};
+
+/// Kapandji's opposition test asks the thumb pad onto each fingertip pad; 5 mm is the issue's
+/// bound on the gap between the two pad points (each on its pulp's surface).
+const KAPANDJI_GAP: f64 = 5e-3;
+/// Pad to pad, not pad to side: the two pad normals within this of facing (degrees).
+const FACING: f64 = 45.0;
+
+#[test]
+fn the_thumb_pad_reaches_each_fingertip_pad_through_its_tendons() {
+    let model = HandModel::generic();
+    let options = SolverOptions::default();
+    for finger in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little] {
+        let found = opposition(&model, finger).expect("the generic hand has a thumb");
+        // The angles, as targets, through the inverse and back through the forward
+        // equilibrium: the tendons must hold the opposition, not just the kinematics.
+        let mut targets = TargetAngles::default();
+        for digit in [Digit::Thumb, finger] {
+            for dof in &model.digit(digit).dofs {
+                targets.set(
+                    digit,
+                    dof.kind,
+                    Some(found.angles[digit.index()][dof.kind.index()]),
+                );
+            }
+        }
+        let inverse = forces_for_targets(&model, &targets, &[], &found.angles, &options);
+        let reached = solve_hand(&model, &inverse.forces, &found.angles, &options);
+        let thumb = model.digit(Digit::Thumb);
+        let other = model.digit(finger);
+        let (pt, nt) = pad(thumb, &digit_angles(thumb, &reached.angles));
+        let (pf, nf) = pad(other, &digit_angles(other, &reached.angles));
+        let gap = pt.distance(pf);
+        let t = &reached.angles[Digit::Thumb.index()];
+        println!(
+            "{:>6}: gap {:.2} mm kinematic, {:.2} mm through the tendons, pads {:.0}° from facing; \
+             thumb CMC {:.0}° / abd {:.0}° / MCP {:.0}° / IP {:.0}°; residual {:.1e} rad",
+            finger.name(),
+            found.gap * 1e3,
+            gap * 1e3,
+            nt.angle_between(-nf).to_degrees(),
+            t[DofKind::CmcFlexion.index()].to_degrees(),
+            t[DofKind::CmcAbduction.index()].to_degrees(),
+            t[DofKind::McpFlexion.index()].to_degrees(),
+            t[DofKind::Ip.index()].to_degrees(),
+            targets.residual(&reached.angles),
+        );
+        assert!(
+            nt.angle_between(-nf) <= FACING.to_radians(),
+            "{finger:?}: the pads are {:.0}° from facing",
+            nt.angle_between(-nf).to_degrees()
+        );
+        assert!(
+            gap <= KAPANDJI_GAP,
+            "{finger:?}: the pads stay {:.2} mm apart",
+            gap * 1e3
+        );
+        assert!(reached.angles.iter().flatten().all(|a| a.is_finite()));
+    }
+}
+
+#[test]
+fn a_thumb_without_its_cmc_cannot_reach_the_little_finger() {
+    // The control: the same search with the CMC locked at 0 (its limits closed) must fail
+    // for the little finger, or the test above would prove nothing about the CMC.
+    let mut model = HandModel::generic();
+    for dof in &mut model.digits[Digit::Thumb.index()].dofs {
+        if matches!(dof.kind, DofKind::CmcFlexion | DofKind::CmcAbduction) {
+            dof.limits.min = 0.0;
+            dof.limits.max = 0.0;
+        }
+    }
+    let found = opposition(&model, Digit::Little).unwrap();
+    println!(
+        "CMC locked: gap to the little pad {:.1} mm",
+        found.gap * 1e3
+    );
+    assert!(found.gap > KAPANDJI_GAP);
+}
