@@ -60,6 +60,12 @@ pub struct TargetAngles {
 /// A target that is not a number, or a transition that is not a duration.
 #[derive(Clone, Copy, Debug, PartialEq, Error)]
 pub enum TargetError {
+    /// A grip force is NaN, infinite or negative.
+    #[error("grip: must be finite and ≥ 0 N, got {value} N")]
+    BadGrip {
+        /// The value (N).
+        value: f64,
+    },
     /// A transition duration is NaN, infinite or negative.
     #[error("joint target transition: must be finite and ≥ 0 s, got {value} s")]
     BadDuration {

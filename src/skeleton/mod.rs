@@ -22,7 +22,9 @@ pub use kinematics::{
     digit_kinematics, fixed_bone_pose, frame_rotation, local_axis, metacarpal_pose, pose_hand,
     pose_of,
 };
-pub use opposition::{Opposition, opposition, pad};
+pub use opposition::{
+    Opposition, OppositionGoal, OppositionSite, opposition, opposition_at, pad, site,
+};
 pub use poses::{NamedPose, PoseError, PoseLibrary};
 pub use presets::Preset;
 pub use tables::{AngleTable, ForceError, ForceTable, lerp_forces, validate_forces};
