@@ -15,7 +15,9 @@
 //! (mm, hand frame: X along the fingers, −Y palmar) and `--object-scale S`, `--no-reaction` (the
 //! contacts no longer push the joints and objects no longer stop the bones: the paper's step), `--transition S` (seconds to reach the
 //! preset's forces; 0 by default), `--septum N` (N/m per kg tying each tissue node to its bone;
-//! 1e6 by default here, 0 is the paper's tissue).
+//! 1e6 by default here, 0 is the paper's tissue), `--scenario FILE` (plays a scenario file of the
+//! runner `simulate`: its keyframes at their times and its objects on their paths, with the
+//! runner's tissue (no septa), e.g. `assets/scenarios/objects/tip_pinch_cube.ron`).
 
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
@@ -29,6 +31,14 @@ use bevy_hand::prelude::*;
 use bevy_hand::skeleton::PoseLibrary;
 use bevy_hand::ui::HandPanelPlugin;
 
+#[path = "common/playback.rs"]
+mod playback;
+#[path = "common/rng.rs"]
+mod rng;
+#[path = "common/scenario.rs"]
+mod scenario;
+use playback::{Playback, play_scenario, start_scenario};
+
 /// The viewer ties each tissue node to its bone (N/m per kg of node mass: about 10–60 N/m on
 /// a pulp's node at the default resolution; the library's default is 0, the paper's): the
 /// mouse can drag an object through a finger, and without the septa the pulp it pushed over
@@ -38,6 +48,8 @@ const VIEWER_SEPTUM_STIFFNESS: f64 = 1e6;
 /// Command-line options.
 #[derive(Resource, Default)]
 struct Options {
+    /// A scenario file to play.
+    scenario: Option<String>,
     preset: Option<Preset>,
     /// A pose of `assets/poses/library.poses.ron`, as the hand's joint targets.
     pose: Option<(String, JointTargets)>,
@@ -159,6 +171,7 @@ fn options() -> Options {
             "--transition" => {
                 o.transition = args.next().and_then(|s| s.parse().ok()).unwrap_or(0.0)
             }
+            "--scenario" => o.scenario = args.next(),
             "--object-at" => {
                 let v: Vec<f32> = args
                     .next()
@@ -182,9 +195,19 @@ fn options() -> Options {
 }
 
 fn main() {
-    App::new()
-        .insert_resource(ClearColor(Color::srgb(0.13, 0.14, 0.17)))
-        .insert_resource(options())
+    let options = options();
+    let mut app = App::new();
+    if let Some(path) = &options.scenario {
+        let playback = Playback::read(path).unwrap_or_else(|e| {
+            eprintln!("{e}");
+            std::process::exit(2);
+        });
+        app.insert_resource(playback)
+            .add_systems(PostStartup, start_scenario)
+            .add_systems(HandStep, play_scenario.before(HandSystems::Drive));
+    }
+    app.insert_resource(ClearColor(Color::srgb(0.13, 0.14, 0.17)))
+        .insert_resource(options)
         .add_plugins(DefaultPlugins.set(WindowPlugin {
             primary_window: Some(Window {
                 title: "bevy_hand".into(),
@@ -251,7 +274,8 @@ fn setup(
     if let Some(p) = options.preset {
         forces.target = p.forces();
         forces.transition = options.transition.max(0.0);
-    } else {
+    } else if options.scenario.is_none() {
+        // A played scenario starts from zero forces, as the runner does.
         forces.target = Preset::Rest.forces();
     }
     let hand = commands
@@ -260,7 +284,12 @@ fn setup(
             HandTissue {
                 config: bevy_hand::tissue::TissueConfig {
                     material: bevy_hand::tissue::TissueMaterial {
-                        septum_stiffness: options.septum,
+                        // A played scenario gets the runner's tissue, without septa.
+                        septum_stiffness: if options.scenario.is_some() {
+                            0.0
+                        } else {
+                            options.septum
+                        },
                         ..default()
                     },
                     ..default()

@@ -11,6 +11,8 @@ if ! command -v Xvfb >/dev/null || ! ldconfig -p | grep -q libvulkan.so.1; then
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq mesa-vulkan-drivers libvulkan1 xvfb
 fi
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-/var/tmp/bevy_hand-target}"
+# The viewer run from its binary looks for assets/ beside it unless told where they are.
+export BEVY_ASSET_ROOT="$PWD"
 cargo build --release --features viewer --example hand
 Xvfb :98 -screen 0 1280x800x24 >/dev/null 2>&1 &
 xvfb=$!

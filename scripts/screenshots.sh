@@ -14,6 +14,8 @@ if ! command -v xdotool >/dev/null; then
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xdotool
 fi
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-/var/tmp/bevy_hand-target}"
+# The viewer run from its binary looks for assets/ beside it unless told where they are.
+export BEVY_ASSET_ROOT="$PWD"
 cargo build --release --features viewer --example hand
 Xvfb :97 -screen 0 1280x800x24 >/dev/null 2>&1 &
 xvfb=$!
@@ -57,6 +59,13 @@ DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset grasp --transitio
 DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" --preset grasp --transition 0.4 \
     --object cylinder --object-at 105,-45,10 --yaw -1.3 --pitch 0.15 \
     --screenshot docs/images/grasp_cylinder.png
+# The tip and lateral pinches of a fixed 20 mm cube, played from their scenario files, the
+# skin at 45 % opacity (the cube sits between the pads, inside the skin's outline).
+for pinch in tip lateral; do
+    DISPLAY=:97 "$CARGO_TARGET_DIR/release/examples/hand" \
+        --scenario "assets/scenarios/objects/${pinch}_pinch_cube.ron" --frames 100 --yaw 0.9 \
+        --pitch 0.3 --skin-opacity 0.45 --screenshot "docs/images/pinch_${pinch}_cube.png"
+done
 # The mouse drags the panel's ball from under the palm up through the middle finger and away
 # (xdotool presses on it 50 s in, when the skin is up at about 5 frames a second, and moves it
 # 240 px up and right over 6 s); the screenshot is taken about 40 s later. Without septa the

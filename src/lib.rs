@@ -23,7 +23,7 @@
 //! | module | what it holds |
 //! |---|---|
 //! | [`anatomy`] | what a hand is: digits, bones, joints, limits, tendons, moment arms; [`anatomy::HandModel`], its RON form, scaling and mirroring |
-//! | [`skeleton`] | forward kinematics, the tendon-to-torque map, the equilibrium solver, force transitions |
+//! | [`skeleton`] | forward kinematics, the tendon-to-torque map, the equilibrium solver, force transitions, the inverse (joint targets), named poses, thumb opposition |
 //! | [`tissue`] | mass-spring meshes, integrators, incompressibility, and the tissue step's pipeline |
 //! | [`collision`] | prism layers and their trees, detection, resting contacts, separating-plane resolution |
 //! | [`skin`] | the skin surface: built once per model, placed each step over bones and tissue |

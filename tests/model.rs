@@ -118,6 +118,15 @@ fn validation_names_the_field_and_value() {
         expect_err(&m),
         ModelError::DegenerateDirection { .. }
     ));
+
+    // A CMC DOF turns the metacarpal, so it must carry every phalanx (segment 0).
+    let mut m = base.clone();
+    m.digits[0].dofs[0].segment = 1;
+    let e = expect_err(&m);
+    assert!(
+        matches!(&e, ModelError::BadStructure { field, .. } if field == "digits[0] (thumb).dofs[0] (CMC).segment"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -241,6 +250,40 @@ fn flexion_moves_fingertips_palmar_and_abduction_moves_them_ulnar() {
     assert!(
         tip(&a).z > rest.z + 0.005,
         "abduction must move the tip towards +Z"
+    );
+}
+
+#[test]
+fn the_thumb_cmc_turns_the_metacarpal_across_the_palm_and_away_from_it() {
+    // CMC flexion moves the thumb tip ulnar (+Z) in the palm's plane; palmar abduction moves
+    // it palmar (−Y), away from the palm; both move the metacarpal, whose base stays put.
+    let m = HandModel::generic();
+    let layout = bone_layout(&m);
+    let bone = |id: BoneId| layout.iter().position(|&b| b == id).unwrap();
+    let thumb = m.digit(Digit::Thumb);
+    let tip = |angles: &AngleTable| {
+        let p = poses(&m, angles);
+        let distal = p[bone(BoneId::Phalanx(Digit::Thumb, 1))];
+        (
+            distal.transform_point(glam::DVec3::X * thumb.phalanges[1].length),
+            p[bone(BoneId::Metacarpal(Digit::Thumb))].translation,
+        )
+    };
+    let (rest, base) = tip(&AngleTable::default());
+    let mut a = AngleTable::default();
+    a[0][DofKind::CmcFlexion.index()] = 0.3;
+    let (flexed, flexed_base) = tip(&a);
+    assert!(flexed.z > rest.z + 0.02, "CMC flexion: {rest} → {flexed}");
+    assert!(
+        flexed_base.distance(base) < 1e-12,
+        "the CMC turns about the base"
+    );
+    let mut a = AngleTable::default();
+    a[0][DofKind::CmcAbduction.index()] = 0.3;
+    let (abducted, _) = tip(&a);
+    assert!(
+        abducted.y < rest.y - 0.02,
+        "CMC abduction: {rest} → {abducted}"
     );
 }
 

@@ -83,3 +83,39 @@ fn a_thumb_without_its_cmc_cannot_reach_the_little_finger() {
     );
     assert!(found.gap > KAPANDJI_GAP);
 }
+
+#[test]
+fn a_bad_gap_or_grip_is_refused_naming_it() {
+    use bevy_hand::skeleton::{OppositionGoal, OppositionSite, TargetError, opposition_at};
+    let model = HandModel::generic();
+    for gap in [-1e-3, f64::NAN, f64::INFINITY] {
+        let goal = OppositionGoal {
+            gap,
+            site: OppositionSite::Pad,
+            ..OppositionGoal::pad(Digit::Index)
+        };
+        assert!(opposition_at(&model, &goal).is_none(), "gap {gap}");
+    }
+    assert!(
+        opposition(&model, Digit::Thumb).is_none(),
+        "the thumb opposes no thumb"
+    );
+    let found = opposition(&model, Digit::Middle).unwrap();
+    for grip in [-1.0, f64::NAN] {
+        let err = found
+            .grip_forces(&model, grip, &SolverOptions::default())
+            .unwrap_err();
+        assert!(matches!(err, TargetError::BadGrip { .. }), "{err}");
+        assert!(err.to_string().contains("grip"), "{err}");
+    }
+    // A grip the inverse can hold: every force finite and pulling.
+    let held = found
+        .grip_forces(&model, 2.0, &SolverOptions::default())
+        .unwrap();
+    assert!(
+        held.forces
+            .iter()
+            .flatten()
+            .all(|f| f.is_finite() && *f >= 0.0)
+    );
+}

@@ -1,5 +1,7 @@
 //! The bone structure: forward kinematics, the tendon-to-torque map, the quasi-static
-//! equilibrium solver and force transitions (paper §2). Plain Rust, no ECS.
+//! equilibrium solver and force transitions (paper §2); the inverse (joint angles in, tendon
+//! forces out), named poses, and thumb opposition (the pad-to-pad pose of a pinch and the
+//! forces of its grip). Plain Rust, no ECS.
 
 mod contact_load;
 mod equilibrium;
