@@ -288,3 +288,46 @@ fn targets_moved_to_over_a_transition_pass_halfway_at_half_time() {
     }
     assert_eq!(sim.targets(), Some(&targets));
 }
+
+#[test]
+fn no_tendon_is_asked_more_than_its_maximum_force() {
+    // Targets held against a load far past what the muscles can: 3 N·m pushing the index
+    // PIP back, stiff as a rigid object behind the pulp. The forces stop at F_max, the pose
+    // gives, and the residual says by how much.
+    use bevy_hand::skeleton::DigitLoad;
+    let model = HandModel::generic();
+    let options = SolverOptions::default();
+    let mut targets = TargetAngles::default();
+    targets
+        .set(Digit::Index, DofKind::McpFlexion, Some(0.5))
+        .set(Digit::Index, DofKind::Pip, Some(0.8))
+        .set(Digit::Index, DofKind::Dip, Some(0.3));
+    let mut load = DigitLoad {
+        torque: [0.0, 0.0, -3.0, 0.0],
+        contacts: 1,
+        at: [0.5, 0.0, 0.8, 0.3],
+        ..Default::default()
+    };
+    load.stiffness[2][2] = 50.0;
+    let mut loads = vec![DigitLoad::default(); 5];
+    loads[Digit::Index.index()] = load;
+    let held = forces_for_targets(&model, &targets, &loads, &AngleTable::default(), &options);
+    let index = model.digit(Digit::Index);
+    let mut at_max = 0;
+    for t in &index.tendons {
+        let f = held.forces[Digit::Index.index()][t.kind.index()];
+        let cap = t.max_force.unwrap();
+        println!("{:?}: {f:.2} N of {cap} N", t.kind);
+        assert!(
+            f.is_finite() && f >= 0.0 && f <= cap * (1.0 + 1e-12),
+            "{:?}: {f} N",
+            t.kind
+        );
+        if f >= cap * (1.0 - 1e-9) {
+            at_max += 1;
+        }
+    }
+    println!("predicted residual {:.3} rad", held.predicted_residual);
+    assert!(at_max >= 1, "some muscle is at its maximum");
+    assert!(held.predicted_residual > 0.01, "the pose gives and says so");
+}

@@ -93,8 +93,8 @@ pub struct TendonModel {
     pub moment_arms: Vec<MomentArm>,
     /// The most its muscle pulls with (N). The inverse
     /// ([`forces_for_targets`](crate::skeleton::forces_for_targets)) spends effort as
-    /// Σ (f / F_max)²; a tendon without one weighs as one of 1 N, so a model without any is
-    /// Σ f².
+    /// Σ (f / F_max)² and never asks more than this; a tendon without one weighs as one of
+    /// 1 N and has no cap, so a model without any is Σ f², unbounded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_force: Option<f64>,
 }

@@ -1,4 +1,5 @@
-//! Joint angles in, tendon forces out: the least-effort non-negative tendon forces whose
+//! Joint angles in, tendon forces out: the least-effort tendon forces, each between zero and
+//! its muscle's maximum, whose
 //! equilibrium stands at target joint angles (issue 14's inverse; animation, motion capture
 //! and hand tracking give angles, not forces).
 //!
@@ -9,7 +10,7 @@
 //! limit. The forces solve the bound-constrained convex quadratic
 //!
 //! ```text
-//! min_f  ρ Σⱼ ((R f − b)ⱼ / kⱼ)²  +  Σₜ (fₜ / Fₜ)²     subject to  f ≥ 0,
+//! min_f  ρ Σⱼ ((R f − b)ⱼ / kⱼ)²  +  Σₜ (fₜ / Fₜ)²     subject to  0 ≤ f ≤ F_max,
 //! ```
 //!
 //! where dividing by the joint stiffness `kⱼ` makes each residual an angle (rad), `Fₜ` is the
@@ -19,10 +20,12 @@
 //! `ρ` makes a residual of 1e-5 rad cost as much as 1 % of a maximum force: where a target
 //! is reachable the forces reach it to far less than that and are the least effort among those
 //! that do; where it is not, they come as near as the tendons can and the residual says how
-//! far off. Untargeted DOFs are left to the
-//! equilibrium. Each digit is a problem of at most seven unknowns, solved by a primal
-//! active-set method on stack-allocated matrices: exact in finitely many steps, no
-//! allocation.
+//! far off. No tendon is asked more than its `max_force` (a tendon without one has no cap):
+//! a target inside an object, whose contact stiffness the load carries, would otherwise be
+//! paid for with any force at all (361 N of FPL for a pinch posed 1 mm into a cube, eleventh
+//! session). Untargeted DOFs are left to the equilibrium. Each digit is a problem of at most
+//! ten unknowns, solved by a primal active-set method with both bounds on stack-allocated
+//! matrices: exact in finitely many steps, no allocation.
 
 use bevy_reflect::Reflect;
 use nalgebra::{SMatrix, SVector};
@@ -316,11 +319,16 @@ fn digit_forces(
         }
     }
     let has = |t: usize| digit.tendons.iter().any(|x| x.kind.index() == t);
-    // Effort weights 1/F_max² (1/N²).
+    // Effort weights 1/F_max² (1/N²), and F_max as the most a tendon may be asked (none
+    // without one).
     let mut effort = [1.0; T];
+    let mut upper = VecT::repeat(f64::INFINITY);
     for tendon in &digit.tendons {
         let f_max = tendon.max_force.unwrap_or(1.0);
         effort[tendon.kind.index()] = 1.0 / (f_max * f_max);
+        if let Some(cap) = tendon.max_force {
+            upper[tendon.kind.index()] = cap;
+        }
     }
     // The one-sided rows count only while violated: decide which, solve, repeat.
     let mut counted = [false; MAX_DOFS];
@@ -331,7 +339,7 @@ fn digit_forces(
     let mut steps = 0;
     for _ in 0..=MAX_DOFS {
         let (h, c) = normal_equations(&arms, &scaled_need, &counted, (n, &effort), &has);
-        let (solved, s) = nonnegative_quadratic(&h, &c, &has);
+        let (solved, s) = bounded_quadratic(&h, &c, &upper, &has);
         f = solved;
         steps += s;
         let mut changed = false;
@@ -398,54 +406,90 @@ fn normal_equations(
     (h, c)
 }
 
-/// Minimises `½ fᵀHf − cᵀf` subject to `f ≥ 0` (H symmetric positive definite) by the primal
-/// active-set method: start at zero, solve on the free tendons, step back to the first bound
-/// a free force would cross, free the bound tendon whose multiplier is most negative. Returns
-/// the minimiser and the number of steps.
-fn nonnegative_quadratic(h: &MatT, c: &VecT, has: &impl Fn(usize) -> bool) -> (VecT, usize) {
+/// Where a tendon's force stands in the active-set method.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Bound {
+    /// Slack at zero: tendons only pull.
+    Zero,
+    /// Between its bounds.
+    Free,
+    /// At its muscle's maximum force.
+    Max,
+}
+
+/// Minimises `½ fᵀHf − cᵀf` subject to `0 ≤ f ≤ upper` (H symmetric positive definite) by
+/// the primal active-set method: start at zero, solve on the free tendons with the bound ones
+/// held at their bounds, step back to the first bound a free force would cross, free the
+/// bound tendon whose multiplier is most negative. Returns the minimiser and the number of
+/// steps.
+fn bounded_quadratic(
+    h: &MatT,
+    c: &VecT,
+    upper: &VecT,
+    has: &impl Fn(usize) -> bool,
+) -> (VecT, usize) {
     let mut f = VecT::zeros();
-    let mut free = [false; T];
+    let mut state = [Bound::Zero; T];
     let mut steps = 0;
     while steps < MAX_ACTIVE_SET_STEPS {
         steps += 1;
-        // Stationary point on the free set, the bound forces at zero.
+        // Stationary point on the free set, the bound forces where they are.
         let mut hr = MatT::identity();
         let mut cr = VecT::zeros();
-        for s in (0..T).filter(|&s| free[s]) {
+        for s in (0..T).filter(|&s| state[s] == Bound::Free) {
             cr[s] = c[s];
-            for t in (0..T).filter(|&t| free[t]) {
-                hr[(s, t)] = h[(s, t)];
+            for t in 0..T {
+                match state[t] {
+                    Bound::Free => hr[(s, t)] = h[(s, t)],
+                    Bound::Max => cr[s] -= h[(s, t)] * upper[t],
+                    Bound::Zero => {}
+                }
             }
         }
         let Some(chol) = hr.cholesky() else {
             break;
         };
-        let target = chol.solve(&cr);
-        // Walk from f towards it until a free force would turn negative.
+        let mut target = chol.solve(&cr);
+        for t in (0..T).filter(|&t| state[t] != Bound::Free) {
+            target[t] = f[t];
+        }
+        // Walk from f towards it until a free force would leave [0, upper].
         let mut alpha: f64 = 1.0;
         let mut blocking = None;
-        for s in (0..T).filter(|&s| free[s]) {
+        for s in (0..T).filter(|&s| state[s] == Bound::Free) {
             if target[s] < 0.0 {
                 let reach = f[s] / (f[s] - target[s]);
                 if reach < alpha {
                     alpha = reach;
-                    blocking = Some(s);
+                    blocking = Some((s, Bound::Zero));
+                }
+            } else if target[s] > upper[s] {
+                let reach = (upper[s] - f[s]) / (target[s] - f[s]);
+                if reach < alpha {
+                    alpha = reach;
+                    blocking = Some((s, Bound::Max));
                 }
             }
         }
         f += (target - f) * alpha;
-        if let Some(s) = blocking {
-            f[s] = 0.0;
-            free[s] = false;
+        if let Some((s, bound)) = blocking {
+            f[s] = if bound == Bound::Zero { 0.0 } else { upper[s] };
+            state[s] = bound;
             continue;
         }
         // At the free set's optimum: a bound tendon whose gradient points inside frees.
         let gradient = h * f - c;
+        let tolerance = |t: usize| 1e-12 * (1.0 + c[t].abs());
         let entering = (0..T)
-            .filter(|&t| has(t) && !free[t] && gradient[t] < -1e-12 * (1.0 + c[t].abs()))
-            .min_by(|&a, &b| gradient[a].total_cmp(&gradient[b]));
+            .filter(|&t| has(t))
+            .filter_map(|t| match state[t] {
+                Bound::Zero if gradient[t] < -tolerance(t) => Some((t, -gradient[t])),
+                Bound::Max if gradient[t] > tolerance(t) => Some((t, gradient[t])),
+                _ => None,
+            })
+            .max_by(|a, b| a.1.total_cmp(&b.1));
         match entering {
-            Some(t) => free[t] = true,
+            Some((t, _)) => state[t] = Bound::Free,
             None => break,
         }
     }
