@@ -52,6 +52,10 @@ fn stages(c: &mut Criterion) {
     let mut group = c.benchmark_group("stage");
     group.sample_size(30);
     let mut sim = held_fist(Some(&TissueConfig::default()), Some(2000));
+    // The held poses, taken before the equilibrium bench overwrites them with its unloaded
+    // solve (whose thumb, without the tissue's push, stands 0.35° off the held one: the
+    // tissue then timed a step with a moving bone, 126 µs, eleventh session).
+    let (poses, previous) = (sim.poses.clone(), sim.previous.clone());
     let forces = Preset::Fist.forces();
     group.bench_function("equilibrium + FK", |b| {
         b.iter(|| {
@@ -61,7 +65,6 @@ fn stages(c: &mut Criterion) {
     });
     // Follow is free: tissue lives in its bone's frame. Collision and deformation are one
     // substepped step; the bench times the step and reports both parts' shares below.
-    let (poses, previous) = (sim.poses.clone(), sim.previous.clone());
     let tissue = sim.tissue.as_mut().unwrap();
     group.bench_function("tissue: collision + deformation (held fist)", |b| {
         b.iter(|| tissue.step(&previous, &poses, DT, &options))

@@ -348,10 +348,12 @@ fn a_hand_at_rest_steps_for_free_until_a_bone_moves() {
     sim.drive.retarget(&Preset::Fist.forces(), 0.3).unwrap();
     let options = TissueStepOptions::default();
     let mut free = 0;
+    let mut held_at_rest = 0;
     for _ in 0..150 {
         let (_, s) = sim.step(0.01, &options);
         if s.collision_substeps == 0 {
             free += 1;
+            held_at_rest = s.held_contacts;
         } else {
             assert_eq!(free, 0, "a step at rest was followed by one with work");
         }
@@ -362,6 +364,9 @@ fn a_hand_at_rest_steps_for_free_until_a_bone_moves() {
         free > 10,
         "the held fist never came to rest: {free} free steps"
     );
+    // At rest nothing is detected anew, but the fist still holds its contacts: say so.
+    println!("held at rest: {held_at_rest} nodes in contact");
+    assert!(held_at_rest > 10, "{held_at_rest} contacts held at rest");
     let before: Vec<_> = tissue(&sim)
         .parts
         .iter()

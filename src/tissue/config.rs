@@ -140,8 +140,11 @@ pub struct TissueStepStats {
     pub nodes_integrated: usize,
     /// Mesh pairs whose boxes overlapped and were tested node by node.
     pub pairs_tested: usize,
-    /// Nodes found inside another mesh.
+    /// Nodes found inside another mesh this step (none in a step at rest).
     pub contacts: usize,
+    /// Nodes held in contact, on another mesh or an object, at the end of the step (a step
+    /// at rest keeps the last step's).
+    pub held_contacts: usize,
     /// Deepest penetration before resolution (m).
     pub max_penetration_before: f64,
     /// Deepest penetration after the whole step (m).

@@ -341,6 +341,7 @@ impl TissueSystem {
         }
         self.object_loads(poses);
         stats.object_contacts = self.collision.objects.iter().map(|o| o.contacts).sum();
+        stats.held_contacts = self.held_contacts();
         stats.max_contact_force = self
             .parts
             .iter()
@@ -377,6 +378,14 @@ impl TissueSystem {
             && self.parts.iter().all(|p| p.sleeping)
     }
 
+    /// Nodes held in contact now, over every mesh.
+    fn held_contacts(&self) -> usize {
+        self.parts
+            .iter()
+            .map(|p| p.constraints.iter().filter(|c| c.is_contact()).count())
+            .sum()
+    }
+
     /// The statistics of a step [`at_rest`](Self::at_rest): no collision pass ran, so no
     /// substep; the meshes as the last step left them, and so the loads on the objects.
     fn rest_stats(&mut self, poses: &[BonePose]) -> TissueStepStats {
@@ -387,6 +396,7 @@ impl TissueSystem {
         self.object_loads(poses);
         TissueStepStats {
             object_contacts: self.collision.objects.iter().map(|o| o.contacts).sum(),
+            held_contacts: self.held_contacts(),
             max_contact_force: self
                 .parts
                 .iter()

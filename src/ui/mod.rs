@@ -226,10 +226,11 @@ fn panel(
                 ));
                 let t = &stats.tissue;
                 ui.label(format!(
-                    "tissue: {} nodes integrated, {} pairs, {} contacts, penetration {:.3} -> {:.3} mm, volume error {:.1e}, substeps {}×{}",
+                    "tissue: {} nodes integrated, {} pairs, {} new contacts, {} held, penetration {:.3} -> {:.3} mm, volume error {:.1e}, substeps {}×{}",
                     t.nodes_integrated,
                     t.pairs_tested,
                     t.contacts,
+                    t.held_contacts,
                     t.max_penetration_before * 1e3,
                     t.max_penetration_after * 1e3,
                     t.max_volume_error,
