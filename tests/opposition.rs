@@ -119,3 +119,67 @@ fn a_bad_gap_or_grip_is_refused_naming_it() {
             .all(|f| f.is_finite() && *f >= 0.0)
     );
 }
+
+#[test]
+fn grip_forces_hold_the_pose_against_exactly_the_grip() {
+    // The forces of a 2 N grip, with each pad pushed back by 2 N along its normal (the load
+    // an object would give, Jᵀf), stand exactly at the pose; with nothing to push on they
+    // drive past it, each pad towards the other.
+    use bevy_hand::skeleton::{DigitLoad, digit_kinematics, solve_loaded_hand};
+    let model = HandModel::generic();
+    let options = SolverOptions::default();
+    let found = opposition(&model, Digit::Ring).unwrap();
+    let grip = 2.0;
+    let forces = found.grip_forces(&model, grip, &options).unwrap().forces;
+    let mut loads = vec![DigitLoad::default(); 5];
+    for (digit, point, normal) in [
+        (Digit::Thumb, found.thumb_point, found.thumb_normal),
+        (Digit::Ring, found.finger_point, found.finger_normal),
+    ] {
+        let d = model.digit(digit);
+        let a = digit_angles(d, &found.angles);
+        let k = digit_kinematics(d, &a);
+        let load = &mut loads[digit.index()];
+        load.at = a;
+        for j in 0..d.dofs.len() {
+            load.torque[j] = k.axes[j].cross(point - k.pivots[j]).dot(-normal * grip);
+        }
+    }
+    let held = solve_loaded_hand(&model, &forces, &loads, &found.angles, &options);
+    let free = solve_hand(&model, &forces, &found.angles, &options);
+    let off = |angles: &bevy_hand::skeleton::AngleTable| {
+        [Digit::Thumb, Digit::Ring]
+            .iter()
+            .flat_map(|d| {
+                let (a, b) = (&angles[d.index()], &found.angles[d.index()]);
+                a.iter()
+                    .zip(b)
+                    .map(|(x, y)| (x - y).abs())
+                    .collect::<Vec<_>>()
+            })
+            .fold(0.0, f64::max)
+    };
+    let (pt, _) = pad(
+        model.digit(Digit::Thumb),
+        &digit_angles(model.digit(Digit::Thumb), &free.angles),
+    );
+    let (pr, _) = pad(
+        model.digit(Digit::Ring),
+        &digit_angles(model.digit(Digit::Ring), &free.angles),
+    );
+    let gap_free = (pt - pr).dot(found.finger_normal);
+    println!(
+        "ring pinch, 2 N grip: held {:.2e} rad from the pose; without the push {:.1}° off, the \
+         thumb's pad {:.1} mm along the ring pad's normal (at the pose {:.1} mm)",
+        off(&held.angles),
+        off(&free.angles).to_degrees(),
+        gap_free * 1e3,
+        (found.thumb_point - found.finger_point).dot(found.finger_normal) * 1e3
+    );
+    assert!(
+        held.converged && off(&held.angles) < 1e-6,
+        "held {} rad off",
+        off(&held.angles)
+    );
+    assert!(off(&free.angles) > 0.01, "the grip must push past the pose");
+}
