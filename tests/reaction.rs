@@ -274,8 +274,13 @@ fn flexors(fdp: f64, fds: f64) -> ForceTable {
         forces[digit.index()][TendonKind::Fdp.index()] = fdp;
         forces[digit.index()][TendonKind::Fds.index()] = fds;
     }
-    forces[Digit::Thumb.index()][TendonKind::Fpl.index()] = 1.0;
-    forces[Digit::Thumb.index()][TendonKind::Epl.index()] = 0.2;
+    // The grasp scenarios' thumb: CMC held at 0, MCP and IP 0.16 rad (the inverse's forces;
+    // FPL 1 N alone flexes the CMC 3° into the index, which then never rests).
+    let thumb = &mut forces[Digit::Thumb.index()];
+    thumb[TendonKind::Fpl.index()] = 1.1242;
+    thumb[TendonKind::Epl.index()] = 0.5116;
+    thumb[TendonKind::Epb.index()] = 0.3747;
+    thumb[TendonKind::Apl.index()] = 0.1434;
     forces
 }
 

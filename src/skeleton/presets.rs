@@ -117,8 +117,12 @@ impl Preset {
                     set(d, Fdp, 3.0);
                     set(d, Fds, 2.0);
                 }
-                set(Digit::Thumb, Fpl, 1.0);
-                set(Digit::Thumb, Epl, 0.2);
+                // The thumb at CMC 0°, MCP and IP 0.16 rad (the inverse's forces): FPL 1 N
+                // alone flexes the CMC 3° and its pulp sets the index jiggling in a held wrap.
+                set(Digit::Thumb, Fpl, 1.1242);
+                set(Digit::Thumb, Epl, 0.5116);
+                set(Digit::Thumb, Epb, 0.3747);
+                set(Digit::Thumb, Apl, 0.1434);
             }
         }
         t
