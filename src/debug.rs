@@ -2,8 +2,9 @@
 
 use bevy::prelude::*;
 
-use crate::plugin::{Bone, Hand, HandRig, JointAngles, Phalanx};
-use crate::skeleton::{local_axis, pose_of};
+use crate::anatomy::JointKind;
+use crate::plugin::{Bone, Hand, HandRig, JointAngles};
+use crate::skeleton::{BoneId, local_axis, pose_of};
 
 /// What [`HandDebugPlugin`] draws.
 #[derive(Resource, Clone, Debug, PartialEq, Reflect)]
@@ -57,23 +58,31 @@ impl Plugin for HandDebugPlugin {
 fn draw_joints(
     settings: Res<HandGizmos>,
     hands: Query<(&Hand, &JointAngles)>,
-    bones: Query<(&Bone, &Phalanx, &GlobalTransform)>,
+    bones: Query<(&Bone, &GlobalTransform)>,
     mut gizmos: Gizmos,
 ) {
     if !settings.joints && !settings.torques {
         return;
     }
-    for (bone, phalanx, global) in &bones {
+    for (bone, global) in &bones {
         let Ok((hand, angles)) = hands.get(bone.hand) else {
             continue;
         };
-        let digit = hand.model.digit(phalanx.digit);
-        let row = phalanx.digit.index();
-        let radius = digit.phalanges[phalanx.segment].radius as f32;
-        // The thumb's CMC turns the metacarpal, which is no phalanx: it is not drawn here.
-        let at_this_joint = |d: &&crate::anatomy::DofModel| {
-            d.segment == phalanx.segment && d.kind.joint() == crate::anatomy::JointKind::Phalangeal
+        // A bone's origin is its proximal joint: a phalanx's MCP or IP, the thumb
+        // metacarpal's CMC.
+        let (digit_id, joint, segment) = match bone.id {
+            BoneId::Phalanx(d, s) => (d, JointKind::Phalangeal, s),
+            BoneId::Metacarpal(d) => (d, JointKind::Cmc, 0),
+            BoneId::Fixed(_) => continue,
         };
+        let digit = hand.model.digit(digit_id);
+        let row = digit_id.index();
+        let radius = match joint {
+            JointKind::Cmc => digit.metacarpal.radius,
+            JointKind::Phalangeal => digit.phalanges[segment].radius,
+        } as f32;
+        let at_this_joint =
+            |d: &&crate::anatomy::DofModel| d.kind.joint() == joint && d.segment == segment;
         for dof in digit.dofs.iter().filter(at_this_joint) {
             let k = dof.kind.index();
             let at_limit = angles.limit_torque[row][k] != 0.0;
@@ -91,7 +100,8 @@ fn draw_joints(
             }
             if settings.torques {
                 // The axis in the bone's own frame equals the axis before the rotation, since a
-                // rotation leaves its own axis fixed.
+                // rotation leaves its own axis fixed (exact for a joint's last DOF: MCP
+                // flexion, CMC abduction; the other is drawn in the bone's frame too).
                 let axis = global.rotation() * local_axis(dof.kind.axis()).as_vec3();
                 let torque = angles.drive_torque[row][k] as f32;
                 let tip = global.translation() + axis * torque * settings.torque_scale;
