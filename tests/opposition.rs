@@ -131,6 +131,8 @@ fn grip_forces_hold_the_pose_against_exactly_the_grip() {
     let found = opposition(&model, Digit::Ring).unwrap();
     let grip = 2.0;
     let forces = found.grip_forces(&model, grip, &options).unwrap().forces;
+    // The push written out as Jᵀf here, not through `DigitLoad::add_point_force` (which
+    // `grip_forces` uses), so the test checks the library against the definition.
     let mut loads = vec![DigitLoad::default(); 5];
     for (digit, point, normal) in [
         (Digit::Thumb, found.thumb_point, found.thumb_normal),
@@ -182,4 +184,48 @@ fn grip_forces_hold_the_pose_against_exactly_the_grip() {
         off(&held.angles)
     );
     assert!(off(&free.angles) > 0.01, "the grip must push past the pose");
+}
+
+#[test]
+fn a_lateral_grip_asks_nothing_of_the_flexions_beyond_the_push() {
+    // The lateral pinch pushes the index's middle phalanx along its flexion axes (radially):
+    // the tendons' torque at the PIP and DIP is the same with and without the grip, and only
+    // the MCP abduction takes a share.
+    use bevy_hand::skeleton::{OppositionGoal, OppositionSite, opposition_at};
+    let model = HandModel::generic();
+    let options = SolverOptions::default();
+    let goal = OppositionGoal {
+        site: OppositionSite::RadialSide,
+        gap: 0.02,
+        ..OppositionGoal::pad(Digit::Index)
+    };
+    let found = opposition_at(&model, &goal).unwrap();
+    let index = model.digit(Digit::Index);
+    let dip = index.dof_index(DofKind::Dip).unwrap();
+    let pip = index.dof_index(DofKind::Pip).unwrap();
+    let abd = index.dof_index(DofKind::McpAbduction).unwrap();
+    let torque_at = |grip: f64, j: usize| {
+        let f = found.grip_forces(&model, grip, &options).unwrap().forces;
+        index
+            .tendons
+            .iter()
+            .map(|t| f[Digit::Index.index()][t.kind.index()] * t.moment_arms[j].r0)
+            .sum::<f64>()
+    };
+    let (dip0, dip2) = (torque_at(0.0, dip), torque_at(2.0, dip));
+    let (pip0, pip2) = (torque_at(0.0, pip), torque_at(2.0, pip));
+    let (abd0, abd2) = (torque_at(0.0, abd), torque_at(2.0, abd));
+    println!(
+        "lateral pinch, index tendon torque for a 2 N grip: DIP {dip0:.4} -> {dip2:.4}, PIP \
+         {pip0:.4} -> {pip2:.4}, MCP abduction {abd0:.4} -> {abd2:.4} N·m"
+    );
+    assert!(
+        (dip2 - dip0).abs() < 1e-6,
+        "the DIP carries none of the push"
+    );
+    assert!((pip2 - pip0).abs() < 1e-6, "nor the PIP");
+    // Little of it: the finger is flexed about 70° at the MCP, so the lever from the MCP to
+    // the middle phalanx lies nearly along the abduction axis (dorsal–palmar), and the rest of
+    // the push twists the finger about its own length, which no DOF has.
+    assert!((abd2 - abd0).abs() > 1e-3, "the MCP abduction carries some");
 }

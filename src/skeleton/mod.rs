@@ -25,7 +25,7 @@ pub use kinematics::{
     pose_of,
 };
 pub use opposition::{
-    Opposition, OppositionGoal, OppositionSite, opposition, opposition_at, pad, site,
+    Opposition, OppositionGoal, OppositionSite, opposition, opposition_at, pad, site, site_segment,
 };
 pub use poses::{NamedPose, PoseError, PoseLibrary};
 pub use presets::Preset;

@@ -47,35 +47,38 @@ pub fn pad(model: &DigitModel, angles: &[f64; MAX_DOFS]) -> (DVec3, DVec3) {
     site(model, angles, OppositionSite::Pad)
 }
 
+/// The phalanx (index into [`DigitModel::phalanges`]) a site lies on: the distal one for the
+/// pad, the middle one (or the proximal, for a digit without one) for the radial side.
+pub fn site_segment(model: &DigitModel, site: OppositionSite) -> usize {
+    let last = model.phalanges.len().saturating_sub(1);
+    match site {
+        OppositionSite::Pad => last,
+        OppositionSite::RadialSide => 1.min(last),
+    }
+}
+
 /// A site's surface point (m) and outward normal (unit) at `angles` (rad), right-hand frame.
 /// The radial side of a digit without a middle phalanx is its proximal one's.
 pub fn site(model: &DigitModel, angles: &[f64; MAX_DOFS], site: OppositionSite) -> (DVec3, DVec3) {
     let k = digit_kinematics(model, angles);
-    let last = k.bone_count - 1;
-    match site {
-        OppositionSite::Pad => {
-            let bone = k.bones[last];
-            let seg = &model.phalanges[last - 1];
-            let point = bone.transform_point(DVec3::new(
-                PAD_ALONG * seg.length,
-                -PAD_DEPTH * seg.radius,
-                0.0,
-            ));
-            (point, bone.rotation * DVec3::NEG_Y)
-        }
-        OppositionSite::RadialSide => {
-            // The middle pulp's radial flank: its centre 0.9 radii palmar, 1.35 radii wide.
-            let s = 1.min(model.phalanges.len() - 1);
-            let bone = k.bones[1 + s];
-            let seg = &model.phalanges[s];
-            let point = bone.transform_point(DVec3::new(
+    let s = site_segment(model, site);
+    let (bone, seg) = (k.bones[1 + s], &model.phalanges[s]);
+    let (local, normal) = match site {
+        OppositionSite::Pad => (
+            DVec3::new(PAD_ALONG * seg.length, -PAD_DEPTH * seg.radius, 0.0),
+            DVec3::NEG_Y,
+        ),
+        // The middle pulp's radial flank: its centre 0.9 radii palmar, 1.35 radii wide.
+        OppositionSite::RadialSide => (
+            DVec3::new(
                 0.5 * seg.length,
                 -0.9 * seg.radius,
                 -SIDE_DEPTH * seg.radius,
-            ));
-            (point, bone.rotation * DVec3::NEG_Z)
-        }
-    }
+            ),
+            DVec3::NEG_Z,
+        ),
+    };
+    (bone.transform_point(local), bone.rotation * normal)
 }
 
 /// The result of [`opposition`] and [`opposition_at`].
@@ -331,33 +334,47 @@ impl Opposition {
         }
         let mut targets = TargetAngles::default();
         let mut loads = vec![DigitLoad::default(); model.digits.len()];
-        for (digit, point, normal) in [
-            (Digit::Thumb, self.thumb_point, self.thumb_normal),
-            (self.finger, self.finger_point, self.finger_normal),
+        for (digit, at, point, normal) in [
+            (
+                Digit::Thumb,
+                OppositionSite::Pad,
+                self.thumb_point,
+                self.thumb_normal,
+            ),
+            (
+                self.finger,
+                self.site,
+                self.finger_point,
+                self.finger_normal,
+            ),
         ] {
-            let Some(row) = model.digits.iter().position(|d| d.digit == digit) else {
+            let Some(d) = model.digits.iter().find(|d| d.digit == digit) else {
                 continue;
             };
-            let d = &model.digits[row];
             let angles = digit_angles(d, &self.angles);
-            for dof in &d.dofs {
+            let mut segments = [usize::MAX; MAX_DOFS];
+            for (slot, dof) in segments.iter_mut().zip(&d.dofs) {
+                *slot = dof.segment;
                 targets.set(
                     digit,
                     dof.kind,
                     Some(self.angles[digit.index()][dof.kind.index()]),
                 );
             }
-            // Every DOF of the digit carries the distal pad and the middle phalanx's side.
-            let k = digit_kinematics(d, &angles);
-            let push = -normal * grip;
             let Some(load) = loads.get_mut(digit.index()) else {
                 continue;
             };
             load.at = angles;
-            for j in 0..d.dofs.len().min(MAX_DOFS) {
-                load.torque[j] = k.axes[j].cross(point - k.pivots[j]).dot(push);
-            }
-            load.force = push;
+            // Only the joints proximal to the site's phalanx carry its push (a radial-side
+            // pinch puts none on the DIP).
+            load.add_point_force(
+                &digit_kinematics(d, &angles),
+                &segments,
+                (site_segment(d, at), None),
+                point,
+                -normal * grip,
+                0.0,
+            );
         }
         Ok(forces_for_targets(
             model,
