@@ -3,6 +3,8 @@
 //! [`HandPlugin`] runs one simulation step per fixed tick as ordered [`HandSystems`] phases.
 
 mod asset;
+#[cfg(feature = "avian")]
+pub mod avian;
 mod clock;
 mod components;
 mod contacts;
@@ -229,6 +231,30 @@ impl Plugin for HandPlugin {
         )
         .add_systems(PreUpdate, rig::rebuild_changed_hands)
         .add_observer(rig::on_hand_inserted);
+
+        #[cfg(feature = "avian")]
+        {
+            use avian3d::prelude::PhysicsSystems;
+            app.init_resource::<avian::HandAvianSettings>()
+                .register_type::<avian::HandAvianSettings>()
+                .register_type::<avian::FromAvianCollider>()
+                .register_type::<avian::BoneCollider>()
+                .add_systems(
+                    PreUpdate,
+                    (avian::colliders_to_objects, avian::bone_colliders)
+                        .after(rig::rebuild_changed_hands),
+                )
+                .add_systems(
+                    self.schedule,
+                    avian::bodies_to_global_transforms
+                        .before(objects::sync_objects)
+                        .in_set(HandSystems::Equilibrium),
+                )
+                .add_systems(
+                    FixedPostUpdate,
+                    avian::apply_hand_loads.in_set(PhysicsSystems::First),
+                );
+        }
 
         #[cfg(feature = "render")]
         app.init_resource::<render::HandView>()

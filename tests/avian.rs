@@ -1,0 +1,326 @@
+//! The hand in an avian3d 0.7 App (feature `avian`): colliders are objects with no component
+//! of ours, the hand's loads move dynamic bodies, and the two clocks keep their own rates.
+#![cfg(feature = "avian")]
+
+use std::time::Duration;
+
+use avian3d::prelude::Friction;
+use avian3d::prelude::*;
+use bevy::prelude::*;
+use bevy::time::TimeUpdateStrategy;
+use bevy_hand::plugin::{HandObject, HandObjectLoad, HandStep};
+use bevy_hand::prelude::*;
+
+/// `MinimalPlugins`, transforms, avian at `physics_hz` and the hand (10 ms), every update
+/// advancing virtual time by `frame`.
+fn avian_app(frame: Duration, physics_hz: f64) -> App {
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        TransformPlugin,
+        bevy::asset::AssetPlugin::default(),
+        PhysicsPlugins::default(),
+        HandPlugin::default(),
+    ))
+    .insert_resource(Time::<Fixed>::from_hz(physics_hz))
+    .insert_resource(TimeUpdateStrategy::ManualDuration(frame));
+    app.finish();
+    app.cleanup();
+    app
+}
+
+#[derive(Resource, Default)]
+struct Steps {
+    hand: u32,
+    physics: u32,
+}
+
+#[test]
+fn a_hand_and_avian_in_one_app_keep_their_own_rates() {
+    let mut app = avian_app(Duration::from_secs_f64(1.0 / 60.0), 50.0);
+    app.init_resource::<Steps>()
+        .add_systems(HandStep, |mut s: ResMut<Steps>| s.hand += 1)
+        .add_systems(FixedPostUpdate, |mut s: ResMut<Steps>| s.physics += 1);
+    app.world_mut()
+        .spawn((Hand::default(), HandTissue::default()));
+    // A ball falling beside the hand, far from it: avian steps it, the hand just sees it.
+    let ball = app
+        .world_mut()
+        .spawn((
+            RigidBody::Dynamic,
+            Collider::sphere(0.02),
+            Transform::from_xyz(0.0, 1.0, 0.5),
+        ))
+        .id();
+    for _ in 0..60 {
+        app.update();
+    }
+    let steps = app.world().resource::<Steps>();
+    let fallen = 1.0 - app.world().get::<Position>(ball).unwrap().y;
+    println!(
+        "1 s of frames at 60 Hz: {} hand steps (10 ms), {} avian steps (50 Hz); the ball fell {fallen:.3} m",
+        steps.hand, steps.physics
+    );
+    // The first update advances no time: 59 frames of virtual time.
+    let elapsed = app.world().resource::<Time<Virtual>>().elapsed_secs_f64();
+    let (hand, physics) = ((elapsed / 0.01) as u32, (elapsed * 50.0) as u32);
+    println!("{elapsed:.4} s of virtual time: {hand} hand steps and {physics} avian steps due");
+    assert!(steps.hand.abs_diff(hand) <= 1, "hand steps {}", steps.hand);
+    assert!(
+        steps.physics.abs_diff(physics) <= 1,
+        "avian steps {}",
+        steps.physics
+    );
+    // ½ g t² = 4.9 m in 1 s, less the first frame's wait: avian really stepped it.
+    assert!((4.0..5.0).contains(&fallen), "fell {fallen} m");
+    assert!(
+        app.world().get::<HandObject>(ball).is_some(),
+        "the collider became a hand object with no component of ours"
+    );
+}
+
+/// The power grasp's tendon forces (`assets/scenarios/objects/power_grasp_ball.ron`) times
+/// `scale`.
+fn power_grasp(scale: f64) -> TendonForces {
+    let mut f = TendonForces::default()
+        .with(Digit::Thumb, TendonKind::Fpl, 1.1242 * scale)
+        .with(Digit::Thumb, TendonKind::Epl, 0.5116 * scale)
+        .with(Digit::Thumb, TendonKind::Epb, 0.3747 * scale)
+        .with(Digit::Thumb, TendonKind::Apl, 0.1434 * scale);
+    for d in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little] {
+        f = f
+            .with(d, TendonKind::Ext, 0.5 * scale)
+            .with(d, TendonKind::Fdp, 3.0 * scale)
+            .with(d, TendonKind::Fds, 2.0 * scale);
+    }
+    f.with_transition(0.4)
+}
+
+/// The ball's centre in the hand frame (m).
+fn in_hand_frame(app: &App, hand: Entity, ball: Entity) -> Vec3 {
+    let hand = app.world().get::<GlobalTransform>(hand).unwrap();
+    let ball = app.world().get::<Position>(ball).unwrap().0;
+    hand.affine().inverse().transform_point3(ball)
+}
+
+/// How much firmer than the fixed-ball scenario's grasp the palm-down hold is.
+const GRASP_SCALE: f64 = 4.0;
+
+#[test]
+#[ignore = "open (issue 13): this grasp does not enclose the ball (the fingers close beside it, above its equator) and it falls out"]
+fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
+    let mut app = avian_app(Duration::from_millis(10), 100.0);
+    // Identity: the palm (hand frame −Y) faces down, along avian's gravity.
+    let hand = app
+        .world_mut()
+        .spawn((
+            Hand::default(),
+            HandTissue::default(),
+            power_grasp(GRASP_SCALE),
+        ))
+        .id();
+    let ball = app
+        .world_mut()
+        .spawn((
+            RigidBody::Kinematic,
+            Collider::sphere(0.03),
+            Mass(0.1),
+            Friction::new(0.8),
+            Transform::from_xyz(0.08, -0.055, 0.005),
+        ))
+        .id();
+    // The fingers close on the ball held still, then it is let go.
+    for _ in 0..60 {
+        app.update();
+    }
+    app.world_mut().entity_mut(ball).insert(RigidBody::Dynamic);
+    let start = in_hand_frame(&app, hand, ball);
+    let (mut worst, mut load) = (0.0f32, Vec3::ZERO);
+    for _ in 0..200 {
+        app.update();
+        let slip = in_hand_frame(&app, hand, ball).distance(start);
+        worst = worst.max(slip);
+        load = app
+            .world()
+            .get::<HandObjectLoad>(ball)
+            .map_or(Vec3::ZERO, |l| l.force);
+    }
+    let now = in_hand_frame(&app, hand, ball);
+    println!(
+        "palm-down hold of a 100 g ball for 2 s: worst slip {:.2} mm, at the end {:?} mm from the start; hand's force on it {load:?} N (its weight 0.981 N)",
+        worst * 1e3,
+        (now - start) * 1e3
+    );
+    assert!(now.is_finite(), "the ball's pose stayed finite");
+    assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
+}
+
+const TILT: f32 = -0.3;
+
+#[test]
+#[ignore = "open (issue 13): the palm stops the ball, but this cup is too flat and it rolls off"]
+fn a_ball_dropped_into_the_cupped_hand_comes_to_rest_in_it() {
+    let mut app = avian_app(Duration::from_millis(10), 100.0);
+    // Palm up: the hand frame's −Y along the world's +Y.
+    let mut cup = TendonForces::default().with_transition(0.2);
+    for d in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little] {
+        cup = cup
+            .with(d, TendonKind::Ext, 0.5)
+            .with(d, TendonKind::Fdp, 2.0)
+            .with(d, TendonKind::Fds, 1.0);
+    }
+    let hand = app
+        .world_mut()
+        .spawn((
+            Hand::default(),
+            HandTissue::default(),
+            cup,
+            Transform::from_rotation(
+                Quat::from_rotation_x(std::f32::consts::PI) * Quat::from_rotation_z(TILT),
+            ),
+        ))
+        .id();
+    for _ in 0..30 {
+        app.update();
+    }
+    // 10 cm above the palm's centre.
+    let above = app
+        .world()
+        .get::<GlobalTransform>(hand)
+        .unwrap()
+        .transform_point(Vec3::new(0.05, -0.10, 0.0));
+    let ball = app
+        .world_mut()
+        .spawn((
+            RigidBody::Dynamic,
+            Collider::sphere(0.02),
+            Mass(0.05),
+            Friction::new(0.8),
+            Transform::from_translation(above),
+        ))
+        .id();
+    let mut lowest = f32::INFINITY;
+    for _ in 0..200 {
+        app.update();
+        lowest = lowest.min(app.world().get::<Position>(ball).unwrap().y);
+    }
+    let speed = app.world().get::<LinearVelocity>(ball).unwrap().length();
+    let place = in_hand_frame(&app, hand, ball);
+    println!(
+        "40 mm, 50 g ball dropped 10 cm into the cupped hand: after 2 s at {:?} mm in the hand frame, {:.1} mm/s; lowest world y {:.1} mm",
+        place * 1e3,
+        speed * 1e3,
+        lowest * 1e3
+    );
+    assert!(place.is_finite());
+    assert!(speed < 0.01, "still moving at {speed} m/s");
+    // In the hand: over the palm, palmar of it, not fallen through.
+    assert!(
+        place.y < 0.0 && place.y > -0.06,
+        "palmar of the palm: {place:?}"
+    );
+    assert!(
+        place.x > 0.0 && place.x < 0.12,
+        "over the palm or fingers: {place:?}"
+    );
+}
+
+#[test]
+fn a_ball_dropped_10_cm_onto_the_palm_is_stopped_by_its_bones_not_passed_through() {
+    let mut app = avian_app(Duration::from_millis(10), 100.0);
+    // Palm up, open.
+    let hand = app
+        .world_mut()
+        .spawn((
+            Hand::default(),
+            HandTissue::default(),
+            Transform::from_rotation(Quat::from_rotation_x(std::f32::consts::PI)),
+        ))
+        .id();
+    for _ in 0..10 {
+        app.update();
+    }
+    let radius = 0.02;
+    let above = app
+        .world()
+        .get::<GlobalTransform>(hand)
+        .unwrap()
+        .transform_point(Vec3::new(0.04, -0.10, 0.0));
+    let ball = app
+        .world_mut()
+        .spawn((
+            RigidBody::Dynamic,
+            Collider::sphere(radius),
+            Mass(0.05),
+            Transform::from_translation(above),
+        ))
+        .id();
+    // Hand frame: +Y is dorsal, the palm's bones are at about y = 0.
+    let (mut nearest, mut fastest, mut stopped_at) = (f32::INFINITY, 0.0f32, None);
+    for step in 0..40 {
+        app.update();
+        let p = in_hand_frame(&app, hand, ball);
+        let v = app.world().get::<LinearVelocity>(ball).unwrap().length();
+        fastest = fastest.max(v);
+        nearest = nearest.min(-p.y);
+        if stopped_at.is_none() && fastest > 1.0 && v < 0.25 * fastest {
+            stopped_at = Some((step, p));
+        }
+    }
+    println!(
+        "40 mm, 50 g ball dropped 10 cm onto the open palm: {fastest:.2} m/s at impact, stopped at step {:?}; its centre came to {:.1} mm palmar of the hand frame's origin (radius 20 mm)",
+        stopped_at.map(|(s, _)| s),
+        nearest * 1e3
+    );
+    let (_, at) = stopped_at.expect("the ball was stopped");
+    assert!(at.is_finite());
+    // Stopped on the palmar side, by the bones and the clearance over them, not inside them.
+    assert!(
+        nearest > radius,
+        "centre {:.1} mm palmar: the ball went into the palm",
+        nearest * 1e3
+    );
+    assert!(
+        app.world().get::<HandObject>(ball).is_some(),
+        "the falling collider is an object for the hand's tissue"
+    );
+}
+
+#[test]
+fn a_kinematic_avian_ball_raised_into_the_palm_pad_is_pushed_back() {
+    let mut app = avian_app(Duration::from_millis(10), 100.0);
+    let hand = app
+        .world_mut()
+        .spawn((Hand::default(), HandTissue::default()))
+        .id();
+    app.update();
+    let radius = 0.015;
+    // Below the palm (hand frame −Y), rising 50 mm/s: avian moves it by its velocity.
+    let ball = app
+        .world_mut()
+        .spawn((
+            RigidBody::Kinematic,
+            Collider::sphere(radius),
+            LinearVelocity(Vec3::Y * 0.05),
+            Transform::from_xyz(0.05, -0.05, 0.0),
+        ))
+        .id();
+    let mut most = HandObjectLoad::default();
+    for _ in 0..40 {
+        app.update();
+        if let Some(l) = app.world().get::<HandObjectLoad>(ball)
+            && l.force.y < most.force.y
+        {
+            most = *l;
+        }
+    }
+    let y = in_hand_frame(&app, hand, ball).y;
+    println!(
+        "kinematic avian ball raised into the palm (centre now {:.1} mm): most downward load {:?} N from {} nodes",
+        y * 1e3,
+        most.force,
+        most.contacts
+    );
+    assert!(most.contacts > 0, "the tissue rested on the ball");
+    assert!(most.force.y < 0.0, "the palm pushes the ball back down");
+}
