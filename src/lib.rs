@@ -42,6 +42,7 @@
 //! | `debug` | `HandDebugPlugin`: gizmos for joints, torques, tissue, prisms and contacts |
 //! | `egui` | `HandPanelPlugin`: tendon sliders, presets, joint angles, stage timings |
 //! | `viewer` | all of the above plus a window, keyboard and mouse (the `hand` example) |
+//! | `avian` | avian3d 0.7 in the same App: colliders are objects for the hands, bones are kinematic capsules for avian (`plugin::avian`) |
 //!
 //! # Plugins and phases
 //!

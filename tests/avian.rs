@@ -11,6 +11,10 @@ use bevy::time::TimeUpdateStrategy;
 use bevy_hand::plugin::{HandObject, HandObjectLoad, HandStep};
 use bevy_hand::prelude::*;
 
+#[path = "common/grasp_forces.rs"]
+mod grasp_forces;
+use grasp_forces::{cup, power_grasp};
+
 /// `MinimalPlugins`, transforms, avian at `physics_hz` and the hand (10 ms), every update
 /// advancing virtual time by `frame`.
 fn avian_app(frame: Duration, physics_hz: f64) -> App {
@@ -79,23 +83,6 @@ fn a_hand_and_avian_in_one_app_keep_their_own_rates() {
     );
 }
 
-/// The power grasp's tendon forces (`assets/scenarios/objects/power_grasp_ball.ron`) times
-/// `scale`.
-fn power_grasp(scale: f64) -> TendonForces {
-    let mut f = TendonForces::default()
-        .with(Digit::Thumb, TendonKind::Fpl, 1.1242 * scale)
-        .with(Digit::Thumb, TendonKind::Epl, 0.5116 * scale)
-        .with(Digit::Thumb, TendonKind::Epb, 0.3747 * scale)
-        .with(Digit::Thumb, TendonKind::Apl, 0.1434 * scale);
-    for d in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little] {
-        f = f
-            .with(d, TendonKind::Ext, 0.5 * scale)
-            .with(d, TendonKind::Fdp, 3.0 * scale)
-            .with(d, TendonKind::Fds, 2.0 * scale);
-    }
-    f.with_transition(0.4)
-}
-
 /// The ball's centre in the hand frame (m).
 fn in_hand_frame(app: &App, hand: Entity, ball: Entity) -> Vec3 {
     let hand = app.world().get::<GlobalTransform>(hand).unwrap();
@@ -103,87 +90,100 @@ fn in_hand_frame(app: &App, hand: Entity, ball: Entity) -> Vec3 {
     hand.affine().inverse().transform_point3(ball)
 }
 
-/// How much firmer than the fixed-ball scenario's grasp the palm-down hold is.
-const GRASP_SCALE: f64 = 4.0;
+/// Steps (10 ms) the hand takes to turn from palm up to palm down.
+const TURN_STEPS: u32 = 200;
 
 #[test]
-#[ignore = "open (issue 13): this grasp does not enclose the ball (the fingers close beside it, above its equator) and it falls out"]
+#[ignore = "open (issue 13): the ball, closed on palm up, falls out while the hand turns palm down"]
 fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
-    let mut app = avian_app(Duration::from_millis(10), 100.0);
-    // Identity: the palm (hand frame −Y) faces down, along avian's gravity.
+    let mut app = avian_app(Duration::from_millis(10), 64.0);
+    let palm_up = Quat::from_rotation_x(std::f32::consts::PI);
     let hand = app
         .world_mut()
         .spawn((
             Hand::default(),
             HandTissue::default(),
-            power_grasp(GRASP_SCALE),
+            cup(),
+            Transform::from_rotation(palm_up),
         ))
         .id();
+    for _ in 0..50 {
+        app.update();
+    }
+    // A 60 mm, 100 g ball laid into the cupped palm (1 cm above it), left to settle.
+    let radius = 0.03;
+    let above = app
+        .world()
+        .get::<GlobalTransform>(hand)
+        .unwrap()
+        .transform_point(Vec3::new(0.06, -(0.016 + radius + 0.01), 0.0));
     let ball = app
         .world_mut()
         .spawn((
-            RigidBody::Kinematic,
-            Collider::sphere(0.03),
+            RigidBody::Dynamic,
+            Collider::sphere(radius),
             Mass(0.1),
             Friction::new(0.8),
-            Transform::from_xyz(0.08, -0.055, 0.005),
+            Transform::from_translation(above),
         ))
         .id();
-    // The fingers close on the ball held still, then it is let go.
-    for _ in 0..60 {
+    for _ in 0..150 {
         app.update();
     }
-    app.world_mut().entity_mut(ball).insert(RigidBody::Dynamic);
+    // Close on it (the grasp example's power grasp), then turn the palm down over 2 s.
+    *app.world_mut().get_mut::<TendonForces>(hand).unwrap() = power_grasp();
+    for _ in 0..100 {
+        app.update();
+    }
+    let grasped = in_hand_frame(&app, hand, ball);
+    for k in 1..=TURN_STEPS {
+        let turn = palm_up.slerp(Quat::IDENTITY, k as f32 / TURN_STEPS as f32);
+        app.world_mut().get_mut::<Transform>(hand).unwrap().rotation = turn;
+        app.update();
+    }
     let start = in_hand_frame(&app, hand, ball);
-    let (mut worst, mut load) = (0.0f32, Vec3::ZERO);
+    let mut worst = 0.0f32;
     for _ in 0..200 {
         app.update();
-        let slip = in_hand_frame(&app, hand, ball).distance(start);
-        worst = worst.max(slip);
-        load = app
-            .world()
-            .get::<HandObjectLoad>(ball)
-            .map_or(Vec3::ZERO, |l| l.force);
+        worst = worst.max(in_hand_frame(&app, hand, ball).distance(start));
     }
     let now = in_hand_frame(&app, hand, ball);
+    let load = app
+        .world()
+        .get::<HandObjectLoad>(ball)
+        .copied()
+        .unwrap_or_default();
     println!(
-        "palm-down hold of a 100 g ball for 2 s: worst slip {:.2} mm, at the end {:?} mm from the start; hand's force on it {load:?} N (its weight 0.981 N)",
+        "60 mm, 100 g ball grasped palm up at {:?} mm, turned palm down: at {:?} mm; held 2 s: worst slip {:.2} mm, end {:?} mm; the tissue's load on it {:?} N from {} nodes",
+        grasped * 1e3,
+        start * 1e3,
         worst * 1e3,
-        (now - start) * 1e3
+        now * 1e3,
+        load.force,
+        load.contacts
     );
     assert!(now.is_finite(), "the ball's pose stayed finite");
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }
 
-const TILT: f32 = -0.3;
-
 #[test]
-#[ignore = "open (issue 13): the palm stops the ball, but this cup is too flat and it rolls off"]
 fn a_ball_dropped_into_the_cupped_hand_comes_to_rest_in_it() {
-    let mut app = avian_app(Duration::from_millis(10), 100.0);
-    // Palm up: the hand frame's −Y along the world's +Y.
-    let mut cup = TendonForces::default().with_transition(0.2);
-    for d in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little] {
-        cup = cup
-            .with(d, TendonKind::Ext, 0.5)
-            .with(d, TendonKind::Fdp, 2.0)
-            .with(d, TendonKind::Fds, 1.0);
-    }
+    // avian at its default 64 Hz, as in `examples/grasp.rs`.
+    let mut app = avian_app(Duration::from_millis(10), 64.0);
+    // Palm up (the hand frame's −Y along the world's +Y), the fingers half-curled.
     let hand = app
         .world_mut()
         .spawn((
             Hand::default(),
             HandTissue::default(),
-            cup,
-            Transform::from_rotation(
-                Quat::from_rotation_x(std::f32::consts::PI) * Quat::from_rotation_z(TILT),
-            ),
+            cup(),
+            Transform::from_rotation(Quat::from_rotation_x(std::f32::consts::PI)),
         ))
         .id();
-    for _ in 0..30 {
+    for _ in 0..50 {
         app.update();
     }
-    // 10 cm above the palm's centre.
+    // 10 cm above the palm.
     let above = app
         .world()
         .get::<GlobalTransform>(hand)
@@ -199,28 +199,37 @@ fn a_ball_dropped_into_the_cupped_hand_comes_to_rest_in_it() {
             Transform::from_translation(above),
         ))
         .id();
-    let mut lowest = f32::INFINITY;
-    for _ in 0..200 {
+    let mut last = Vec3::ZERO;
+    let mut settled = None;
+    for step in 0..400 {
         app.update();
-        lowest = lowest.min(app.world().get::<Position>(ball).unwrap().y);
+        let p = in_hand_frame(&app, hand, ball);
+        // Settled: under 0.1 mm of motion per 10 ms step from here on.
+        if p.distance(last) > 1e-4 {
+            settled = None;
+        } else if settled.is_none() {
+            settled = Some(step);
+        }
+        last = p;
     }
     let speed = app.world().get::<LinearVelocity>(ball).unwrap().length();
     let place = in_hand_frame(&app, hand, ball);
     println!(
-        "40 mm, 50 g ball dropped 10 cm into the cupped hand: after 2 s at {:?} mm in the hand frame, {:.1} mm/s; lowest world y {:.1} mm",
+        "40 mm, 50 g ball dropped 10 cm into the cupped hand: after 4 s at {:?} mm in the hand frame, {:.2} mm/s, still since {:?} ms",
         place * 1e3,
         speed * 1e3,
-        lowest * 1e3
+        settled.map(|s| s * 10)
     );
     assert!(place.is_finite());
     assert!(speed < 0.01, "still moving at {speed} m/s");
-    // In the hand: over the palm, palmar of it, not fallen through.
+    assert!(settled.is_some(), "it kept moving");
+    // In the hand: palmar of the palm, over the palm or the fingers, between the edges.
     assert!(
-        place.y < 0.0 && place.y > -0.06,
+        place.y < 0.0 && place.y > -0.05,
         "palmar of the palm: {place:?}"
     );
     assert!(
-        place.x > 0.0 && place.x < 0.12,
+        place.x > 0.0 && place.x < 0.12 && place.z.abs() < 0.04,
         "over the palm or fingers: {place:?}"
     );
 }
