@@ -225,6 +225,30 @@ impl ContactObject {
         }
     }
 
+    /// Hand-frame box (m) of its bounding box at the step's start and end poses: what it can
+    /// touch over the step (a box with an infinite side, a half-space's, is everywhere).
+    pub(crate) fn swept_box(&self) -> (DVec3, DVec3) {
+        let (lo, hi) = self.local_box;
+        if !(lo.is_finite() && hi.is_finite()) {
+            return (DVec3::NEG_INFINITY, DVec3::INFINITY);
+        }
+        let mut a = DVec3::splat(f64::INFINITY);
+        let mut b = DVec3::splat(f64::NEG_INFINITY);
+        for pose in [&self.previous, &self.pose] {
+            for k in 0..8 {
+                let c = DVec3::new(
+                    if k & 1 == 0 { lo.x } else { hi.x },
+                    if k & 2 == 0 { lo.y } else { hi.y },
+                    if k & 4 == 0 { lo.z } else { hi.z },
+                );
+                let w = pose.transform_point(c);
+                a = a.min(w);
+                b = b.max(w);
+            }
+        }
+        (a, b)
+    }
+
     /// How far (m) any point of it within `reach` (m) of its origin moves over the step.
     pub(crate) fn travel(&self, reach: f64) -> f64 {
         let angle = (self.previous.rotation.inverse() * self.pose.rotation)

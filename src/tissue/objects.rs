@@ -22,6 +22,11 @@ const TOUCHING: f64 = 1e-7;
 /// the hand's size, so a half-space's infinite extent does not count.
 const REACH: f64 = 0.3;
 
+/// How far (m) beyond the surfaces' box of the last step an object counts as near: the most
+/// a surface moves in a step before it is stepped again (a bone must move for the tissue to
+/// wake, and the box is taken afresh then), with room to spare.
+const REACH_MARGIN: f64 = 0.02;
+
 impl TissueSystem {
     /// Adds a rigid object for the tissue to touch; returns its index.
     pub fn add_object(&mut self, object: ContactObject) -> usize {
@@ -42,7 +47,10 @@ impl TissueSystem {
             Some(object) if object.pose == pose => Ok(()),
             Some(object) => {
                 object.set_pose(pose)?;
-                self.objects_changed = true;
+                // A far object's motion changes nothing: the tissue may go on resting.
+                if Self::can_reach(self.reach, object) {
+                    self.objects_changed = true;
+                }
                 Ok(())
             }
             None => Err(ObjectError::Pose {
@@ -72,11 +80,38 @@ impl TissueSystem {
         Some(self.collision.objects.remove(k))
     }
 
-    /// Largest distance (m) an object moves over the step, for the collision substeps.
+    /// Takes the hand-frame box (m) the surfaces span at the bones' poses at the step's start
+    /// and end, grown by [`REACH_MARGIN`]: an object outside it can touch nothing this step.
+    pub(crate) fn update_reach(&mut self, previous: &[BonePose], poses: &[BonePose]) {
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for surface in &self.collision.surfaces {
+            for at in [previous, poses] {
+                let (a, b) = surface.world_box(&surface.pose(at));
+                lo = lo.min(a);
+                hi = hi.max(b);
+            }
+        }
+        self.reach = (
+            lo - DVec3::splat(REACH_MARGIN),
+            hi + DVec3::splat(REACH_MARGIN),
+        );
+    }
+
+    /// Whether `object`'s swept box over the step meets the surfaces' box of the last step.
+    fn can_reach(reach: (DVec3, DVec3), object: &ContactObject) -> bool {
+        let (a, b) = object.swept_box();
+        a.cmple(reach.1).all() && b.cmpge(reach.0).all()
+    }
+
+    /// Largest distance (m) an object that can reach the tissue this step moves over it, for
+    /// the collision substeps. An object clear of the surfaces' box touches nothing, however
+    /// fast it moves: without this a ball falling past the hand at 2 m/s substepped the whole
+    /// tissue 20-fold.
     pub(crate) fn object_travel(&self) -> f64 {
         self.collision
             .objects
             .iter()
+            .filter(|o| Self::can_reach(self.reach, o))
             .map(|o| o.travel(REACH))
             .fold(0.0, f64::max)
     }

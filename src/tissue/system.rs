@@ -67,6 +67,9 @@ pub struct TissueSystem {
     settled_poses: Vec<BonePose>,
     /// An object was added, removed or moved since the last full step.
     pub(crate) objects_changed: bool,
+    /// Hand-frame box (m) the surfaces spanned over the last step, grown: objects outside it
+    /// touch nothing (`TissueSystem::update_reach`).
+    pub(crate) reach: (DVec3, DVec3),
     /// The last step was [`at_rest`](Self::at_rest): it changed nothing.
     rested: bool,
 }
@@ -180,6 +183,7 @@ impl TissueSystem {
             last_penetration: 0.0,
             settled_poses: Vec::new(),
             objects_changed: false,
+            reach: (DVec3::NEG_INFINITY, DVec3::INFINITY),
             rested: false,
         }
     }
@@ -262,6 +266,7 @@ impl TissueSystem {
         dt: f64,
         options: &TissueStepOptions,
     ) -> TissueStepStats {
+        self.update_reach(previous, poses);
         self.rested = self.at_rest(previous, poses);
         if self.rested {
             return self.rest_stats(poses);
