@@ -93,8 +93,11 @@ fn in_hand_frame(app: &App, hand: Entity, ball: Entity) -> Vec3 {
 /// Steps (10 ms) the hand takes to turn from palm up to palm down.
 const TURN_STEPS: u32 = 200;
 
+/// Steps (10 ms) the ball is left to settle palm down before the 2 s hold is measured.
+const SETTLE_STEPS: u32 = 50;
+
 #[test]
-#[ignore = "open (issue 13): the ball, closed on palm up, falls out while the hand turns palm down"]
+#[ignore = "open (issue 13): held, but it creeps 2.66 mm in 2 s (bound 2 mm); with skin friction on the capsules it falls out"]
 fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
     let mut app = avian_app(Duration::from_millis(10), 64.0);
     let palm_up = Quat::from_rotation_x(std::f32::consts::PI);
@@ -130,15 +133,23 @@ fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
     for _ in 0..150 {
         app.update();
     }
-    // Close on it (the grasp example's power grasp), then turn the palm down over 2 s.
+    // Close on it (the grasp example's power grasp), then turn the palm down over 2 s, let it
+    // settle 0.5 s, and hold 2 s.
     *app.world_mut().get_mut::<TendonForces>(hand).unwrap() = power_grasp();
     for _ in 0..100 {
         app.update();
     }
     let grasped = in_hand_frame(&app, hand, ball);
     for k in 1..=TURN_STEPS {
-        let turn = palm_up.slerp(Quat::IDENTITY, k as f32 / TURN_STEPS as f32);
+        // About the world's Z, the hand's lateral axis: the fingertips go up and over, so the
+        // ball rolls into the curled fingers (turned about the fingers' axis, it rolled out
+        // past the little finger's side).
+        let angle = std::f32::consts::PI * k as f32 / TURN_STEPS as f32;
+        let turn = Quat::from_rotation_z(angle) * palm_up;
         app.world_mut().get_mut::<Transform>(hand).unwrap().rotation = turn;
+        app.update();
+    }
+    for _ in 0..SETTLE_STEPS {
         app.update();
     }
     let start = in_hand_frame(&app, hand, ball);
