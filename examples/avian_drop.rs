@@ -10,6 +10,8 @@
 
 #[path = "common/rng.rs"]
 mod rng;
+#[path = "common/stats.rs"]
+mod stats;
 use rng::Rng;
 
 use std::time::{Duration, Instant};
@@ -110,13 +112,13 @@ fn main() {
         ),
     ] {
         let (times, steps, balls) = run(scene);
-        let total: f64 = times.iter().sum();
-        let mean = total / times.len() as f64;
-        let mut sorted = times.clone();
-        sorted.sort_by(f64::total_cmp);
-        let median = sorted[sorted.len() / 2];
-        let p95 = sorted[(0.95 * sorted.len() as f64).ceil() as usize - 1];
-        let max = sorted[sorted.len() - 1];
+        let stats::Summary {
+            mean,
+            median,
+            p95,
+            max,
+            total,
+        } = stats::summarize(&times);
         println!(
             "{name}: {UPDATES} updates, {steps} hand steps, {balls} balls: µs per update mean {mean:.0}, median {median:.0}, p95 {p95:.0}, max {max:.0}; real-time factor {:.2}",
             steps as f64 * 0.01 / (total * 1e-6)

@@ -83,6 +83,50 @@ fn a_hand_and_avian_in_one_app_keep_their_own_rates() {
     );
 }
 
+/// A hand with tissue, palm up (its frame's −Y along the world's +Y), driven by `forces`,
+/// stepped `updates` times.
+fn palm_up_hand(app: &mut App, forces: TendonForces, updates: u32) -> Entity {
+    let hand = app
+        .world_mut()
+        .spawn((
+            Hand::default(),
+            HandTissue::default(),
+            forces,
+            Transform::from_rotation(Quat::from_rotation_x(std::f32::consts::PI)),
+        ))
+        .id();
+    for _ in 0..updates {
+        app.update();
+    }
+    hand
+}
+
+/// A dynamic ball of `radius` (m) and `mass` (kg) at `at` (m, `hand`'s frame), with avian
+/// friction `friction` (its default without).
+fn drop_ball(
+    app: &mut App,
+    hand: Entity,
+    at: Vec3,
+    (radius, mass): (f32, f32),
+    friction: Option<f32>,
+) -> Entity {
+    let world_at = app
+        .world()
+        .get::<GlobalTransform>(hand)
+        .unwrap()
+        .transform_point(at);
+    let mut ball = app.world_mut().spawn((
+        RigidBody::Dynamic,
+        Collider::sphere(radius),
+        Mass(mass),
+        Transform::from_translation(world_at),
+    ));
+    if let Some(f) = friction {
+        ball.insert(Friction::new(f));
+    }
+    ball.id()
+}
+
 /// The ball's centre in the hand frame (m).
 fn in_hand_frame(app: &App, hand: Entity, ball: Entity) -> Vec3 {
     let hand = app.world().get::<GlobalTransform>(hand).unwrap();
@@ -101,35 +145,11 @@ const SETTLE_STEPS: u32 = 50;
 fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
     let mut app = avian_app(Duration::from_millis(10), 64.0);
     let palm_up = Quat::from_rotation_x(std::f32::consts::PI);
-    let hand = app
-        .world_mut()
-        .spawn((
-            Hand::default(),
-            HandTissue::default(),
-            cup(),
-            Transform::from_rotation(palm_up),
-        ))
-        .id();
-    for _ in 0..50 {
-        app.update();
-    }
+    let hand = palm_up_hand(&mut app, cup(), 50);
     // A 60 mm, 100 g ball laid into the cupped palm (1 cm above it), left to settle.
     let radius = 0.03;
-    let above = app
-        .world()
-        .get::<GlobalTransform>(hand)
-        .unwrap()
-        .transform_point(Vec3::new(0.06, -(0.016 + radius + 0.01), 0.0));
-    let ball = app
-        .world_mut()
-        .spawn((
-            RigidBody::Dynamic,
-            Collider::sphere(radius),
-            Mass(0.1),
-            Friction::new(0.8),
-            Transform::from_translation(above),
-        ))
-        .id();
+    let above = Vec3::new(0.06, -(0.016 + radius + 0.01), 0.0);
+    let ball = drop_ball(&mut app, hand, above, (radius, 0.1), Some(0.8));
     for _ in 0..150 {
         app.update();
     }
@@ -181,35 +201,10 @@ fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
 fn a_ball_dropped_into_the_cupped_hand_comes_to_rest_in_it() {
     // avian at its default 64 Hz, as in `examples/grasp.rs`.
     let mut app = avian_app(Duration::from_millis(10), 64.0);
-    // Palm up (the hand frame's −Y along the world's +Y), the fingers half-curled.
-    let hand = app
-        .world_mut()
-        .spawn((
-            Hand::default(),
-            HandTissue::default(),
-            cup(),
-            Transform::from_rotation(Quat::from_rotation_x(std::f32::consts::PI)),
-        ))
-        .id();
-    for _ in 0..50 {
-        app.update();
-    }
-    // 10 cm above the palm.
-    let above = app
-        .world()
-        .get::<GlobalTransform>(hand)
-        .unwrap()
-        .transform_point(Vec3::new(0.05, -0.10, 0.0));
-    let ball = app
-        .world_mut()
-        .spawn((
-            RigidBody::Dynamic,
-            Collider::sphere(0.02),
-            Mass(0.05),
-            Friction::new(0.8),
-            Transform::from_translation(above),
-        ))
-        .id();
+    // Palm up, the fingers half-curled; the ball 10 cm above the palm.
+    let hand = palm_up_hand(&mut app, cup(), 50);
+    let above = Vec3::new(0.05, -0.10, 0.0);
+    let ball = drop_ball(&mut app, hand, above, (0.02, 0.05), Some(0.8));
     let mut last = Vec3::ZERO;
     let mut settled = None;
     for step in 0..400 {
@@ -249,32 +244,15 @@ fn a_ball_dropped_into_the_cupped_hand_comes_to_rest_in_it() {
 fn a_ball_dropped_10_cm_onto_the_palm_is_stopped_by_its_bones_not_passed_through() {
     let mut app = avian_app(Duration::from_millis(10), 100.0);
     // Palm up, open.
-    let hand = app
-        .world_mut()
-        .spawn((
-            Hand::default(),
-            HandTissue::default(),
-            Transform::from_rotation(Quat::from_rotation_x(std::f32::consts::PI)),
-        ))
-        .id();
-    for _ in 0..10 {
-        app.update();
-    }
+    let hand = palm_up_hand(&mut app, TendonForces::default(), 10);
     let radius = 0.02;
-    let above = app
-        .world()
-        .get::<GlobalTransform>(hand)
-        .unwrap()
-        .transform_point(Vec3::new(0.04, -0.10, 0.0));
-    let ball = app
-        .world_mut()
-        .spawn((
-            RigidBody::Dynamic,
-            Collider::sphere(radius),
-            Mass(0.05),
-            Transform::from_translation(above),
-        ))
-        .id();
+    let ball = drop_ball(
+        &mut app,
+        hand,
+        Vec3::new(0.04, -0.10, 0.0),
+        (radius, 0.05),
+        None,
+    );
     // Hand frame: +Y is dorsal, the palm's bones are at about y = 0.
     let (mut nearest, mut fastest, mut stopped_at) = (f32::INFINITY, 0.0f32, None);
     for step in 0..40 {

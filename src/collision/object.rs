@@ -8,6 +8,7 @@ use parry3d::shape::{SharedShape, TypedShape};
 use crate::skeleton::BonePose;
 
 use super::friction::Friction;
+use super::surface::posed_box;
 
 /// An object that cannot be simulated.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -232,21 +233,13 @@ impl ContactObject {
         if !(lo.is_finite() && hi.is_finite()) {
             return (DVec3::NEG_INFINITY, DVec3::INFINITY);
         }
-        let mut a = DVec3::splat(f64::INFINITY);
-        let mut b = DVec3::splat(f64::NEG_INFINITY);
-        for pose in [&self.previous, &self.pose] {
-            for k in 0..8 {
-                let c = DVec3::new(
-                    if k & 1 == 0 { lo.x } else { hi.x },
-                    if k & 2 == 0 { lo.y } else { hi.y },
-                    if k & 4 == 0 { lo.z } else { hi.z },
-                );
-                let w = pose.transform_point(c);
-                a = a.min(w);
-                b = b.max(w);
-            }
-        }
-        (a, b)
+        let start = posed_box(
+            lo,
+            hi,
+            &self.previous,
+            (DVec3::INFINITY, DVec3::NEG_INFINITY),
+        );
+        posed_box(lo, hi, &self.pose, start)
     }
 
     /// How far (m) any point of it within `reach` (m) of its origin moves over the step.

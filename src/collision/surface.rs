@@ -140,18 +140,27 @@ impl ContactSurface {
     /// Hand-frame box of the surface's prisms at `pose` (m).
     pub fn world_box(&self, pose: &BonePose) -> (DVec3, DVec3) {
         let (lo, hi) = self.layer.bounds;
-        let mut a = DVec3::splat(f64::INFINITY);
-        let mut b = DVec3::splat(f64::NEG_INFINITY);
-        for k in 0..8 {
-            let c = DVec3::new(
-                if k & 1 == 0 { lo.x } else { hi.x },
-                if k & 2 == 0 { lo.y } else { hi.y },
-                if k & 4 == 0 { lo.z } else { hi.z },
-            );
-            let w = pose.transform_point(c);
-            a = a.min(w);
-            b = b.max(w);
-        }
-        (a, b)
+        posed_box(lo, hi, pose, (DVec3::INFINITY, DVec3::NEG_INFINITY))
     }
+}
+
+/// The box (m) of `grown` and the eight corners of the box `lo`–`hi` placed at `pose`.
+pub(crate) fn posed_box(
+    lo: DVec3,
+    hi: DVec3,
+    pose: &BonePose,
+    grown: (DVec3, DVec3),
+) -> (DVec3, DVec3) {
+    let (mut a, mut b) = grown;
+    for k in 0..8 {
+        let c = DVec3::new(
+            if k & 1 == 0 { lo.x } else { hi.x },
+            if k & 2 == 0 { lo.y } else { hi.y },
+            if k & 4 == 0 { lo.z } else { hi.z },
+        );
+        let w = pose.transform_point(c);
+        a = a.min(w);
+        b = b.max(w);
+    }
+    (a, b)
 }

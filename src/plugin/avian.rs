@@ -116,6 +116,17 @@ type ColliderItem = (
     Has<FromAvianCollider>,
 );
 
+/// The colliders [`colliders_to_objects`] looks at: new to the hands, or changed; never the
+/// hand's own bones.
+type ColliderToSync = (
+    Without<BoneCollider>,
+    Or<(
+        Changed<Collider>,
+        Changed<AvianFriction>,
+        Without<HandObject>,
+    )>,
+);
+
 /// Root bodies the hands read: avian's pose, and the transform it goes into.
 type RootBody = (
     &'static Position,
@@ -129,7 +140,7 @@ type RootBody = (
 pub(crate) fn colliders_to_objects(
     mut commands: Commands,
     default_friction: Option<Res<DefaultFriction>>,
-    mut colliders: Query<ColliderItem, Without<BoneCollider>>,
+    mut colliders: Query<ColliderItem, ColliderToSync>,
     body_friction: Query<&AvianFriction, With<RigidBody>>,
     orphans: Query<Entity, (With<FromAvianCollider>, Without<Collider>)>,
 ) {
