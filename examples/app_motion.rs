@@ -68,15 +68,9 @@ fn main() {
         times.push(start.elapsed().as_secs_f64() * 1e6);
     }
     let steps = app.world().get::<HandStats>(hand).unwrap().steps;
-    let stats::Summary {
-        mean,
-        median,
-        p95,
-        max,
-        total,
-    } = stats::summarize(&times);
+    let summary = stats::summarize(&times);
     println!(
-        "{UPDATES} updates, {steps} hand steps: µs per update mean {mean:.0}, median {median:.0}, p95 {p95:.0}, max {max:.0}; real-time factor {:.2}",
-        steps as f64 * 0.01 / (total * 1e-6)
+        "{UPDATES} updates, {steps} hand steps: {}",
+        summary.describe(steps, 0.01)
     );
 }

@@ -112,16 +112,10 @@ fn main() {
         ),
     ] {
         let (times, steps, balls) = run(scene);
-        let stats::Summary {
-            mean,
-            median,
-            p95,
-            max,
-            total,
-        } = stats::summarize(&times);
+        let summary = stats::summarize(&times);
         println!(
-            "{name}: {UPDATES} updates, {steps} hand steps, {balls} balls: µs per update mean {mean:.0}, median {median:.0}, p95 {p95:.0}, max {max:.0}; real-time factor {:.2}",
-            steps as f64 * 0.01 / (total * 1e-6)
+            "{name}: {UPDATES} updates, {steps} hand steps, {balls} balls: {}",
+            summary.describe(steps, 0.01)
         );
     }
 }

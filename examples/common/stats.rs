@@ -22,3 +22,18 @@ pub fn summarize(times: &[f64]) -> Summary {
         total,
     }
 }
+
+impl Summary {
+    /// "µs per update mean …, median …, p95 …, max …; real-time factor …" for `steps`
+    /// simulated steps of `dt` (s) in these updates.
+    pub fn describe(&self, steps: u64, dt: f64) -> String {
+        format!(
+            "µs per update mean {:.0}, median {:.0}, p95 {:.0}, max {:.0}; real-time factor {:.2}",
+            self.mean,
+            self.median,
+            self.p95,
+            self.max,
+            steps as f64 * dt / (self.total * 1e-6)
+        )
+    }
+}
