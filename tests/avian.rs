@@ -13,7 +13,7 @@ use bevy_hand::prelude::*;
 
 #[path = "common/grasp_forces.rs"]
 mod grasp_forces;
-use grasp_forces::{cup, power_grasp};
+use grasp_forces::{TIP_PINCH_CUBE, cup, power_grasp, tip_pinch_close, tip_pinch_grip};
 
 /// `MinimalPlugins`, transforms, avian at `physics_hz` and the hand (10 ms), every update
 /// advancing virtual time by `frame`.
@@ -127,6 +127,25 @@ fn drop_ball(
     ball.id()
 }
 
+/// Drives `hand` with `forces` for `steps` updates, then lets the kinematic `body` go to
+/// avian (dynamic) and steps `settle` more.
+fn close_and_let_go(
+    app: &mut App,
+    (hand, body): (Entity, Entity),
+    forces: TendonForces,
+    steps: u32,
+    settle: u32,
+) {
+    *app.world_mut().get_mut::<TendonForces>(hand).unwrap() = forces;
+    for _ in 0..steps {
+        app.update();
+    }
+    app.world_mut().entity_mut(body).insert(RigidBody::Dynamic);
+    for _ in 0..settle {
+        app.update();
+    }
+}
+
 /// The ball's centre in the hand frame (m).
 fn in_hand_frame(app: &App, hand: Entity, ball: Entity) -> Vec3 {
     let hand = app.world().get::<GlobalTransform>(hand).unwrap();
@@ -140,30 +159,32 @@ const TURN_STEPS: u32 = 200;
 /// Steps (10 ms) the ball is left to settle palm down before the 2 s hold is measured.
 const SETTLE_STEPS: u32 = 50;
 
+/// The power grasp of a ball palm down. The fingers wrap it and it is carried over, but
+/// the grasp's forces do not balance on a free ball: the hand pushes it with a few newtons
+/// more than its weight, and it yields at that over the implicit coupling's damping, 1–3 mm
+/// a second, whether the ball is put 80, 85, 90 or 95 mm along the palm and with the thumb's
+/// opponens at 0 or 3 N (issue 13's note). With the tissue's force not applied (the capsules
+/// alone holding it, in a cage the fingers cannot press) it slipped 0.43 mm.
 #[test]
-#[ignore = "open (issue 13): held, but it creeps 2.66 mm in 2 s (bound 2 mm); with skin friction on the capsules it falls out"]
+#[ignore = "open (issue 13): the power grasp is not force-balanced on a free ball; it creeps 5.7 mm in 2 s (bound 2 mm)"]
 fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
     let mut app = avian_app(Duration::from_millis(10), 64.0);
     let palm_up = Quat::from_rotation_x(std::f32::consts::PI);
     let hand = palm_up_hand(&mut app, cup(), 50);
-    // A 60 mm, 100 g ball laid into the cupped palm (1 cm above it), left to settle.
+    // A 60 mm, 100 g ball held on the palm over the fingers' bases (as if put there by the
+    // other hand: kinematic) while the power grasp closes on it (the grasp example's forces),
+    // then let go to avian and left 0.5 s palm up.
     let radius = 0.03;
-    let above = Vec3::new(0.06, -(0.016 + radius + 0.01), 0.0);
-    let ball = drop_ball(&mut app, hand, above, (radius, 0.1), Some(0.8));
-    for _ in 0..150 {
-        app.update();
-    }
-    // Close on it (the grasp example's power grasp), then turn the palm down over 2 s, let it
-    // settle 0.5 s, and hold 2 s.
-    *app.world_mut().get_mut::<TendonForces>(hand).unwrap() = power_grasp();
-    for _ in 0..100 {
-        app.update();
-    }
+    let place = Vec3::new(0.09, -(0.012 + radius), 0.0);
+    let ball = drop_ball(&mut app, hand, place, (radius, 0.1), Some(0.8));
+    app.world_mut()
+        .entity_mut(ball)
+        .insert(RigidBody::Kinematic);
+    close_and_let_go(&mut app, (hand, ball), power_grasp(), 100, 50);
     let grasped = in_hand_frame(&app, hand, ball);
+    // Turn the palm down over 2 s about the world's Z, the hand's lateral axis (the
+    // fingertips go up and over), let it settle 0.5 s, and hold 2 s.
     for k in 1..=TURN_STEPS {
-        // About the world's Z, the hand's lateral axis: the fingertips go up and over, so the
-        // ball rolls into the curled fingers (turned about the fingers' axis, it rolled out
-        // past the little finger's side).
         let angle = std::f32::consts::PI * k as f32 / TURN_STEPS as f32;
         let turn = Quat::from_rotation_z(angle) * palm_up;
         app.world_mut().get_mut::<Transform>(hand).unwrap().rotation = turn;
@@ -174,9 +195,14 @@ fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
     }
     let start = in_hand_frame(&app, hand, ball);
     let mut worst = 0.0f32;
-    for _ in 0..200 {
+    let mut trace = Vec::new();
+    for k in 1..=200 {
         app.update();
-        worst = worst.max(in_hand_frame(&app, hand, ball).distance(start));
+        let slip = in_hand_frame(&app, hand, ball).distance(start);
+        worst = worst.max(slip);
+        if k % 50 == 0 {
+            trace.push(format!("{:.2}", slip * 1e3));
+        }
     }
     let now = in_hand_frame(&app, hand, ball);
     let load = app
@@ -185,12 +211,14 @@ fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
         .copied()
         .unwrap_or_default();
     println!(
-        "60 mm, 100 g ball grasped palm up at {:?} mm, turned palm down: at {:?} mm; held 2 s: worst slip {:.2} mm, end {:?} mm; the tissue's load on it {:?} N from {} nodes",
+        "60 mm, 100 g ball grasped palm up at {:?} mm, turned palm down: at {:?} mm; held 2 s: slip at 0.5 s intervals {} mm, worst {:.2} mm, end {:?} mm; the hand's load on it {:?} N (bones {:?} N) from {} nodes",
         grasped * 1e3,
         start * 1e3,
+        trace.join(" "),
         worst * 1e3,
         now * 1e3,
         load.force,
+        load.bone_force,
         load.contacts
     );
     assert!(now.is_finite(), "the ball's pose stayed finite");
@@ -207,28 +235,31 @@ fn a_ball_dropped_into_the_cupped_hand_comes_to_rest_in_it() {
     let ball = drop_ball(&mut app, hand, above, (0.02, 0.05), Some(0.8));
     let mut last = Vec3::ZERO;
     let mut settled = None;
-    for step in 0..400 {
+    let mut steps = 0;
+    // Up to 10 s; at rest once it has moved under 0.1 mm a step for 1 s.
+    while steps < 1000 && settled.is_none_or(|s| steps - s < 100) {
         app.update();
         let p = in_hand_frame(&app, hand, ball);
-        // Settled: under 0.1 mm of motion per 10 ms step from here on.
         if p.distance(last) > 1e-4 {
             settled = None;
         } else if settled.is_none() {
-            settled = Some(step);
+            settled = Some(steps);
         }
         last = p;
+        steps += 1;
     }
     let speed = app.world().get::<LinearVelocity>(ball).unwrap().length();
     let place = in_hand_frame(&app, hand, ball);
     println!(
-        "40 mm, 50 g ball dropped 10 cm into the cupped hand: after 4 s at {:?} mm in the hand frame, {:.2} mm/s, still since {:?} ms",
+        "40 mm, 50 g ball dropped 10 cm into the cupped hand: after {} ms at {:?} mm in the hand frame, {:.2} mm/s, still since {:?} ms",
+        steps * 10,
         place * 1e3,
         speed * 1e3,
         settled.map(|s| s * 10)
     );
     assert!(place.is_finite());
     assert!(speed < 0.01, "still moving at {speed} m/s");
-    assert!(settled.is_some(), "it kept moving");
+    assert!(settled.is_some_and(|s| steps - s >= 100), "it kept moving");
     // In the hand: palmar of the palm, over the palm or the fingers, between the edges.
     assert!(
         place.y < 0.0 && place.y > -0.05,
@@ -255,7 +286,10 @@ fn a_ball_dropped_10_cm_onto_the_palm_is_stopped_by_its_bones_not_passed_through
     );
     // Hand frame: +Y is dorsal, the palm's bones are at about y = 0.
     let (mut nearest, mut fastest, mut stopped_at) = (f32::INFINITY, 0.0f32, None);
-    for step in 0..40 {
+    // The fastest it moves after it is stopped: the tissue's load, applied to it, must not
+    // throw it (applied explicitly it left at 7.8 m/s).
+    let mut rebound = 0.0f32;
+    for step in 0..100 {
         app.update();
         let p = in_hand_frame(&app, hand, ball);
         let v = app.world().get::<LinearVelocity>(ball).unwrap().length();
@@ -263,12 +297,34 @@ fn a_ball_dropped_10_cm_onto_the_palm_is_stopped_by_its_bones_not_passed_through
         nearest = nearest.min(-p.y);
         if stopped_at.is_none() && fastest > 1.0 && v < 0.25 * fastest {
             stopped_at = Some((step, p));
+        } else if stopped_at.is_some() {
+            rebound = rebound.max(v);
         }
+        let l = app
+            .world()
+            .get::<HandObjectLoad>(ball)
+            .copied()
+            .unwrap_or_default();
+        println!(
+            "{step} p {:?} v {:?} F {:?} bones {:?} k {} n {}",
+            p * 1e3,
+            app.world().get::<LinearVelocity>(ball).unwrap().0,
+            l.force,
+            l.bone_force,
+            l.stiffness,
+            l.contacts
+        );
     }
+    let rest = in_hand_frame(&app, hand, ball);
     println!(
-        "40 mm, 50 g ball dropped 10 cm onto the open palm: {fastest:.2} m/s at impact, stopped at step {:?}; its centre came to {:.1} mm palmar of the hand frame's origin (radius 20 mm)",
+        "40 mm, 50 g ball dropped 10 cm onto the open palm: {fastest:.2} m/s at impact, stopped at step {:?}, no faster than {rebound:.3} m/s after; its centre came to {:.1} mm palmar of the hand frame's origin (radius 20 mm), at rest {:.1} mm",
         stopped_at.map(|(s, _)| s),
-        nearest * 1e3
+        nearest * 1e3,
+        -rest.y * 1e3
+    );
+    assert!(
+        rebound < 0.25 * fastest,
+        "thrown back at {rebound} m/s after hitting at {fastest} m/s"
     );
     let (_, at) = stopped_at.expect("the ball was stopped");
     assert!(at.is_finite());
@@ -321,4 +377,162 @@ fn a_kinematic_avian_ball_raised_into_the_palm_pad_is_pushed_back() {
     );
     assert!(most.contacts > 0, "the tissue rested on the ball");
     assert!(most.force.y < 0.0, "the palm pushes the ball back down");
+}
+
+/// The cube's pose in the hand frame.
+fn pose_in_hand_frame(app: &App, hand: Entity, body: Entity) -> Transform {
+    let hand = app
+        .world()
+        .get::<GlobalTransform>(hand)
+        .unwrap()
+        .compute_transform();
+    let position = app.world().get::<Position>(body).unwrap().0;
+    let rotation = app.world().get::<Rotation>(body).unwrap().0;
+    let inverse = hand.rotation.inverse();
+    Transform::from_translation(inverse * (position - hand.translation))
+        .with_rotation(inverse * rotation)
+}
+
+/// `body`'s centre in the frame of `hand`'s bone `id` (m).
+fn in_bone_frame(
+    app: &mut App,
+    hand: Entity,
+    id: bevy_hand::skeleton::BoneId,
+    body: Entity,
+) -> Vec3 {
+    let centre = app.world().get::<Position>(body).unwrap().0;
+    let mut bones = app.world_mut().query::<(&Bone, &GlobalTransform)>();
+    let (_, frame) = bones
+        .iter(app.world())
+        .find(|(b, _)| b.hand == hand && b.id == id)
+        .expect("the bone");
+    frame.affine().inverse().transform_point3(centre)
+}
+
+/// Steps (10 ms) of the wrist path the pinching hand is carried along.
+const CARRY_STEPS: u32 = 200;
+
+/// The tip pinch of `assets/scenarios/objects/tip_pinch_cube.ron` carried by the hand. Its
+/// forces do not balance on the cube: on the fixed cube of `tests/pinch.rs` the hand's net
+/// push is 5 N (the index presses harder than the thumb opposes, and the cube's edges stop
+/// the fingers 24° from the posed pinch). Let go, the cube stays pinched but is rolled
+/// between the pads as the hand moves.
+#[test]
+#[ignore = "open (issue 13): the tip pinch is not force-balanced on a free cube; it is carried but rolls 15 mm on the pads (bound 2 mm)"]
+fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
+    let mut app = avian_app(Duration::from_millis(10), 64.0);
+    // Palm down, as when picking a cube off a table.
+    let hand = app
+        .world_mut()
+        .spawn((Hand::default(), HandTissue::default(), tip_pinch_close()))
+        .id();
+    app.update();
+    // The 20 mm, 10 g cube where the pinch closes on it, held kinematic while the pads close
+    // (0.6 s) and grip (0.4 s); then it is let go to avian.
+    let (place, turn) = TIP_PINCH_CUBE;
+    let at = app
+        .world()
+        .get::<GlobalTransform>(hand)
+        .unwrap()
+        .compute_transform()
+        * Transform::from_translation(Vec3::from(place))
+            .with_rotation(Quat::from_scaled_axis(Vec3::from(turn)));
+    let cube = app
+        .world_mut()
+        .spawn((
+            RigidBody::Kinematic,
+            Collider::cuboid(0.02, 0.02, 0.02),
+            Mass(0.01),
+            at,
+        ))
+        .id();
+    for _ in 0..60 {
+        app.update();
+    }
+    close_and_let_go(&mut app, (hand, cube), tip_pinch_grip(), 40, 30);
+    let start = pose_in_hand_frame(&app, hand, cube);
+    let released = start.translation.distance(Vec3::from(place));
+    // Slip is the cube's motion on the two pads: in the frames of the thumb's and the index's
+    // distal phalanxes. (In the hand frame it also moves as the fingers sag under their own
+    // weight when the hand turns.)
+    use bevy_hand::skeleton::BoneId;
+    let pads = [
+        BoneId::Phalanx(Digit::Thumb, 1),
+        BoneId::Phalanx(Digit::Index, 2),
+    ];
+    let on_pads = |app: &mut App| pads.map(|id| in_bone_frame(app, hand, id, cube));
+    let pads_start = on_pads(&mut app);
+    // The wrist path: 15 cm forward and 10 cm up, turning 60° about the vertical and 30°
+    // about the forearm, over 2 s (smooth: the speed is zero at both ends), then 0.5 s still.
+    let (mut worst, mut worst_in_hand) = (0.0f32, 0.0f32);
+    let mut trace = Vec::new();
+    for k in 1..=CARRY_STEPS + 50 {
+        let s = (k.min(CARRY_STEPS) as f32 / CARRY_STEPS as f32).clamp(0.0, 1.0);
+        let eased = s * s * (3.0 - 2.0 * s);
+        let mut transform = app.world_mut().get_mut::<Transform>(hand).unwrap();
+        transform.translation = Vec3::new(0.15, 0.10, 0.0) * eased;
+        transform.rotation = Quat::from_rotation_y(std::f32::consts::FRAC_PI_3 * eased)
+            * Quat::from_rotation_x(std::f32::consts::FRAC_PI_6 * eased);
+        app.update();
+        let now = on_pads(&mut app);
+        let slip = now
+            .iter()
+            .zip(&pads_start)
+            .map(|(a, b)| a.distance(*b))
+            .fold(0.0f32, f32::max);
+        worst = worst.max(slip);
+        let in_hand = pose_in_hand_frame(&app, hand, cube);
+        worst_in_hand = worst_in_hand.max(in_hand.translation.distance(start.translation));
+        if k % 50 == 0 {
+            trace.push(format!("{:.2}", slip * 1e3));
+        }
+        if k % 20 == 0 {
+            let a = app.world().get::<JointAngles>(hand).unwrap();
+            let l = app
+                .world()
+                .get::<HandObjectLoad>(cube)
+                .copied()
+                .unwrap_or_default();
+            let turned = in_hand.rotation.angle_between(start.rotation).to_degrees();
+            println!(
+                "{k}: slip {:.2} in hand {:.2} turned {turned:.1} deg; thumb {:?} index {:?}; F {:?} bones {:?} n {}",
+                slip * 1e3,
+                in_hand.translation.distance(start.translation) * 1e3,
+                [
+                    DofKind::CmcFlexion,
+                    DofKind::CmcAbduction,
+                    DofKind::McpFlexion,
+                    DofKind::Ip
+                ]
+                .map(|d| (a.get(Digit::Thumb, d).to_degrees() * 10.0).round() / 10.0),
+                [DofKind::McpFlexion, DofKind::Pip, DofKind::Dip].map(|d| (a
+                    .get(Digit::Index, d)
+                    .to_degrees()
+                    * 10.0)
+                    .round()
+                    / 10.0),
+                l.force,
+                l.bone_force,
+                l.contacts
+            );
+        }
+    }
+    let end = pose_in_hand_frame(&app, hand, cube);
+    let load = app
+        .world()
+        .get::<HandObjectLoad>(cube)
+        .copied()
+        .unwrap_or_default();
+    println!(
+        "20 mm, 10 g cube in a tip pinch: {:.2} mm from where it was pinched once let go; carried 15 cm and turned 60° and 30° over 2 s, held 0.5 s: slip on the pads at 0.5 s intervals {} mm, worst {:.2} mm (in the hand frame {:.2} mm), end {:?} mm (hand frame); the hand's load on it {:?} N from {} nodes",
+        released * 1e3,
+        trace.join(" "),
+        worst * 1e3,
+        worst_in_hand * 1e3,
+        end.translation * 1e3,
+        load.force,
+        load.contacts
+    );
+    assert!(end.translation.is_finite());
+    assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }

@@ -69,6 +69,24 @@ pub struct ContactObject {
     pub force: DVec3,
     /// Torque the hand exerted on it about its origin over the last step (N·m, hand frame).
     pub torque: DVec3,
+    /// Of that force, the bones' push through the pulp where they rest on it (N, hand frame;
+    /// [`crate::skeleton::Barrier`]).
+    pub bone_force: DVec3,
+    /// Of that torque, the bones' (N·m, hand frame, about its origin).
+    pub bone_torque: DVec3,
+    /// How fast that force grows as the object moves into the hand (N/m): the summed
+    /// stiffness bounds of the tissue's contacts and the bones' barriers that carry it, an
+    /// upper bound of the load's stiffness along any direction. An engine that applies the
+    /// force to a free body divides by it to stay stable (`plugin::avian`'s linearly
+    /// implicit step).
+    pub stiffness: f64,
+    /// The same for turning the object about its origin (N·m/rad): Σ kᵢ |rᵢ|², rᵢ each
+    /// contact's lever from the origin.
+    pub rotational_stiffness: f64,
+    /// How much the tissue's contacts resist the object's motion against them (N·s/m): the
+    /// summed damping of the springs at the contact nodes (the tissue's viscosity: what
+    /// stops a ball rolling in a cupped hand).
+    pub damping: f64,
     /// Tissue nodes whose contact with it held force in their last integration.
     pub contacts: usize,
     /// Tissue nodes resting on it after the last step, holding force or not (a contact the
@@ -186,6 +204,11 @@ impl ContactObject {
             friction: Friction::default(),
             force: DVec3::ZERO,
             torque: DVec3::ZERO,
+            bone_force: DVec3::ZERO,
+            bone_torque: DVec3::ZERO,
+            stiffness: 0.0,
+            rotational_stiffness: 0.0,
+            damping: 0.0,
             contacts: 0,
             resting: 0,
         })

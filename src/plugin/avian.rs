@@ -1,33 +1,41 @@
 //! avian3d 0.7 in the same App (feature `avian`): every avian `Collider` is an object for the
-//! hands, and the hands push back on dynamic bodies.
+//! hands, the hands' bones are kinematic bodies for avian, and the tissue's contact force acts
+//! on dynamic bodies.
 //!
-//! Three systems, no component to add:
-//! - `colliders_to_objects` (`PreUpdate`): each `Collider` gets a [`HandObject`] of its
-//!   scaled shape and its avian `Friction` (or the `DefaultFriction`), kept in step when either
-//!   changes and removed with the collider.
-//! - `bodies_to_global_transforms` (the hands' step, before the objects are read): a root
-//!   collider's `GlobalTransform` from avian's `Position` and `Rotation`, which avian has just
-//!   stepped but Bevy propagates only in `PostUpdate` — without it the hand would touch a
-//!   falling ball where it was a frame ago.
-//! - `apply_hand_loads` (`FixedPostUpdate`, in `PhysicsSystems::First`): each avian step,
-//!   the hands' last [`HandObjectLoad`] on a collider acts on its `RigidBody::Dynamic` body as
-//!   a force at the collider's origin and a torque; kinematic and static bodies only push.
+//! No component to add. In `PreUpdate`:
+//! - `colliders_to_objects`: each `Collider` gets a [`HandObject`] of its scaled shape and
+//!   its avian `Friction` (or the `DefaultFriction`), kept in step when either changes and
+//!   removed with the collider.
+//! - `bone_colliders`: each metacarpal and phalanx gets a kinematic capsule along it
+//!   ([`BoneCollider`]), [`CAPSULE_INSET`] inside the clearance the bones keep from
+//!   objects. The rigid contact between a body and the bones is avian's, solved implicitly in
+//!   its step: the bones' penalty barriers (10⁴ N/m) fed to a 50 g ball as an explicit force
+//!   each 10 ms step are unstable (√(k/m) δ = 4.5 > 2), and the palm pad is too thin to stop
+//!   a ball falling 10 cm within a step.
 //!
-//! - `bone_colliders` (`PreUpdate`): each metacarpal and phalanx gets a kinematic capsule
-//!   along it, [`COLLIDER_MARGIN`] wider than the clearance the bones keep from objects. The
-//!   rigid contact between a body and the bones is avian's, solved implicitly in its step:
-//!   the bones' penalty barriers (10⁴ N/m) fed to a 50 g ball as an explicit force each 10 ms
-//!   step are unstable (√(k/m) δ = 4.5 > 2), and the palm pad is too thin to stop a ball
-//!   falling 10 cm within a step. So a body rests on the capsules just before the barriers
-//!   would engage, and the hand's force on it is the tissue's.
+//! In the hands' step, before the objects are read, `bodies_to_global_transforms`: a root
+//! collider's `GlobalTransform` from avian's `Position` and `Rotation`, which avian has just
+//! stepped but Bevy propagates only in `PostUpdate` — without it the hand would touch a
+//! falling ball where it was a frame ago.
+//!
+//! In each avian step (`FixedPostUpdate`, `PhysicsSystems::First`), in order:
+//! - `track_hand_frames`: each hand's frame now and at the last avian step
+//!   ([`HandAvianFrame`]);
+//! - `drive_bone_colliders`: the capsules follow their bones, the hand's own motion as
+//!   velocity (friction carries what it holds), the fingers' as displacement;
+//! - `apply_hand_loads`: the tissue's last [`HandObjectLoad`] on a dynamic body, less the
+//!   bones' part (the capsules carry it), as a force and torque, linearly implicit in the
+//!   load's stiffness ([`HandAvianSettings::apply_tissue_loads`]).
 //!
 //! The hands step on their own clock (`Time<HandClock>`, 10 ms) after `FixedMain`, avian on
 //! `Time<Fixed>` inside it; a load is held between hand steps, so each avian step applies the
 //! latest one for its own δ (sample and hold).
 
 use avian3d::prelude::{
-    Collider, ColliderOf, DefaultFriction, Forces, Friction as AvianFriction, Position, RigidBody,
-    Rotation, WriteRigidBodyForces,
+    AngularVelocity, Collider, ColliderOf, ComputedAngularInertia, ComputedCenterOfMass,
+    ComputedMass, DefaultFriction, Forces, Friction as AvianFriction, Gravity, GravityScale,
+    LinearVelocity, Physics, PhysicsTime, Position, ReadRigidBodyForces, RigidBody, Rotation,
+    WriteRigidBodyForces,
 };
 use bevy::prelude::*;
 
@@ -45,30 +53,127 @@ use super::objects::{HandObject, HandObjectLoad, ObjectShape};
 #[reflect(Component)]
 pub struct FromAvianCollider;
 
-/// How much wider than the bones' clearance from objects their avian capsules are (m).
-pub const COLLIDER_MARGIN: f64 = 0.5e-3;
+/// How far inside the bones' clearance from objects their avian capsules are (m). The bones
+/// stop at a body by their barriers (the equilibrium's, `BONE_CLEARANCE` from it), and the
+/// barriers' push reaches the body with the tissue's (`apply_hand_loads`); the capsules are
+/// the hard stop behind them, for what the 10 ms steps of the hand are too slow to catch (a
+/// falling body). Wider than the clearance, they were what a grasp pressed with: each step
+/// the fingers closed onto the body, the capsules overlapped it, avian pushed it on by the
+/// overlap, and a held ball crept 1–2 mm/s in a ratchet with the fingers' barriers.
+pub const CAPSULE_INSET: f64 = 1.0e-3;
 
-/// Marks the kinematic capsule put on a bone (`bone_colliders`): it stops avian's bodies at the
-/// hand's bones and is no object for the hands.
+/// The kinematic capsule put on a bone (`bone_colliders`), naming the bone: it stops avian's
+/// bodies at the hand's bones and is no object for the hands. A root entity, moved by its
+/// velocity toward the bone each avian step (`drive_bone_colliders`), so avian's contacts see
+/// the bone's motion; it is despawned with its bone.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Reflect)]
+#[reflect(Component, PartialEq, Debug)]
+#[relationship(relationship_target = BoneColliders)]
+pub struct BoneCollider(#[entities] pub Entity);
+
+/// The capsule of a bone entity ([`BoneCollider`]).
+#[derive(Component, Debug, Default, PartialEq, Eq, Reflect)]
+#[reflect(Component, Default)]
+#[relationship_target(relationship = BoneCollider, linked_spawn)]
+pub struct BoneColliders(Vec<Entity>);
+
+/// How far a bone may move in one avian step before its capsule is put there rather than
+/// moved (m): a rebuilt or teleported hand, not a motion.
+pub const TELEPORT_DISTANCE: f32 = 0.05;
+
+/// A hand's frame in the world (`HandRig::hand_frame`) at the start and at the end of the
+/// current avian step: what its capsules and the bodies it holds move with.
 #[derive(Component, Clone, Copy, Debug, Default, Reflect)]
 #[reflect(Component)]
-pub struct BoneCollider;
+pub struct HandAvianFrame {
+    /// Where the frame was when the step began (the last step's `current`).
+    pub previous: Transform,
+    /// Where it is now, which the step moves the capsules to.
+    pub current: Transform,
+}
 
-/// Gives each metacarpal and phalanx bone entity a child with a kinematic capsule collider
-/// along it (radius: the bone's plus [`BONE_CLEARANCE`] plus [`COLLIDER_MARGIN`], m). It
-/// follows the bone by the transform hierarchy; a rebuilt rig respawns its bones, and with
-/// them these.
+impl HandAvianFrame {
+    /// The velocity (m/s) over a step of `dt` (s) of the point of the frame now at `point`.
+    fn velocity_at(&self, point: Vec3, dt: f32) -> Vec3 {
+        let local = self.current.to_matrix().inverse().transform_point3(point);
+        (point - self.previous.transform_point(local)) / dt
+    }
+
+    /// The frame's angular velocity over a step of `dt` (s) (rad/s).
+    fn angular_velocity(&self, dt: f32) -> Vec3 {
+        angular_velocity(self.previous.rotation, self.current.rotation, dt)
+    }
+}
+
+/// The constant angular velocity (rad/s) that turns `from` into `to` in `dt` (s).
+fn angular_velocity(from: Quat, to: Quat, dt: f32) -> Vec3 {
+    let mut turn = to * from.inverse();
+    if turn.w < 0.0 {
+        turn = -turn;
+    }
+    let (axis, angle) = turn.to_axis_angle();
+    if angle.is_finite() && angle > 0.0 {
+        axis * (angle / dt)
+    } else {
+        Vec3::ZERO
+    }
+}
+
+/// A hand's frame in the world now: computed, not the lagging propagated transform.
+fn hand_frame_now(rig: &HandRig, forearm: &GlobalTransform) -> Option<Transform> {
+    let frame = rig
+        .hand_frame(forearm)
+        .compute_transform()
+        .with_scale(Vec3::ONE);
+    (frame.translation.is_finite() && frame.rotation.is_finite()).then_some(frame)
+}
+
+/// A bone's pose in its hand's frame.
+fn bone_in_hand(bone: &Bone, rig: &HandRig) -> Option<Transform> {
+    let pose = super::rig::pose_to_transform(rig.sim.poses.get(bone.index)?);
+    (pose.translation.is_finite() && pose.rotation.is_finite()).then_some(pose)
+}
+
+/// Each avian step, first: every hand's [`HandAvianFrame`] moves on (inserted on its first
+/// step, at rest).
+pub(crate) fn track_hand_frames(
+    mut commands: Commands,
+    mut hands: Query<(
+        Entity,
+        &HandRig,
+        &GlobalTransform,
+        Option<&mut HandAvianFrame>,
+    )>,
+) {
+    for (entity, rig, forearm, frame) in &mut hands {
+        let Some(now) = hand_frame_now(rig, forearm) else {
+            continue;
+        };
+        match frame {
+            Some(mut frame) => {
+                frame.previous = frame.current;
+                frame.current = now;
+            }
+            None => {
+                commands.entity(entity).insert(HandAvianFrame {
+                    previous: now,
+                    current: now,
+                });
+            }
+        }
+    }
+}
+
+/// Gives each metacarpal and phalanx bone entity a kinematic capsule collider along it
+/// (radius: the bone's plus [`BONE_CLEARANCE`] less [`CAPSULE_INSET`], m), placed where the
+/// bone is. A rebuilt rig respawns its bones, and with them these.
 pub(crate) fn bone_colliders(
     mut commands: Commands,
-    bones: Query<(Entity, &Bone, Option<&Children>)>,
-    marked: Query<(), With<BoneCollider>>,
-    rigs: Query<&HandRig>,
+    bones: Query<(Entity, &Bone), Without<BoneColliders>>,
+    rigs: Query<(&HandRig, &GlobalTransform)>,
 ) {
-    for (entity, bone, children) in &bones {
-        if children.is_some_and(|c| c.iter().any(|e| marked.contains(e))) {
-            continue;
-        }
-        let Ok(rig) = rigs.get(bone.hand) else {
+    for (entity, bone) in &bones {
+        let Ok((rig, _)) = rigs.get(bone.hand) else {
             continue;
         };
         let (radius, length) = match bone.id {
@@ -82,16 +187,89 @@ pub(crate) fn bone_colliders(
             },
             BoneId::Fixed(_) => continue,
         };
-        let radius = (radius + BONE_CLEARANCE + COLLIDER_MARGIN) as f32;
+        let (Some(frame), Some(local)) = (
+            rigs.get(bone.hand)
+                .ok()
+                .and_then(|(rig, forearm)| hand_frame_now(rig, forearm)),
+            bone_in_hand(bone, rig),
+        ) else {
+            continue;
+        };
+        let radius = (radius + BONE_CLEARANCE - CAPSULE_INSET) as f32;
         let length = length as f32;
         commands.spawn((
-            BoneCollider,
+            BoneCollider(entity),
             Name::new("bone collider"),
             RigidBody::Kinematic,
             Collider::capsule_endpoints(radius, Vec3::ZERO, Vec3::X * length),
-            Transform::IDENTITY,
-            ChildOf(entity),
+            frame * local,
         ));
+    }
+}
+
+/// The avian step's length (s): the fixed step at physics' relative speed; zero when paused.
+fn physics_step(time: &Time, physics: &Time<Physics>) -> f32 {
+    if physics.is_paused() {
+        return 0.0;
+    }
+    (time.delta_secs_f64() * physics.relative_speed_f64()) as f32
+}
+
+/// What [`drive_bone_colliders`] moves: a capsule's bone, pose, velocities and centre of
+/// mass.
+type CapsuleItem = (
+    &'static BoneCollider,
+    &'static mut Position,
+    &'static mut Rotation,
+    &'static mut LinearVelocity,
+    &'static mut AngularVelocity,
+    &'static ComputedCenterOfMass,
+);
+
+/// Moves each bone capsule for this avian step. The hand's motion as a whole (the `Hand`
+/// entity's transform and the wrist: its [`HandAvianFrame`]) reaches avian as velocity
+/// (m/s, rad/s), so friction carries a held body when the hand moves or turns. The fingers'
+/// motion in that frame is a displacement: the capsule is put where the bone now is in the
+/// frame as it was, then moved with the frame. The equilibrium is quasi-static, with no
+/// inertia: a closing fingertip jumps at up to 2 m/s, and given as a kinematic
+/// (infinite-mass) velocity it struck a 100 g ball lying in the palm off the hand (this
+/// system's first version); displaced, it presses the body out by avian's depenetration
+/// instead. A capsule farther than [`TELEPORT_DISTANCE`] from its target is put there with
+/// no velocity.
+pub(crate) fn drive_bone_colliders(
+    time: Res<Time>,
+    physics: Res<Time<Physics>>,
+    bones: Query<&Bone>,
+    rigs: Query<(&HandRig, &HandAvianFrame)>,
+    mut capsules: Query<CapsuleItem>,
+) {
+    let dt = physics_step(&time, &physics);
+    if dt <= 0.0 {
+        return;
+    }
+    for (capsule, mut position, mut rotation, mut linear, mut angular, com) in &mut capsules {
+        let Some((local, frame)) = bones.get(capsule.0).ok().and_then(|bone| {
+            let (rig, frame) = rigs.get(bone.hand).ok()?;
+            Some((bone_in_hand(bone, rig)?, frame))
+        }) else {
+            continue;
+        };
+        let start = frame.previous * local;
+        let target = frame.current * local;
+        // Written only when they change: avian's change detection wakes what they touch.
+        let jump = target.translation.distance(start.translation) > TELEPORT_DISTANCE;
+        let placed = if jump { target } else { start };
+        position.set_if_neq(Position(placed.translation));
+        rotation.set_if_neq(Rotation(placed.rotation));
+        let (mut v, mut w) = (Vec3::ZERO, Vec3::ZERO);
+        if !jump {
+            w = angular_velocity(start.rotation, target.rotation, dt);
+            // avian's linear velocity is its centre of mass's.
+            let centre = |pose: &Transform| pose.transform_point(com.0);
+            v = (centre(&target) - centre(&start)) / dt;
+        }
+        linear.set_if_neq(LinearVelocity(v));
+        angular.set_if_neq(AngularVelocity(w));
     }
 }
 
@@ -191,46 +369,112 @@ pub(crate) fn bodies_to_global_transforms(
 }
 
 /// How the hands act on avian's dynamic bodies.
-#[derive(Resource, Clone, Copy, Debug, Default, Reflect)]
+#[derive(Resource, Clone, Copy, Debug, Reflect)]
 #[reflect(Resource)]
 pub struct HandAvianSettings {
-    /// Apply the tissue's [`HandObjectLoad`] to dynamic bodies as a force each avian step.
-    /// Off by default: applied explicitly (sampled each 10 ms hand step, held over avian's
-    /// steps) the tissue's contact forces, impulsive when a node is caught mid-motion, throw
-    /// a light body: a 50 g ball dropped 10 cm onto the open palm left it at 7.8 m/s (test
-    /// `a_ball_dropped_10_cm_onto_the_palm_is_stopped_by_its_bones_not_passed_through` with
-    /// this on). With it off, bodies meet the hand's bones (kinematic capsules) in avian's
-    /// own solver, the tissue deforms around them, and its load is reported, not applied.
+    /// Apply the hands' [`HandObjectLoad`] (the tissue's and the bones' push) to dynamic
+    /// bodies each avian step, linearly implicit in the load's stiffness: `m Δv = h (F −
+    /// (k h + c) v_rel + G) / (1 + k h²/m + c h/m)` (the module's `apply_hand_loads`). On by
+    /// default: it is what holds a pinched cube, which the bones' capsules (inside the bones'
+    /// clearance) barely touch, and what makes a ball dropped into the cupped hand stop
+    /// rolling. Off, bodies meet only the capsules; the load is reported, not applied.
     pub apply_tissue_loads: bool,
 }
 
-/// Applies each collider's [`HandObjectLoad`] to its dynamic body for this avian step: the
-/// force (N) at the collider's origin and the torque (N·m) about it.
+impl Default for HandAvianSettings {
+    fn default() -> Self {
+        Self {
+            apply_tissue_loads: true,
+        }
+    }
+}
+
+/// What [`apply_hand_loads`] reads of a body: its kind, mass, inertia, velocities, gravity
+/// scale and the forces it takes.
+type LoadedBody = (
+    &'static RigidBody,
+    &'static ComputedMass,
+    &'static ComputedAngularInertia,
+    Option<&'static GravityScale>,
+    Forces,
+);
+
+/// Applies each collider's [`HandObjectLoad`] to its dynamic body for this avian step of
+/// `h` (s): the tissue's and the bones' push (the capsules, inside the bones' clearance,
+/// are only the hard stop behind them), as a force at the collider's origin and a torque.
+///
+/// The load was measured at the last hand step and grows by its
+/// [`stiffness`](HandObjectLoad::stiffness) `k` as the body moves into the hand. Applied as
+/// it is, explicitly, the step is stable only while `k h² / m < 4` — 160 N/m for a 10 g cube
+/// at avian's 64 Hz, where a fingertip's contacts are 10³–10⁴ N/m — and it threw a 50 g ball
+/// dropped onto the palm at 7.8 m/s. So the body's velocity change is taken linearly
+/// implicit (backward Euler in the load's stiffness and the tissue's
+/// [`damping`](HandObjectLoad::damping) `c`, for the body's own mass `m`):
+///
+/// `m Δv = h (F − (k h + c) v_rel + G) / (1 + k h²/m + c h/m)`, with `G` the body's weight
+/// and `v_rel` its velocity relative to the hand's frame; the force applied is that less
+/// `G`, which avian adds itself. At rest it is exactly the measured `F` (where `F = −G` the
+/// body is held); moving, it is damped, never amplified (the iteration's eigenvalues have
+/// modulus `1/√(1 + k h²/m)` for any `k` at least half the true stiffness). The torque
+/// likewise, with the rotational stiffness and the body's smallest principal inertia
+/// (kg·m²). `k` is an upper bound (the node springs' sum), so the damping is conservative:
+/// a body is never thrown, but one the hand pushes on unbalanced yields at `|F + G| / k h`
+/// (1–3 mm/s for the power grasp on a 60 mm ball), where free it would be squeezed out.
 pub(crate) fn apply_hand_loads(
+    time: Res<Time>,
+    physics: Res<Time<Physics>>,
     settings: Res<HandAvianSettings>,
+    gravity: Option<Res<Gravity>>,
     loads: Query<(
         Entity,
         &HandObjectLoad,
         &GlobalTransform,
         Option<&ColliderOf>,
     )>,
-    mut bodies: Query<(&RigidBody, Forces)>,
+    frames: Query<&HandAvianFrame>,
+    mut bodies: Query<LoadedBody>,
 ) {
-    if !settings.apply_tissue_loads {
+    let h = physics_step(&time, &physics);
+    if !settings.apply_tissue_loads || h <= 0.0 {
         return;
     }
+    let g = gravity.map_or(Vec3::ZERO, |g| g.0);
     for (entity, load, transform, body) in &loads {
         if load.contacts == 0 && load.force == Vec3::ZERO && load.torque == Vec3::ZERO {
             continue;
         }
         let body = body.map_or(entity, |b| b.body);
-        let Ok((kind, mut forces)) = bodies.get_mut(body) else {
+        let Ok((kind, mass, inertia, scale, mut forces)) = bodies.get_mut(body) else {
             continue;
         };
-        if !kind.is_dynamic() || !load.force.is_finite() || !load.torque.is_finite() {
+        let (m, inertia) = (mass.value(), inertia.value().diagonal().min_element());
+        let usable = kind.is_dynamic()
+            && load.force.is_finite()
+            && load.torque.is_finite()
+            && m.is_finite()
+            && m > 0.0
+            && inertia.is_finite()
+            && inertia > 0.0;
+        if !usable {
             continue;
         }
-        forces.apply_force_at_point(load.force, transform.translation());
-        forces.apply_torque(load.torque);
+        let at = transform.translation();
+        let frame = load.hand.and_then(|hand| frames.get(hand).ok());
+        let (hand_v, hand_w) = frame.map_or((Vec3::ZERO, Vec3::ZERO), |f| {
+            (f.velocity_at(at, h), f.angular_velocity(h))
+        });
+        let v_rel = forces.velocity_at_point(at) - hand_v;
+        let w_rel = forces.angular_velocity() - hand_w;
+        let weight = g * scale.map_or(1.0, |s| s.0) * m;
+        let k = load.stiffness.max(0.0);
+        let alpha = k * h * h / m;
+        let c = load.damping.max(0.0);
+        let force = (load.force - (k * h + c) * v_rel - alpha * weight) / (1.0 + alpha + c * h / m);
+        let kr = load.rotational_stiffness.max(0.0);
+        let torque = (load.torque - kr * h * w_rel) / (1.0 + kr * h * h / inertia);
+        if force.is_finite() && torque.is_finite() {
+            forces.apply_force_at_point(force, at);
+            forces.apply_torque(torque);
+        }
     }
 }

@@ -239,6 +239,8 @@ impl Plugin for HandPlugin {
                 .register_type::<avian::HandAvianSettings>()
                 .register_type::<avian::FromAvianCollider>()
                 .register_type::<avian::BoneCollider>()
+                .register_type::<avian::BoneColliders>()
+                .register_type::<avian::HandAvianFrame>()
                 .add_systems(
                     PreUpdate,
                     (avian::colliders_to_objects, avian::bone_colliders)
@@ -252,7 +254,12 @@ impl Plugin for HandPlugin {
                 )
                 .add_systems(
                     FixedPostUpdate,
-                    avian::apply_hand_loads.in_set(PhysicsSystems::First),
+                    (
+                        avian::track_hand_frames,
+                        (avian::drive_bone_colliders, avian::apply_hand_loads),
+                    )
+                        .chain()
+                        .in_set(PhysicsSystems::First),
                 );
         }
 

@@ -59,8 +59,40 @@ pub struct HandObjectLoad {
     pub force: Vec3,
     /// Torque the hands exert on it about its origin (N·m).
     pub torque: Vec3,
+    /// Of the force, the bones' push through the pulp (N): the equilibrium's barriers where
+    /// the bones rest on it.
+    pub bone_force: Vec3,
+    /// Of the torque, the bones' (N·m).
+    pub bone_torque: Vec3,
+    /// How fast the force grows as the object moves into the hands (N/m): an upper bound,
+    /// the summed stiffness of the tissue's contacts and the bones' barriers that carry it.
+    pub stiffness: f32,
+    /// How fast the torque grows as the object turns into the hands (N·m/rad), likewise.
+    pub rotational_stiffness: f32,
+    /// How much the tissue resists the object's motion against it (N·s/m).
+    pub damping: f32,
     /// Tissue nodes resting on it.
     pub contacts: usize,
+    /// The hand with the most contacts on it, if any: the frame the load moves with.
+    pub hand: Option<Entity>,
+}
+
+impl HandObjectLoad {
+    /// Adds another hand's load on the same object; `hand` becomes the one with the most
+    /// contacts.
+    fn add(&mut self, other: &HandObjectLoad) {
+        if other.contacts > self.contacts {
+            self.hand = other.hand;
+        }
+        self.force += other.force;
+        self.torque += other.torque;
+        self.bone_force += other.bone_force;
+        self.bone_torque += other.bone_torque;
+        self.stiffness += other.stiffness;
+        self.rotational_stiffness += other.rotational_stiffness;
+        self.damping += other.damping;
+        self.contacts += other.contacts;
+    }
 }
 
 /// A hand's tissue started touching an object this step: a node came to rest on it.
@@ -231,20 +263,18 @@ pub(crate) fn report_object_loads(
             let add = HandObjectLoad {
                 force: rotation * object.force.as_vec3(),
                 torque: rotation * object.torque.as_vec3(),
+                bone_force: rotation * object.bone_force.as_vec3(),
+                bone_torque: rotation * object.bone_torque.as_vec3(),
+                stiffness: object.stiffness as f32,
+                rotational_stiffness: object.rotational_stiffness as f32,
+                damping: object.damping as f32,
                 contacts: object.contacts,
+                hand: (object.contacts > 0).then_some(hand),
             };
             match loads.get_mut(entity) {
-                Ok((_, _, Some(mut load))) => {
-                    load.force += add.force;
-                    load.torque += add.torque;
-                    load.contacts += add.contacts;
-                }
+                Ok((_, _, Some(mut load))) => load.add(&add),
                 Ok((_, _, None)) => match fresh.iter_mut().find(|(e, _)| *e == entity) {
-                    Some((_, l)) => {
-                        l.force += add.force;
-                        l.torque += add.torque;
-                        l.contacts += add.contacts;
-                    }
+                    Some((_, l)) => l.add(&add),
                     None => fresh.push((entity, add)),
                 },
                 Err(_) => {}

@@ -28,10 +28,10 @@ use glam::DVec3;
 
 use crate::anatomy::{Digit, HandModel};
 use crate::skeleton::{
-    AngleTable, BonePose, DigitLoad, ForceTable, ForceTransition, HandSolution, MAX_DOFS,
-    SolverOptions, TargetAngles, TargetError, TargetForces, TargetTransition, WristSolution,
-    WristTargetForces, bone_layout, digit_angles, forces_for_targets, palm_pose, pose_hand,
-    pose_hand_at, solve_loaded_hand, solve_wrist, wrist_forces_for_targets,
+    AngleTable, BARRIER_STIFFNESS, BonePose, DigitLoad, ForceTable, ForceTransition, HandSolution,
+    MAX_DOFS, SolverOptions, TargetAngles, TargetError, TargetForces, TargetTransition,
+    WristSolution, WristTargetForces, bone_layout, digit_angles, forces_for_targets, palm_pose,
+    pose_hand, pose_hand_at, solve_loaded_hand, solve_wrist, wrist_forces_for_targets,
 };
 use crate::skin::{SkinConfig, SkinError, SkinSurface, SkinTemplate};
 use crate::tissue::{TissueConfig, TissueError, TissueStepOptions, TissueStepStats, TissueSystem};
@@ -390,7 +390,7 @@ impl HandSimulation {
             for (digit, load) in self.model.digits.iter().zip(&self.loads) {
                 for (k, force, at) in load.barrier_forces(&digit_angles(digit, &self.angles)) {
                     if force != DVec3::ZERO {
-                        tissue.add_object_load(k, to_hand(force), to_hand(at));
+                        tissue.add_object_load(k, to_hand(force), to_hand(at), BARRIER_STIFFNESS);
                     }
                 }
             }

@@ -257,13 +257,21 @@ impl TissueSystem {
     /// Adds to object `k`'s load a force `force` (N) the hand exerts on it through `at` (m),
     /// both in the hand frame: the bones' push where they rest on it through the pulp (see
     /// [`crate::skeleton::Barrier`]). Counted until the next step's loads replace it.
-    pub fn add_object_load(&mut self, k: usize, force: DVec3, at: DVec3) {
+    /// `stiffness` (N/m) is how fast that push grows as the object moves into the bone.
+    pub fn add_object_load(&mut self, k: usize, force: DVec3, at: DVec3, stiffness: f64) {
         if let Some(object) = self.collision.objects.get_mut(k)
             && force.is_finite()
             && at.is_finite()
+            && stiffness.is_finite()
         {
+            let lever = at - object.pose.translation;
+            let torque = lever.cross(force);
             object.force += force;
-            object.torque += (at - object.pose.translation).cross(force);
+            object.torque += torque;
+            object.bone_force += force;
+            object.bone_torque += torque;
+            object.stiffness += stiffness.max(0.0);
+            object.rotational_stiffness += stiffness.max(0.0) * lever.length_squared();
         }
     }
 
@@ -274,6 +282,11 @@ impl TissueSystem {
         for object in objects.iter_mut() {
             object.force = DVec3::ZERO;
             object.torque = DVec3::ZERO;
+            object.bone_force = DVec3::ZERO;
+            object.bone_torque = DVec3::ZERO;
+            object.stiffness = 0.0;
+            object.rotational_stiffness = 0.0;
+            object.damping = 0.0;
             object.contacts = 0;
             object.resting = 0;
         }
@@ -297,8 +310,13 @@ impl TissueSystem {
                 // The tissue pushes the object as hard as the object pushes the tissue.
                 let on_object = -(pose.rotation * *f);
                 let w = pose.translation + pose.rotation * part.mesh.positions[i];
+                let lever = w - object.pose.translation;
+                let k = part.node_stiffness.get(i).copied().unwrap_or(0.0);
                 object.force += on_object;
-                object.torque += (w - object.pose.translation).cross(on_object);
+                object.torque += lever.cross(on_object);
+                object.stiffness += k;
+                object.rotational_stiffness += k * lever.length_squared();
+                object.damping += part.node_damping.get(i).copied().unwrap_or(0.0);
                 object.contacts += 1;
             }
         }

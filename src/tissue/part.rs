@@ -6,7 +6,7 @@ use crate::skeleton::BoneId;
 
 use super::TissueStepOptions;
 use super::constraint::NodeConstraint;
-use super::mesh::TissueMesh;
+use super::mesh::{Spring, TissueMesh};
 use super::volume::{VolumeWorkspace, projection_pressure, restore_volume_and_velocity};
 
 /// One mesh and the bone it rides on.
@@ -43,6 +43,24 @@ pub struct TissuePart {
     pub(crate) hold_forces_fresh: bool,
     /// Scratch: the surface nodes the volume projection may move.
     movable: Vec<bool>,
+    /// Each node's stiffness bound (N/m): the sum of its springs' stiffnesses when the part
+    /// was built, the stiffest a contact on it can push back.
+    pub(crate) node_stiffness: Vec<f64>,
+    /// Each node's damping (N·s/m): the sum of its springs' damping coefficients.
+    pub(crate) node_damping: Vec<f64>,
+}
+
+/// The sum over the springs at each node of `mesh` of `value`.
+fn node_sums(mesh: &TissueMesh, value: impl Fn(&Spring) -> f64) -> Vec<f64> {
+    let mut out = vec![0.0; mesh.node_count()];
+    for s in &mesh.springs {
+        for node in [s.a, s.b] {
+            if let Some(k) = out.get_mut(node as usize) {
+                *k += value(s);
+            }
+        }
+    }
+    out
 }
 
 impl TissuePart {
@@ -62,6 +80,8 @@ impl TissuePart {
             hold_forces: Vec::new(),
             hold_forces_fresh: false,
             movable: Vec::new(),
+            node_stiffness: node_sums(&mesh, |s| s.stiffness),
+            node_damping: node_sums(&mesh, |s| s.damping),
             mesh,
         };
         part.attach_only();

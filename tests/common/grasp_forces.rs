@@ -34,3 +34,43 @@ pub fn power_grasp() -> TendonForces {
     }
     f
 }
+
+/// Thumb (FPL, EPL, EPB, OP) and index (INL, FDP, FDS) forces (N), over `transition` (s).
+fn thumb_and_index(thumb: [f64; 4], index: [f64; 3], transition: f64) -> TendonForces {
+    let mut f = TendonForces::default().with_transition(transition);
+    for (kind, n) in [
+        TendonKind::Fpl,
+        TendonKind::Epl,
+        TendonKind::Epb,
+        TendonKind::Op,
+    ]
+    .into_iter()
+    .zip(thumb)
+    {
+        f = f.with(Digit::Thumb, kind, n);
+    }
+    for (kind, n) in [TendonKind::Inl, TendonKind::Fdp, TendonKind::Fds]
+        .into_iter()
+        .zip(index)
+    {
+        f = f.with(Digit::Index, kind, n);
+    }
+    f
+}
+
+/// The tip pinch of `assets/scenarios/objects/tip_pinch_cube.ron` (`cargo run --example
+/// opposition`'s): the forces that close the thumb and index pads onto a 20 mm cube with no
+/// grip, over 0.4 s.
+pub fn tip_pinch_close() -> TendonForces {
+    thumb_and_index([28.090, 29.462, 11.070, 10.554], [2.793, 5.585, 0.620], 0.4)
+}
+
+/// The same pinch pressing the cube with 2 N per digit, over 0.3 s.
+pub fn tip_pinch_grip() -> TendonForces {
+    thumb_and_index([52.237, 53.878, 13.832, 24.778], [2.793, 8.116, 0.550], 0.3)
+}
+
+/// Where the tip pinch holds its cube in the hand frame: centre (m) and rotation (the
+/// scenario's rotation vector, rad).
+pub const TIP_PINCH_CUBE: ([f32; 3], [f32; 3]) =
+    ([0.0957, -0.0310, -0.0162], [1.8509, 0.4495, -0.3731]);
