@@ -82,8 +82,8 @@ pub mod prelude {
         Bone, Hand, HandClock, HandDrive, HandInputError, HandModelAsset, HandModelHandle,
         HandObject, HandObjectLoad, HandPlugin, HandSettings, HandSkin, HandStats, HandStep,
         HandSystems, HandTimings, HandTissue, JointAngles, JointTargets, ObjectContactEnded,
-        ObjectContactStarted, Palm, Phalanx, Skin, SoftTissue, TendonForces, TissueContactEnded,
-        TissueContactStarted,
+        ObjectContactStarted, Palm, Phalanx, Skin, SoftBall, SoftTissue, TendonForces,
+        TissueContactEnded, TissueContactStarted,
     };
     pub use crate::skeleton::Preset;
     pub use crate::skin::SkinConfig;

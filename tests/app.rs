@@ -669,3 +669,62 @@ fn the_pose_library_loads_as_an_asset_and_a_pose_of_it_holds_the_hand() {
         stats.target_residual
     );
 }
+
+#[test]
+fn a_soft_ball_falls_in_the_world_and_a_bad_one_is_an_error_naming_its_field() {
+    let mut app = app_with_meshes();
+    let hand = app
+        .world_mut()
+        .spawn((Hand::default(), HandTissue::default()))
+        .id();
+    app.update();
+    let count = |app: &mut App| {
+        let mut q = app.world_mut().query::<&SoftTissue>();
+        q.iter(app.world()).count()
+    };
+    let tissue_meshes = count(&mut app);
+    // A negative radius: an error naming it, nothing added, not retried.
+    let bad = app
+        .world_mut()
+        .spawn((
+            SoftBall::new(hand, -0.01),
+            Transform::from_xyz(0.3, 0.0, 0.0),
+        ))
+        .id();
+    run_steps(&mut app, hand, 2);
+    let messages = app.world().resource::<Messages<HandInputError>>();
+    let mut cursor = messages.get_cursor();
+    let text = cursor
+        .read(messages)
+        .last()
+        .map(|m| m.error.to_string())
+        .expect("an error message");
+    assert!(text.contains("radius") && text.contains("-0.01"), "{text}");
+    assert_eq!(count(&mut app), tissue_meshes, "the bad ball added nothing");
+    app.world_mut().despawn(bad);
+    // A good one 30 cm beside the hand falls under the world's gravity (the digits' weight is
+    // off), with a mesh of its own; despawned, it and its mesh go.
+    let ball = app
+        .world_mut()
+        .spawn((
+            SoftBall::new(hand, 0.02),
+            Transform::from_xyz(0.3, 0.0, 0.0),
+        ))
+        .id();
+    run_steps(&mut app, hand, 20);
+    assert_eq!(count(&mut app), tissue_meshes + 1, "the ball has a mesh");
+    let y = app.world().get::<Transform>(ball).unwrap().translation.y;
+    // ½ g t² over the 0.19 s it has fallen (the first step adds it): 0.18 m.
+    println!(
+        "a soft ball let go beside the hand fell {:.1} mm in 0.2 s",
+        -y * 1e3
+    );
+    assert!((0.12..0.25).contains(&-y), "fell {y} m");
+    app.world_mut().despawn(ball);
+    run_steps(&mut app, hand, 2);
+    assert_eq!(
+        count(&mut app),
+        tissue_meshes,
+        "despawned, its mesh went too"
+    );
+}

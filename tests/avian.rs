@@ -536,3 +536,154 @@ fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
     assert!(end.translation.is_finite());
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }
+
+/// The soft ball's surface nodes (m, hand frame: the hand is unturned at the origin).
+fn soft_ball_nodes(app: &mut App) -> Vec<Vec3> {
+    let mut meshes = app.world_mut().query::<(&SoftTissue, &Name)>();
+    let tissue = meshes
+        .iter(app.world())
+        .find(|(_, n)| n.as_str() == "soft ball")
+        .map(|(t, _)| *t)
+        .expect("the soft ball's mesh");
+    bevy_hand::plugin::tissue_surface_positions(app.world(), tissue)
+        .into_iter()
+        .map(Vec3::from)
+        .collect()
+}
+
+/// A hand at the origin and a 40 mm soft ball 30 cm beside it, left 1 s on avian's static
+/// floor: the hand's tissue simulates the ball, avian's colliders are objects for it.
+fn soft_ball_on_a_floor() -> (App, Entity, Entity) {
+    let mut app = avian_app(Duration::from_millis(10), 64.0);
+    let hand = app
+        .world_mut()
+        .spawn((Hand::default(), HandTissue::default()))
+        .id();
+    app.update();
+    let radius = 0.02;
+    let centre = Vec3::new(0.3, 0.0, 0.0);
+    let ball = app
+        .world_mut()
+        .spawn((
+            SoftBall::new(hand, radius as f64),
+            Transform::from_translation(centre),
+        ))
+        .id();
+    app.world_mut().spawn((
+        RigidBody::Static,
+        Collider::cuboid(0.2, 0.02, 0.2),
+        Transform::from_translation(centre - Vec3::Y * (radius + 0.0105)),
+    ));
+    for _ in 0..100 {
+        app.update();
+    }
+    (app, hand, ball)
+}
+
+#[test]
+fn a_soft_ball_squeezed_to_half_by_an_avian_plate_springs_back() {
+    let (mut app, hand, ball) = soft_ball_on_a_floor();
+    let rest = app.world().get::<Transform>(ball).unwrap().translation;
+    let extent = |nodes: &[Vec3]| {
+        let (lo, hi) = nodes.iter().fold((f32::MAX, f32::MIN), |(lo, hi), p| {
+            (lo.min(p.y), hi.max(p.y))
+        });
+        hi - lo
+    };
+    let before = extent(&soft_ball_nodes(&mut app));
+    // A kinematic plate 1 mm above it comes down at 20 mm/s to half its height, stays 0.5 s,
+    // and goes up again.
+    let top = rest.y + before / 2.0 + 0.001;
+    let plate = app
+        .world_mut()
+        .spawn((
+            RigidBody::Kinematic,
+            Collider::cuboid(0.1, 0.02, 0.1),
+            Transform::from_translation(Vec3::new(rest.x, top + 0.01, rest.z)),
+        ))
+        .id();
+    let (mut squeezed, mut penetration, mut volume_error) = (f32::MAX, 0.0f64, 0.0f64);
+    let speed = 0.02;
+    let travel = 0.001 + before / 2.0;
+    let down = (travel / speed / 0.01).round() as u32;
+    for k in 0..(down + 50 + down + 100) {
+        let v = if k < down {
+            -speed
+        } else if k < down + 50 {
+            0.0
+        } else if k < 2 * down + 50 {
+            speed
+        } else {
+            0.0
+        };
+        app.world_mut().get_mut::<LinearVelocity>(plate).unwrap().0 = Vec3::Y * v;
+        app.update();
+        let nodes = soft_ball_nodes(&mut app);
+        assert!(nodes.iter().all(|p| p.is_finite()), "no NaN in the ball");
+        squeezed = squeezed.min(extent(&nodes));
+        let stats = app.world().get::<HandStats>(hand).unwrap();
+        penetration = penetration.max(stats.tissue.max_penetration_after);
+        volume_error = volume_error.max(stats.tissue.max_volume_error);
+    }
+    // Up and clear: let it come back for 1 s more.
+    for _ in 0..100 {
+        app.update();
+    }
+    let after = extent(&soft_ball_nodes(&mut app));
+    let end_error = app
+        .world()
+        .get::<HandStats>(hand)
+        .unwrap()
+        .tissue
+        .max_volume_error;
+    println!(
+        "40 mm soft ball on avian's floor, {:.1} mm tall at rest; squeezed by a kinematic plate to {:.1} mm ({:.0} % of its height), released: {:.1} mm tall; volume error at most {:.2e} while squeezed, {:.2e} after; deepest penetration {:.4} mm",
+        before * 1e3,
+        squeezed * 1e3,
+        100.0 * squeezed / before,
+        after * 1e3,
+        volume_error,
+        end_error,
+        penetration * 1e3
+    );
+    assert!(
+        squeezed <= 0.55 * before,
+        "squeezed to {squeezed} of {before} m"
+    );
+    assert!(end_error <= 0.01, "volume error {end_error} after release");
+    assert!(penetration <= 0.05e-3, "penetration {penetration} m");
+    assert!(
+        (after - before).abs() <= 0.1 * before,
+        "sprang back to {after} of {before} m"
+    );
+}
+
+/// Free soft bodies live in their hand's frame (the core's tissue system is the hand's):
+/// when the hand moves, `hold_soft_balls_in_the_world` moves a ball's nodes back by the
+/// frame's motion (without it this ball was thrown 1.5 m). Still open: an object near the
+/// ball sweeps through it in the hand frame as the hand moves (its previous pose is in the
+/// old frame); after the squeeze above, with the plate left 1 mm over the ball, the same
+/// walk moved the ball 68 mm.
+#[test]
+fn a_soft_ball_resting_on_a_floor_stays_put_while_the_hand_moves() {
+    let (mut app, hand, ball) = soft_ball_on_a_floor();
+    let resting = app.world().get::<Transform>(ball).unwrap().translation;
+    for k in 1..=50 {
+        let s = k as f32 / 50.0;
+        let mut t = app.world_mut().get_mut::<Transform>(hand).unwrap();
+        t.translation = Vec3::new(-0.1, 0.0, 0.05) * s;
+        t.rotation = Quat::from_rotation_y(0.5 * s);
+        app.update();
+    }
+    let moved = app
+        .world()
+        .get::<Transform>(ball)
+        .unwrap()
+        .translation
+        .distance(resting);
+    println!(
+        "the hand moved 11 cm and turned 29° over 0.5 s: the soft ball on the floor moved {:.1} mm",
+        moved * 1e3
+    );
+    assert!(moved < 1e-3, "the ball moved {moved} m with the hand");
+}

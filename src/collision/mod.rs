@@ -22,6 +22,7 @@ mod sweep;
 
 use glam::DVec3;
 
+pub(crate) use contact::NO_CONTACT;
 pub use contact::{CONTACT_MARGIN, CONTACT_SLIP, Contact, Hold};
 pub use friction::Friction;
 pub use layer::CollisionLayer;

@@ -18,6 +18,7 @@ mod render;
 mod rig;
 mod settings;
 mod skin;
+mod soft_body;
 mod stats;
 mod systems;
 mod tissue;
@@ -47,6 +48,7 @@ pub use render::{HandMaterials, HandView};
 pub(crate) use rig::HandRig;
 pub use settings::HandSettings;
 pub use skin::{HandSkin, Skin, skin_surface};
+pub use soft_body::SoftBall;
 pub use stats::{HandStats, HandTimings};
 pub use tissue::{HandTissue, SoftTissue, tissue_surface_positions};
 
@@ -155,6 +157,7 @@ impl Plugin for HandPlugin {
             .register_type::<Hand>()
             .register_type::<HandDrive>()
             .register_type::<HandTissue>()
+            .register_type::<SoftBall>()
             .register_type::<HandSkin>()
             .register_type::<TendonForces>()
             .register_type::<Palm>()
@@ -206,8 +209,10 @@ impl Plugin for HandPlugin {
                     .chain()
                     .in_set(HandSystems::Equilibrium),
                 (
+                    soft_body::hold_soft_balls_in_the_world,
                     tissue::step_tissue,
                     tissue::place_tissue,
+                    soft_body::place_soft_balls,
                     contacts::report_contacts,
                     objects::report_object_loads,
                 )
@@ -225,7 +230,12 @@ impl Plugin for HandPlugin {
         )
         .add_systems(
             PreUpdate,
-            (tissue::build_tissue, skin::build_skin)
+            (
+                tissue::build_tissue,
+                soft_body::remove_soft_balls,
+                soft_body::add_soft_balls,
+                skin::build_skin,
+            )
                 .chain()
                 .after(rig::rebuild_changed_hands),
         )

@@ -115,6 +115,9 @@ pub(crate) fn equilibrium(
             (to_forearm * settings.gravity).as_dvec3()
         });
         let sim = &mut rig.sim;
+        // Free soft bodies fall under the world's gravity whether or not the digits weigh.
+        let to_forearm = global.map_or(Quat::IDENTITY, |g| g.rotation().inverse());
+        sim.free_body_gravity = Some((to_forearm * settings.gravity).as_dvec3());
         sim.reaction = settings.tissue_reaction;
         sim.solver = SolverOptions {
             tolerance: settings.solver_tolerance,

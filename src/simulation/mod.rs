@@ -67,6 +67,9 @@ pub struct HandSimulation {
     pub solver: SolverOptions,
     /// What each stage of the last step cost.
     pub timings: StageTimings,
+    /// The gravity free soft bodies fall under (m/s², forearm frame), if given; without it
+    /// they take the solver's (none when the digits' weight is off).
+    pub free_body_gravity: Option<DVec3>,
     /// Whether the tissue's contact forces act on the joints and rigid objects stop the bones
     /// (the paper's future work). On by default; off, the step is the paper's (the bones go
     /// where the tendons put them and the tissue gives way).
@@ -124,6 +127,7 @@ impl HandSimulation {
             skin: None,
             solver: SolverOptions::default(),
             timings: StageTimings::default(),
+            free_body_gravity: None,
             reaction: true,
             loads: Vec::new(),
             reaction_residual: 0.0,
@@ -364,8 +368,12 @@ impl HandSimulation {
     /// ones, then gathers its contacts' [`loads`](Self::loads) on the digits if the
     /// [`reaction`](Self::reaction) is on. Zero stats for a hand without tissue.
     pub fn tissue(&mut self, dt: f64, options: &TissueStepOptions) -> TissueStepStats {
-        // Free soft bodies fall in the hand frame under the gravity the digits feel.
-        let gravity = self.digit_solver().gravity.unwrap_or(DVec3::ZERO);
+        // Free soft bodies fall in the hand frame under their own gravity, else the one the
+        // digits feel.
+        let gravity = match self.free_body_gravity {
+            Some(g) => self.palm.rotation.inverse() * g,
+            None => self.digit_solver().gravity.unwrap_or(DVec3::ZERO),
+        };
         if let Some(tissue) = &mut self.tissue {
             tissue.set_soft_body_gravity(gravity);
         }

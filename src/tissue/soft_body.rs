@@ -7,11 +7,12 @@
 
 use glam::DVec3;
 
+use super::constraint::NodeConstraint;
 use super::mesh::{EllipsoidSpec, TissueMaterial, TissueMesh};
 use super::part::TissuePart;
 use super::system::TissueSystem;
 use super::validate::TissueError;
-use crate::collision::ContactSurface;
+use crate::collision::{ContactSurface, NO_CONTACT};
 
 /// A soft ball to add to a hand's tissue.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -108,6 +109,38 @@ impl TissueSystem {
         self.collision.select_all();
         self.objects_changed = true;
         Ok(self.parts.len() - 1)
+    }
+
+    /// Removes the free soft body of part `k`; the parts after it move down one index.
+    /// Returns whether there was one (a part that is the hand's own tissue is never removed).
+    /// Nodes of other meshes that rested on it let go.
+    pub fn remove_soft_body(&mut self, k: usize) -> bool {
+        if !self.parts.get(k).is_some_and(|p| p.free) || k >= self.collision.surfaces.len() {
+            return false;
+        }
+        self.parts.remove(k);
+        self.collision.surfaces.remove(k);
+        for (surface, part) in self.collision.surfaces.iter_mut().zip(&mut self.parts) {
+            for (i, with) in surface.resting.with.iter_mut().enumerate() {
+                if *with == NO_CONTACT {
+                    continue;
+                }
+                match (*with as usize).cmp(&k) {
+                    std::cmp::Ordering::Equal => {
+                        *with = NO_CONTACT;
+                        if let Some(c) = part.constraints.get_mut(i) {
+                            *c = NodeConstraint::attachment(part.mesh.attached[i]);
+                        }
+                        part.sleeping = false;
+                    }
+                    std::cmp::Ordering::Greater => *with -= 1,
+                    std::cmp::Ordering::Less => {}
+                }
+            }
+        }
+        self.collision.select_all();
+        self.objects_changed = true;
+        true
     }
 
     /// Sets the gravity (m/s², hand frame) every free soft body feels; zero for none.
