@@ -8,7 +8,6 @@
 //! velocity is not subtracted, so a ball the hand jerks away from keeps its velocity in the
 //! hand frame for that step (m/s, small against a fall).
 
-use bevy::mesh::{Mesh, Mesh3d};
 use bevy::prelude::*;
 use glam::{DQuat, DVec3};
 
@@ -16,7 +15,7 @@ use crate::tissue::{SoftBodySpec, TissueMaterial};
 
 use super::mesh::to_bevy_mesh;
 use super::rig::HandRig;
-use super::tissue::{SoftTissue, TissueBuild};
+use super::tissue::{SoftTissue, TissueBuild, spawn_tissue_entity};
 
 /// A soft ball to simulate with `hand`'s tissue. Spawn it as a root entity: its
 /// `Transform`'s translation is where it starts (m, world), and from then on it is written
@@ -137,21 +136,14 @@ fn add_one(world: &mut World, entity: Entity, ball: &SoftBall, at: Vec3) {
         }
     };
     let mesh = to_bevy_mesh(&tissue.parts[part].mesh.surface_mesh_data());
-    let handle = world
-        .get_resource_mut::<Assets<Mesh>>()
-        .map(|mut assets| assets.add(mesh));
-    let mut e = world.spawn((
+    let (mesh_entity, handle) = spawn_tissue_entity(
+        world,
         SoftTissue { hand, part },
-        Name::new("soft ball"),
+        mesh,
         Transform::IDENTITY,
-        ChildOf(palm),
-    ));
-    if let Some(h) = &handle {
-        e.insert(Mesh3d(h.clone()));
-    }
-    let mesh_entity = e.id();
-    #[cfg(feature = "render")]
-    super::render::attach_tissue_material(world, mesh_entity);
+        "soft ball".into(),
+        palm,
+    );
     if let Some(mut built) = world.get_mut::<TissueBuild>(hand) {
         // The build's entities run parallel to the tissue's parts.
         built.entities.truncate(part);

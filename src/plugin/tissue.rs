@@ -120,26 +120,43 @@ fn spawn_tissue_entities(world: &mut World, hand: Entity) -> Vec<(Entity, Option
     if let Some(mut stats) = world.get_mut::<HandStats>(hand) {
         stats.tissue_triangles = triangles;
     }
-    let mut entities = Vec::with_capacity(parts.len());
-    for (i, (mesh, transform, name)) in parts.into_iter().enumerate() {
-        let handle = world
-            .get_resource_mut::<Assets<Mesh>>()
-            .map(|mut assets| assets.add(mesh));
-        let mut e = world.spawn((
-            SoftTissue { hand, part: i },
-            Name::new(name),
-            transform,
-            ChildOf(palm),
-        ));
-        if let Some(h) = &handle {
-            e.insert(Mesh3d(h.clone()));
-        }
-        let id = e.id();
-        #[cfg(feature = "render")]
-        super::render::attach_tissue_material(world, id);
-        entities.push((id, handle));
+    parts
+        .into_iter()
+        .enumerate()
+        .map(|(i, (mesh, transform, name))| {
+            spawn_tissue_entity(
+                world,
+                SoftTissue { hand, part: i },
+                mesh,
+                transform,
+                name,
+                palm,
+            )
+        })
+        .collect()
+}
+
+/// Spawns the [`SoftTissue`] entity of one part under `palm`, with its mesh where the app has
+/// `Assets<Mesh>` (and the tissue material with rendering).
+pub(crate) fn spawn_tissue_entity(
+    world: &mut World,
+    tissue: SoftTissue,
+    mesh: Mesh,
+    transform: Transform,
+    name: String,
+    palm: Entity,
+) -> (Entity, Option<Handle<Mesh>>) {
+    let handle = world
+        .get_resource_mut::<Assets<Mesh>>()
+        .map(|mut assets| assets.add(mesh));
+    let mut e = world.spawn((tissue, Name::new(name), transform, ChildOf(palm)));
+    if let Some(h) = &handle {
+        e.insert(Mesh3d(h.clone()));
     }
-    entities
+    let id = e.id();
+    #[cfg(feature = "render")]
+    super::render::attach_tissue_material(world, id);
+    (id, handle)
 }
 
 /// Stage 3: collision, deformation and incompressibility of every hand's tissue, hands in
