@@ -4,11 +4,17 @@
 //! cargo run --release --features viewer,avian --example grasp
 //! # drop a ball, close the hand on it after 1 s, screenshot, exit:
 //! cargo run --release --features viewer,avian --example grasp -- --drop ball --close-at 1 --screenshot grasp.png --at 2
+//! # a soft ball in the palm, weightless (see `S`), squeezed by the power grasp:
+//! cargo run --release --features viewer,avian --example grasp -- --drop soft --weightless --close-at 1 --screenshot soft.png --at 2.5
+//! # a tip pinch of a cube, let go to avian after 1 s:
+//! cargo run --release --features viewer,avian --example grasp -- --pinch --screenshot pinch.png --at 3
 //! ```
 //!
-//! Keys: `B` ball (40 mm, 50 g), `C` cube (30 mm, 30 g), `Y` cylinder (30 × 60 mm, 40 g),
-//! dropped 10 cm above the palm; `G` close the hand (a power grasp), `O` back to the light cup
-//! it starts in, `X` clear.
+//! Keys: `B` ball (40 mm, 50 g), `C` cube (30 mm, 30 g), `Y` cylinder (30 × 60 mm, 40 g)
+//! dropped 10 cm above the palm, `S` a soft ball (40 mm, the tissue's material) laid on it; `G` close the
+//! hand (a power grasp), `O` back to the light cup it starts in, `P` a tip pinch of a 20 mm
+//! cube (held still while the pads close, then let go), `T` turn the palm down and back up
+//! over 2 s, `X` clear.
 //! The panel's tendon sliders and presets work as in the `hand` viewer. Every avian collider
 //! is an object for the hand's tissue with no component of ours; the bones are kinematic
 //! capsules for avian (`bevy_hand::plugin::avian`).
@@ -27,16 +33,21 @@ use bevy_hand::prelude::*;
 #[path = "../tests/common/grasp_forces.rs"]
 mod grasp_forces;
 use bevy_hand::ui::HandPanelPlugin;
-use grasp_forces::{cup, power_grasp};
+use grasp_forces::{TIP_PINCH_CUBE, cup, power_grasp, tip_pinch_close, tip_pinch_grip};
 
 /// Command-line options.
 #[derive(Resource, Default)]
 struct Options {
     drop: Option<Kind>,
     close_at: Option<f32>,
+    /// Turn the palm down from this time (s).
+    turn_at: Option<f32>,
+    pinch: bool,
     screenshot: Option<String>,
     /// Virtual time of the screenshot (s).
     at: f32,
+    /// No gravity for the hands' free soft bodies (avian's bodies keep theirs).
+    weightless: bool,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -44,6 +55,23 @@ enum Kind {
     Ball,
     Cube,
     Cylinder,
+    Soft,
+}
+
+/// The pinch in progress: when it began (s, virtual time) and its cube.
+#[derive(Resource)]
+struct Pinch {
+    since: f32,
+    cube: Entity,
+    gripped: bool,
+    released: bool,
+}
+
+/// The palm's turn in progress: when it began (s) and whether it goes down.
+#[derive(Resource)]
+struct Turn {
+    since: f32,
+    down: bool,
 }
 
 /// Marks what was dropped, so `X` can clear it.
@@ -63,13 +91,17 @@ fn options() -> Options {
                     Some("ball") => Some(Kind::Ball),
                     Some("cube") => Some(Kind::Cube),
                     Some("cylinder") => Some(Kind::Cylinder),
+                    Some("soft") => Some(Kind::Soft),
                     other => {
-                        eprintln!("--drop takes ball, cube or cylinder, not {other:?}");
+                        eprintln!("--drop takes ball, cube, cylinder or soft, not {other:?}");
                         std::process::exit(2);
                     }
                 }
             }
             "--close-at" => o.close_at = args.next().and_then(|s| s.parse().ok()),
+            "--turn-at" => o.turn_at = args.next().and_then(|s| s.parse().ok()),
+            "--pinch" => o.pinch = true,
+            "--weightless" => o.weightless = true,
             "--screenshot" => o.screenshot = args.next(),
             "--at" => o.at = args.next().and_then(|s| s.parse().ok()).unwrap_or(2.0),
             other => {
@@ -82,9 +114,11 @@ fn options() -> Options {
 }
 
 fn main() {
-    App::new()
-        .insert_resource(ClearColor(Color::srgb(0.13, 0.14, 0.17)))
-        .insert_resource(options())
+    let options = options();
+    let weightless = options.weightless;
+    let mut app = App::new();
+    app.insert_resource(ClearColor(Color::srgb(0.13, 0.14, 0.17)))
+        .insert_resource(options)
         .add_plugins(DefaultPlugins.set(WindowPlugin {
             primary_window: Some(Window {
                 title: "bevy_hand: grasp".into(),
@@ -101,8 +135,14 @@ fn main() {
             HandDebugPlugin,
         ))
         .add_systems(Startup, setup)
-        .add_systems(Update, (keys, scripted, screenshot))
-        .run();
+        .add_systems(Update, (keys, scripted, pinch, turn, screenshot));
+    if weightless {
+        app.insert_resource(HandSettings {
+            gravity: Vec3::ZERO,
+            ..default()
+        });
+    }
+    app.run();
 }
 
 /// The hand palm up, fingers along world +X; a floor 15 cm below.
@@ -143,14 +183,25 @@ fn setup(
     });
 }
 
-/// Drops a `kind` 10 cm above the palm's centre.
+/// Drops a `kind` 10 cm above the palm's centre; a soft ball is simulated by `hand`'s tissue.
 fn drop(
     commands: &mut Commands,
     meshes: &mut Assets<Mesh>,
     materials: &mut Assets<StandardMaterial>,
     kind: Kind,
+    hand: Entity,
 ) {
     let at = Transform::from_xyz(0.05, 0.10, 0.0);
+    if kind == Kind::Soft {
+        // Laid on the palm, not dropped: a soft ball pressed on the palm pad by its weight
+        // sinks through it after about 0.3 s (open, issue 13; `--weightless` keeps it up).
+        commands.spawn((
+            Dropped,
+            SoftBall::new(hand, 0.02),
+            Transform::from_xyz(0.07, 0.04, 0.0),
+        ));
+        return;
+    }
     let material = MeshMaterial3d(materials.add(Color::srgb(0.35, 0.55, 0.9)));
     let (collider, mesh, mass) = match kind {
         Kind::Ball => (Collider::sphere(0.02), meshes.add(Sphere::new(0.02)), 0.05),
@@ -164,6 +215,7 @@ fn drop(
             meshes.add(Cylinder::new(0.015, 0.06)),
             0.04,
         ),
+        Kind::Soft => unreachable!("spawned above"),
     };
     commands.spawn((
         Dropped,
@@ -179,28 +231,50 @@ fn drop(
 
 fn keys(
     input: Res<ButtonInput<KeyCode>>,
+    time: Res<Time>,
     mut commands: Commands,
-    mut meshes: ResMut<Assets<Mesh>>,
-    mut materials: ResMut<Assets<StandardMaterial>>,
-    mut hands: Query<&mut TendonForces, With<Hand>>,
+    (mut meshes, mut materials): (ResMut<Assets<Mesh>>, ResMut<Assets<StandardMaterial>>),
+    mut hands: Query<(Entity, &mut TendonForces, &GlobalTransform), With<Hand>>,
     dropped: Query<Entity, With<Dropped>>,
+    turning: Option<Res<Turn>>,
 ) {
+    let Ok((hand, _, hand_transform)) = hands.single() else {
+        return;
+    };
+    let hand_transform = *hand_transform;
     for (key, kind) in [
         (KeyCode::KeyB, Kind::Ball),
         (KeyCode::KeyC, Kind::Cube),
         (KeyCode::KeyY, Kind::Cylinder),
+        (KeyCode::KeyS, Kind::Soft),
     ] {
         if input.just_pressed(key) {
-            drop(&mut commands, &mut meshes, &mut materials, kind);
+            drop(&mut commands, &mut meshes, &mut materials, kind, hand);
         }
     }
+    if input.just_pressed(KeyCode::KeyP) {
+        start_pinch(
+            &mut commands,
+            (&mut meshes, &mut materials),
+            &hand_transform,
+            time.elapsed_secs(),
+        );
+    }
+    if input.just_pressed(KeyCode::KeyT) {
+        let down = turning.is_none_or(|t| !t.down);
+        commands.insert_resource(Turn {
+            since: time.elapsed_secs(),
+            down,
+        });
+    }
+    let mut hands = hands.iter_mut().map(|(_, f, _)| f);
     if input.just_pressed(KeyCode::KeyG) {
-        for mut f in &mut hands {
+        for mut f in hands.by_ref() {
             *f = power_grasp();
         }
     }
     if input.just_pressed(KeyCode::KeyO) {
-        for mut f in &mut hands {
+        for mut f in hands {
             *f = cup();
         }
     }
@@ -215,25 +289,125 @@ fn keys(
 fn scripted(
     options: Res<Options>,
     time: Res<Time>,
-    mut done: Local<(bool, bool)>,
+    mut done: Local<(bool, bool, bool, bool)>,
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
-    mut hands: Query<&mut TendonForces, With<Hand>>,
+    mut hands: Query<(Entity, &mut TendonForces, &GlobalTransform), With<Hand>>,
 ) {
+    let Ok((hand, _, hand_transform)) = hands.single() else {
+        return;
+    };
+    let hand_transform = *hand_transform;
     if let (Some(kind), false) = (options.drop, done.0)
         && time.elapsed_secs() >= 0.5
     {
-        drop(&mut commands, &mut meshes, &mut materials, kind);
+        drop(&mut commands, &mut meshes, &mut materials, kind, hand);
         done.0 = true;
     }
+    if options.pinch && !done.2 && time.elapsed_secs() >= 0.5 {
+        let mut assets = (&mut *meshes, &mut *materials);
+        start_pinch(
+            &mut commands,
+            (&mut assets.0, &mut assets.1),
+            &hand_transform,
+            time.elapsed_secs(),
+        );
+        done.2 = true;
+    }
+    if let (Some(at), false) = (options.turn_at, done.3)
+        && time.elapsed_secs() >= at
+    {
+        commands.insert_resource(Turn {
+            since: at,
+            down: true,
+        });
+        done.3 = true;
+    }
+    let mut hands = hands.iter_mut().map(|(_, f, _)| f);
     if let (Some(at), false) = (options.close_at, done.1)
         && time.elapsed_secs() >= at
     {
-        for mut f in &mut hands {
+        for mut f in hands.by_ref() {
             *f = power_grasp();
         }
         done.1 = true;
+    }
+}
+
+/// Puts a kinematic 20 mm cube where the tip pinch closes (`tests/avian.rs`'s pinch) and
+/// starts closing the pads on it.
+fn start_pinch(
+    commands: &mut Commands,
+    (meshes, materials): (&mut Assets<Mesh>, &mut Assets<StandardMaterial>),
+    hand: &GlobalTransform,
+    now: f32,
+) {
+    let (place, turn) = TIP_PINCH_CUBE;
+    let at = hand.compute_transform()
+        * Transform::from_translation(Vec3::from(place))
+            .with_rotation(Quat::from_scaled_axis(Vec3::from(turn)));
+    let cube = commands
+        .spawn((
+            Dropped,
+            RigidBody::Kinematic,
+            Collider::cuboid(0.02, 0.02, 0.02),
+            Mass(0.01),
+            Friction::new(0.8),
+            Mesh3d(meshes.add(Cuboid::new(0.02, 0.02, 0.02))),
+            MeshMaterial3d(materials.add(Color::srgb(0.9, 0.6, 0.3))),
+            at,
+        ))
+        .id();
+    commands.insert_resource(Pinch {
+        since: now,
+        cube,
+        gripped: false,
+        released: false,
+    });
+}
+
+/// The pinch's script: the pads close (0.6 s), grip (0.4 s), then the cube is let go to
+/// avian.
+fn pinch(
+    time: Res<Time>,
+    pinch: Option<ResMut<Pinch>>,
+    mut commands: Commands,
+    mut hands: Query<&mut TendonForces, With<Hand>>,
+) {
+    let Some(mut pinch) = pinch else {
+        return;
+    };
+    let t = time.elapsed_secs() - pinch.since;
+    if t < 0.1 {
+        for mut f in &mut hands {
+            if *f != tip_pinch_close() {
+                *f = tip_pinch_close();
+            }
+        }
+    } else if t >= 0.6 && !pinch.gripped {
+        for mut f in &mut hands {
+            *f = tip_pinch_grip();
+        }
+        pinch.gripped = true;
+    } else if t >= 1.0 && !pinch.released {
+        if let Ok(mut e) = commands.get_entity(pinch.cube) {
+            e.insert(RigidBody::Dynamic);
+        }
+        pinch.released = true;
+    }
+}
+
+/// Turns the palm down (about the forearm's axis, world X, as a forearm pronates) or back up
+/// over 2 s.
+fn turn(time: Res<Time>, turn: Option<Res<Turn>>, mut hands: Query<&mut Transform, With<Hand>>) {
+    let Some(turn) = turn else {
+        return;
+    };
+    let s = ((time.elapsed_secs() - turn.since) / 2.0).clamp(0.0, 1.0);
+    let angle = PI * if turn.down { 1.0 - s } else { s };
+    for mut t in &mut hands {
+        t.rotation = Quat::from_rotation_x(angle);
     }
 }
 

@@ -687,3 +687,26 @@ fn a_soft_ball_resting_on_a_floor_stays_put_while_the_hand_moves() {
     );
     assert!(moved < 1e-3, "the ball moved {moved} m with the hand");
 }
+
+#[test]
+fn with_the_feature_but_without_avian_s_plugins_the_hand_still_steps() {
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        TransformPlugin,
+        bevy::asset::AssetPlugin::default(),
+        HandPlugin::default(),
+    ))
+    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
+        10,
+    )));
+    let hand = app
+        .world_mut()
+        .spawn((Hand::default(), HandTissue::default(), cup()))
+        .id();
+    for _ in 0..30 {
+        app.update();
+    }
+    let stats = app.world().get::<HandStats>(hand).unwrap();
+    assert!(stats.steps >= 25, "{} steps", stats.steps);
+}

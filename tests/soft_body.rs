@@ -302,3 +302,31 @@ fn a_soft_ball_dropped_on_a_plate_comes_to_rest_carried_by_its_weight() {
         "{carried} N against {weight} N"
     );
 }
+
+/// Open (found in issue 13's last session): a free soft ball pressed on the palm pad by its
+/// own weight rests there on 1 to 5 pinned nodes for about 0.3 s, then sinks through it and
+/// falls on (two of its pins are still counted as held a metre away). Squeezed by fingers
+/// from rest without gravity (above) it holds; on a rigid plate it rests.
+#[test]
+#[ignore = "open (issue 13): a soft ball resting on the palm pad under gravity sinks through it after 0.3 s"]
+fn a_soft_ball_dropped_into_the_palm_up_hand_rests_on_the_palm() {
+    // Palm up: gravity along the hand frame's +Y (toward the back of the hand). The 40 mm
+    // ball starts 1 cm over the palm pad.
+    let (mut sim, ball) = with_ball(HandModel::generic(), DVec3::new(0.05, -0.05, 0.0), 0.02);
+    sim.free_body_gravity = Some(DVec3::Y * 9.81);
+    let options = TissueStepOptions::default();
+    let mut nearest: f64 = f64::NEG_INFINITY;
+    for _ in 0..150 {
+        sim.step(0.01, &options);
+        let c = sim.tissue.as_ref().unwrap().part_centre(ball).unwrap();
+        nearest = nearest.max(c.y);
+    }
+    println!(
+        "soft ball dropped 1 cm onto the palm: its centre came to {:.1} mm palmar of the hand frame's origin",
+        -nearest * 1e3
+    );
+    assert!(
+        nearest < -0.02,
+        "the ball went into the palm: centre y {nearest} m"
+    );
+}

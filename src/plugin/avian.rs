@@ -207,12 +207,15 @@ pub(crate) fn bone_colliders(
     }
 }
 
-/// The avian step's length (s): the fixed step at physics' relative speed; zero when paused.
-fn physics_step(time: &Time, physics: &Time<Physics>) -> f32 {
-    if physics.is_paused() {
-        return 0.0;
+/// The avian step's length (s): the fixed step at physics' relative speed; zero when paused,
+/// or when the App has the feature but not avian's plugins.
+fn physics_step(time: &Time, physics: Option<&Time<Physics>>) -> f32 {
+    match physics {
+        Some(physics) if !physics.is_paused() => {
+            (time.delta_secs_f64() * physics.relative_speed_f64()) as f32
+        }
+        _ => 0.0,
     }
-    (time.delta_secs_f64() * physics.relative_speed_f64()) as f32
 }
 
 /// What [`drive_bone_colliders`] moves: a capsule's bone, pose, velocities and centre of
@@ -238,12 +241,12 @@ type CapsuleItem = (
 /// no velocity.
 pub(crate) fn drive_bone_colliders(
     time: Res<Time>,
-    physics: Res<Time<Physics>>,
+    physics: Option<Res<Time<Physics>>>,
     bones: Query<&Bone>,
     rigs: Query<(&HandRig, &HandAvianFrame)>,
     mut capsules: Query<CapsuleItem>,
 ) {
-    let dt = physics_step(&time, &physics);
+    let dt = physics_step(&time, physics.as_deref());
     if dt <= 0.0 {
         return;
     }
@@ -422,7 +425,7 @@ type LoadedBody = (
 /// (1–3 mm/s for the power grasp on a 60 mm ball), where free it would be squeezed out.
 pub(crate) fn apply_hand_loads(
     time: Res<Time>,
-    physics: Res<Time<Physics>>,
+    physics: Option<Res<Time<Physics>>>,
     settings: Res<HandAvianSettings>,
     gravity: Option<Res<Gravity>>,
     loads: Query<(
@@ -434,7 +437,7 @@ pub(crate) fn apply_hand_loads(
     frames: Query<&HandAvianFrame>,
     mut bodies: Query<LoadedBody>,
 ) {
-    let h = physics_step(&time, &physics);
+    let h = physics_step(&time, physics.as_deref());
     if !settings.apply_tissue_loads || h <= 0.0 {
         return;
     }
