@@ -57,9 +57,8 @@ pub struct FromAvianCollider;
 /// stop at a body by their barriers (the equilibrium's, `BONE_CLEARANCE` from it), and the
 /// barriers' push reaches the body with the tissue's (`apply_hand_loads`); the capsules are
 /// the hard stop behind them, for what the 10 ms steps of the hand are too slow to catch (a
-/// falling body). Wider than the clearance, they were what a grasp pressed with: each step
-/// the fingers closed onto the body, the capsules overlapped it, avian pushed it on by the
-/// overlap, and a held ball crept 1–2 mm/s in a ratchet with the fingers' barriers.
+/// falling body). Outside the clearance (as when they were a body's only contact with the
+/// hand) they would make the barriers' contact a second time.
 pub const CAPSULE_INSET: f64 = 1.0e-3;
 
 /// The kinematic capsule put on a bone (`bone_colliders`), naming the bone: it stops avian's
