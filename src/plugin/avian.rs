@@ -23,9 +23,10 @@
 //!   ([`HandAvianFrame`]);
 //! - `drive_bone_colliders`: the capsules follow their bones, the hand's own motion as
 //!   velocity (friction carries what it holds), the fingers' as displacement;
-//! - `apply_hand_loads`: the tissue's last [`HandObjectLoad`] on a dynamic body, less the
-//!   bones' part (the capsules carry it), as a force and torque, linearly implicit in the
-//!   load's stiffness ([`HandAvianSettings::apply_tissue_loads`]).
+//! - `apply_hand_loads`: the hands' last [`HandObjectLoad`] on a dynamic body (the tissue's
+//!   contacts and the bones' barriers; the capsules sit inside the barriers), as a force and
+//!   torque, linearly implicit in the load's stiffness and damping
+//!   ([`HandAvianSettings::apply_tissue_loads`]).
 //!
 //! The hands step on their own clock (`Time<HandClock>`, 10 ms) after `FixedMain`, avian on
 //! `Time<Fixed>` inside it; a load is held between hand steps, so each avian step applies the
