@@ -162,9 +162,10 @@ const SETTLE_STEPS: u32 = 50;
 /// The power grasp of a ball palm down. The fingers wrap it and it is carried over, but
 /// the grasp's forces do not balance on a free ball: the hand pushes it with a few newtons
 /// more than its weight, and it yields at that over the implicit coupling's damping, 1–3 mm
-/// a second, whether the ball is put 80, 85, 90 or 95 mm along the palm and with the thumb's
-/// opponens at 0 or 3 N (issue 13's note). With the tissue's force not applied (the capsules
-/// alone holding it, in a cage the fingers cannot press) it slipped 0.43 mm.
+/// a second (issue 13's note: a one-off survey of where the ball is put and of the thumb's
+/// opponens found one setting of six that held, its neighbours not). With the tissue's
+/// force not applied (the capsules alone holding it, in a cage the fingers cannot press, and
+/// the ball laid in the cup to roll into place) it slipped 0.43 mm.
 #[test]
 #[ignore = "open (issue 13): the power grasp is not force-balanced on a free ball; it creeps 5.7 mm in 2 s (bound 2 mm)"]
 fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
