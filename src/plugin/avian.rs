@@ -173,7 +173,7 @@ pub(crate) fn bone_colliders(
     rigs: Query<(&HandRig, &GlobalTransform)>,
 ) {
     for (entity, bone) in &bones {
-        let Ok((rig, _)) = rigs.get(bone.hand) else {
+        let Ok((rig, forearm)) = rigs.get(bone.hand) else {
             continue;
         };
         let (radius, length) = match bone.id {
@@ -187,12 +187,8 @@ pub(crate) fn bone_colliders(
             },
             BoneId::Fixed(_) => continue,
         };
-        let (Some(frame), Some(local)) = (
-            rigs.get(bone.hand)
-                .ok()
-                .and_then(|(rig, forearm)| hand_frame_now(rig, forearm)),
-            bone_in_hand(bone, rig),
-        ) else {
+        let (Some(frame), Some(local)) = (hand_frame_now(rig, forearm), bone_in_hand(bone, rig))
+        else {
             continue;
         };
         let radius = (radius + BONE_CLEARANCE - CAPSULE_INSET) as f32;
