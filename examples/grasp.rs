@@ -6,6 +6,8 @@
 //! cargo run --release --features viewer,avian --example grasp -- --drop ball --close-at 1 --screenshot grasp.png --at 2
 //! # a soft ball in the palm, weightless (see `S`), squeezed by the power grasp:
 //! cargo run --release --features viewer,avian --example grasp -- --drop soft --weightless --close-at 1 --screenshot soft.png --at 2.5
+//! # a 60 mm ball held on the palm while the power grasp closes, let go, the palm turned down:
+//! cargo run --release --features viewer,avian --example grasp -- --hold --screenshot held.png --at 4.5
 //! # a tip pinch of a cube, let go to avian after 1 s:
 //! cargo run --release --features viewer,avian --example grasp -- --pinch --screenshot pinch.png --at 3
 //! ```
@@ -43,6 +45,7 @@ struct Options {
     /// Turn the palm down from this time (s).
     turn_at: Option<f32>,
     pinch: bool,
+    hold: bool,
     screenshot: Option<String>,
     /// Virtual time of the screenshot (s).
     at: f32,
@@ -63,7 +66,17 @@ enum Kind {
 struct Pinch {
     since: f32,
     cube: Entity,
+    closing: bool,
     gripped: bool,
+    released: bool,
+}
+
+/// The palm-down hold in progress (`--hold`): when it began (s) and its ball.
+#[derive(Resource)]
+struct Hold {
+    since: f32,
+    ball: Entity,
+    closing: bool,
     released: bool,
 }
 
@@ -101,6 +114,7 @@ fn options() -> Options {
             "--close-at" => o.close_at = args.next().and_then(|s| s.parse().ok()),
             "--turn-at" => o.turn_at = args.next().and_then(|s| s.parse().ok()),
             "--pinch" => o.pinch = true,
+            "--hold" => o.hold = true,
             "--weightless" => o.weightless = true,
             "--screenshot" => o.screenshot = args.next(),
             "--at" => o.at = args.next().and_then(|s| s.parse().ok()).unwrap_or(2.0),
@@ -135,7 +149,7 @@ fn main() {
             HandDebugPlugin,
         ))
         .add_systems(Startup, setup)
-        .add_systems(Update, (keys, scripted, pinch, turn, screenshot));
+        .add_systems(Update, (keys, scripted, pinch, hold, turn, screenshot));
     if weightless {
         app.insert_resource(HandSettings {
             gravity: Vec3::ZERO,
@@ -305,6 +319,29 @@ fn scripted(
         drop(&mut commands, &mut meshes, &mut materials, kind, hand);
         done.0 = true;
     }
+    if options.hold && !done.2 && time.elapsed_secs() >= 0.5 {
+        // `tests/avian.rs`'s palm-down hold: a 60 mm, 100 g ball over the fingers' bases.
+        let at = hand_transform.transform_point(Vec3::new(0.09, -0.042, 0.0));
+        let ball = commands
+            .spawn((
+                Dropped,
+                RigidBody::Kinematic,
+                Collider::sphere(0.03),
+                Mass(0.1),
+                Friction::new(0.8),
+                Mesh3d(meshes.add(Sphere::new(0.03))),
+                MeshMaterial3d(materials.add(Color::srgb(0.35, 0.55, 0.9))),
+                Transform::from_translation(at),
+            ))
+            .id();
+        commands.insert_resource(Hold {
+            since: time.elapsed_secs(),
+            ball,
+            closing: false,
+            released: false,
+        });
+        done.2 = true;
+    }
     if options.pinch && !done.2 && time.elapsed_secs() >= 0.5 {
         let mut assets = (&mut *meshes, &mut *materials);
         start_pinch(
@@ -362,6 +399,7 @@ fn start_pinch(
     commands.insert_resource(Pinch {
         since: now,
         cube,
+        closing: false,
         gripped: false,
         released: false,
     });
@@ -379,12 +417,11 @@ fn pinch(
         return;
     };
     let t = time.elapsed_secs() - pinch.since;
-    if t < 0.1 {
+    if !pinch.closing {
         for mut f in &mut hands {
-            if *f != tip_pinch_close() {
-                *f = tip_pinch_close();
-            }
+            *f = tip_pinch_close();
         }
+        pinch.closing = true;
     } else if t >= 0.6 && !pinch.gripped {
         for mut f in &mut hands {
             *f = tip_pinch_grip();
@@ -395,6 +432,35 @@ fn pinch(
             e.insert(RigidBody::Dynamic);
         }
         pinch.released = true;
+    }
+}
+
+/// The hold's script: the power grasp closes on the ball (1 s), it is let go to avian, and
+/// 0.5 s later the palm turns down.
+fn hold(
+    time: Res<Time>,
+    hold: Option<ResMut<Hold>>,
+    mut commands: Commands,
+    mut hands: Query<&mut TendonForces, With<Hand>>,
+) {
+    let Some(mut hold) = hold else {
+        return;
+    };
+    let t = time.elapsed_secs() - hold.since;
+    if !hold.closing {
+        for mut f in &mut hands {
+            *f = power_grasp();
+        }
+        hold.closing = true;
+    } else if t >= 1.0 && !hold.released {
+        if let Ok(mut e) = commands.get_entity(hold.ball) {
+            e.insert(RigidBody::Dynamic);
+        }
+        commands.insert_resource(Turn {
+            since: time.elapsed_secs() + 0.5,
+            down: true,
+        });
+        hold.released = true;
     }
 }
 
