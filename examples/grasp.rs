@@ -61,23 +61,21 @@ enum Kind {
     Soft,
 }
 
-/// The pinch in progress: when it began (s, virtual time) and its cube.
+/// A body held still where a grasp closes on it while the grasp's forces play, then let go to
+/// avian (`P`, `--pinch`, `--hold`).
 #[derive(Resource)]
-struct Pinch {
+struct Placed {
+    /// When it was placed (s, virtual time).
     since: f32,
-    cube: Entity,
-    closing: bool,
-    gripped: bool,
+    body: Entity,
+    /// The hand's forces from each time (s after `since`), in order.
+    script: Vec<(f32, TendonForces)>,
+    next: usize,
+    /// When it is let go (s after `since`).
+    release_at: f32,
     released: bool,
-}
-
-/// The palm-down hold in progress (`--hold`): when it began (s) and its ball.
-#[derive(Resource)]
-struct Hold {
-    since: f32,
-    ball: Entity,
-    closing: bool,
-    released: bool,
+    /// Turn the palm down this long after the release (s).
+    turn_after: Option<f32>,
 }
 
 /// The palm's turn in progress: when it began (s) and whether it goes down.
@@ -149,7 +147,7 @@ fn main() {
             HandDebugPlugin,
         ))
         .add_systems(Startup, setup)
-        .add_systems(Update, (keys, scripted, pinch, hold, turn, screenshot));
+        .add_systems(Update, (keys, scripted, placed, turn, screenshot));
     if weightless {
         app.insert_resource(HandSettings {
             gravity: Vec3::ZERO,
@@ -319,37 +317,13 @@ fn scripted(
         drop(&mut commands, &mut meshes, &mut materials, kind, hand);
         done.0 = true;
     }
-    if options.hold && !done.2 && time.elapsed_secs() >= 0.5 {
-        // `tests/avian.rs`'s palm-down hold: a 60 mm, 100 g ball over the fingers' bases.
-        let at = hand_transform.transform_point(Vec3::new(0.09, -0.042, 0.0));
-        let ball = commands
-            .spawn((
-                Dropped,
-                RigidBody::Kinematic,
-                Collider::sphere(0.03),
-                Mass(0.1),
-                Friction::new(0.8),
-                Mesh3d(meshes.add(Sphere::new(0.03))),
-                MeshMaterial3d(materials.add(Color::srgb(0.35, 0.55, 0.9))),
-                Transform::from_translation(at),
-            ))
-            .id();
-        commands.insert_resource(Hold {
-            since: time.elapsed_secs(),
-            ball,
-            closing: false,
-            released: false,
-        });
-        done.2 = true;
-    }
-    if options.pinch && !done.2 && time.elapsed_secs() >= 0.5 {
-        let mut assets = (&mut *meshes, &mut *materials);
-        start_pinch(
-            &mut commands,
-            (&mut assets.0, &mut assets.1),
-            &hand_transform,
-            time.elapsed_secs(),
-        );
+    if (options.hold || options.pinch) && !done.2 && time.elapsed_secs() >= 0.5 {
+        let assets = (&mut *meshes, &mut *materials);
+        if options.hold {
+            place_ball_to_hold(&mut commands, assets, &hand_transform, time.elapsed_secs());
+        } else {
+            start_pinch(&mut commands, assets, &hand_transform, time.elapsed_secs());
+        }
         done.2 = true;
     }
     if let (Some(at), false) = (options.turn_at, done.3)
@@ -372,8 +346,8 @@ fn scripted(
     }
 }
 
-/// Puts a kinematic 20 mm cube where the tip pinch closes (`tests/avian.rs`'s pinch) and
-/// starts closing the pads on it.
+/// Puts a kinematic 20 mm cube where the tip pinch closes (`tests/avian.rs`'s pinch): the
+/// pads close (0.6 s) and grip (0.4 s), then the cube is let go.
 fn start_pinch(
     commands: &mut Commands,
     (meshes, materials): (&mut Assets<Mesh>, &mut Assets<StandardMaterial>),
@@ -384,7 +358,7 @@ fn start_pinch(
     let at = hand.compute_transform()
         * Transform::from_translation(Vec3::from(place))
             .with_rotation(Quat::from_scaled_axis(Vec3::from(turn)));
-    let cube = commands
+    let body = commands
         .spawn((
             Dropped,
             RigidBody::Kinematic,
@@ -396,71 +370,81 @@ fn start_pinch(
             at,
         ))
         .id();
-    commands.insert_resource(Pinch {
+    commands.insert_resource(Placed {
         since: now,
-        cube,
-        closing: false,
-        gripped: false,
+        body,
+        script: vec![(0.0, tip_pinch_close()), (0.6, tip_pinch_grip())],
+        next: 0,
+        release_at: 1.0,
         released: false,
+        turn_after: None,
     });
 }
 
-/// The pinch's script: the pads close (0.6 s), grip (0.4 s), then the cube is let go to
-/// avian.
-fn pinch(
-    time: Res<Time>,
-    pinch: Option<ResMut<Pinch>>,
-    mut commands: Commands,
-    mut hands: Query<&mut TendonForces, With<Hand>>,
+/// `tests/avian.rs`'s palm-down hold: a 60 mm, 100 g ball held over the fingers' bases while
+/// the power grasp closes (1 s), let go, and 0.5 s later the palm turns down.
+fn place_ball_to_hold(
+    commands: &mut Commands,
+    (meshes, materials): (&mut Assets<Mesh>, &mut Assets<StandardMaterial>),
+    hand: &GlobalTransform,
+    now: f32,
 ) {
-    let Some(mut pinch) = pinch else {
-        return;
-    };
-    let t = time.elapsed_secs() - pinch.since;
-    if !pinch.closing {
-        for mut f in &mut hands {
-            *f = tip_pinch_close();
-        }
-        pinch.closing = true;
-    } else if t >= 0.6 && !pinch.gripped {
-        for mut f in &mut hands {
-            *f = tip_pinch_grip();
-        }
-        pinch.gripped = true;
-    } else if t >= 1.0 && !pinch.released {
-        if let Ok(mut e) = commands.get_entity(pinch.cube) {
-            e.insert(RigidBody::Dynamic);
-        }
-        pinch.released = true;
-    }
+    let at = hand.transform_point(Vec3::new(0.09, -0.042, 0.0));
+    let body = commands
+        .spawn((
+            Dropped,
+            RigidBody::Kinematic,
+            Collider::sphere(0.03),
+            Mass(0.1),
+            Friction::new(0.8),
+            Mesh3d(meshes.add(Sphere::new(0.03))),
+            MeshMaterial3d(materials.add(Color::srgb(0.35, 0.55, 0.9))),
+            Transform::from_translation(at),
+        ))
+        .id();
+    commands.insert_resource(Placed {
+        since: now,
+        body,
+        script: vec![(0.0, power_grasp())],
+        next: 0,
+        release_at: 1.0,
+        released: false,
+        turn_after: Some(0.5),
+    });
 }
 
-/// The hold's script: the power grasp closes on the ball (1 s), it is let go to avian, and
-/// 0.5 s later the palm turns down.
-fn hold(
+/// Plays the placed body's script: the hand's forces at their times, then the release (and
+/// the palm's turn, if asked). Each step is taken once, by its flag, not in a time window a
+/// slow software-rendered frame can miss.
+fn placed(
     time: Res<Time>,
-    hold: Option<ResMut<Hold>>,
+    placed: Option<ResMut<Placed>>,
     mut commands: Commands,
     mut hands: Query<&mut TendonForces, With<Hand>>,
 ) {
-    let Some(mut hold) = hold else {
+    let Some(mut placed) = placed else {
         return;
     };
-    let t = time.elapsed_secs() - hold.since;
-    if !hold.closing {
+    let t = time.elapsed_secs() - placed.since;
+    while let Some((at, forces)) = placed.script.get(placed.next).cloned()
+        && t >= at
+    {
         for mut f in &mut hands {
-            *f = power_grasp();
+            *f = forces.clone();
         }
-        hold.closing = true;
-    } else if t >= 1.0 && !hold.released {
-        if let Ok(mut e) = commands.get_entity(hold.ball) {
+        placed.next += 1;
+    }
+    if t >= placed.release_at && !placed.released {
+        if let Ok(mut e) = commands.get_entity(placed.body) {
             e.insert(RigidBody::Dynamic);
         }
-        commands.insert_resource(Turn {
-            since: time.elapsed_secs() + 0.5,
-            down: true,
-        });
-        hold.released = true;
+        if let Some(after) = placed.turn_after {
+            commands.insert_resource(Turn {
+                since: time.elapsed_secs() + after,
+                down: true,
+            });
+        }
+        placed.released = true;
     }
 }
 
