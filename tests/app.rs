@@ -10,7 +10,7 @@ use bevy_hand::skeleton::{AngleTable, SolverOptions, solve_hand};
 
 mod common;
 
-use common::app::{headless_app, wait_for_skins};
+use common::app::{headless_app, soft_tissue_count, wait_for_skins};
 
 fn app() -> App {
     headless_app(Duration::from_millis(10), false)
@@ -678,11 +678,7 @@ fn a_soft_ball_falls_in_the_world_and_a_bad_one_is_an_error_naming_its_field() {
         .spawn((Hand::default(), HandTissue::default()))
         .id();
     app.update();
-    let count = |app: &mut App| {
-        let mut q = app.world_mut().query::<&SoftTissue>();
-        q.iter(app.world()).count()
-    };
-    let tissue_meshes = count(&mut app);
+    let tissue_meshes = soft_tissue_count(&mut app);
     // A negative radius: an error naming it, nothing added, not retried.
     let bad = app
         .world_mut()
@@ -700,7 +696,11 @@ fn a_soft_ball_falls_in_the_world_and_a_bad_one_is_an_error_naming_its_field() {
         .map(|m| m.error.to_string())
         .expect("an error message");
     assert!(text.contains("radius") && text.contains("-0.01"), "{text}");
-    assert_eq!(count(&mut app), tissue_meshes, "the bad ball added nothing");
+    assert_eq!(
+        soft_tissue_count(&mut app),
+        tissue_meshes,
+        "the bad ball added nothing"
+    );
     app.world_mut().despawn(bad);
     // A good one 30 cm beside the hand falls under the world's gravity (the digits' weight is
     // off), with a mesh of its own; despawned, it and its mesh go.
@@ -712,7 +712,11 @@ fn a_soft_ball_falls_in_the_world_and_a_bad_one_is_an_error_naming_its_field() {
         ))
         .id();
     run_steps(&mut app, hand, 20);
-    assert_eq!(count(&mut app), tissue_meshes + 1, "the ball has a mesh");
+    assert_eq!(
+        soft_tissue_count(&mut app),
+        tissue_meshes + 1,
+        "the ball has a mesh"
+    );
     let y = app.world().get::<Transform>(ball).unwrap().translation.y;
     // ½ g t² over the 0.19 s it has fallen (the first step adds it): 0.18 m.
     println!(
@@ -723,7 +727,7 @@ fn a_soft_ball_falls_in_the_world_and_a_bad_one_is_an_error_naming_its_field() {
     app.world_mut().despawn(ball);
     run_steps(&mut app, hand, 2);
     assert_eq!(
-        count(&mut app),
+        soft_tissue_count(&mut app),
         tissue_meshes,
         "despawned, its mesh went too"
     );

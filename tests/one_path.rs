@@ -13,7 +13,7 @@ use bevy_hand::tissue::{TissueError, TissueStepOptions};
 
 mod common;
 
-use common::app::{headless_app, wait_for_skins};
+use common::app::{headless_app, soft_tissue_count, wait_for_skins};
 
 fn app(frame: Duration) -> App {
     headless_app(frame, true)
@@ -157,11 +157,7 @@ fn an_out_of_range_tissue_resolution_is_rejected_and_the_old_tissue_kept() {
         .spawn((Hand::default(), HandTissue::default()))
         .id();
     app.update();
-    let count = |app: &mut App| {
-        let world = app.world_mut();
-        world.query::<&SoftTissue>().iter(world).count()
-    };
-    assert_eq!(count(&mut app), 15);
+    assert_eq!(soft_tissue_count(&mut app), 15);
     let triangles = |app: &App| app.world().get::<HandStats>(hand).unwrap().tissue_triangles;
     let coarse = triangles(&app);
     for bad in [0, 1000] {
@@ -182,7 +178,7 @@ fn an_out_of_range_tissue_resolution_is_rejected_and_the_old_tissue_kept() {
         };
         assert_eq!((*field, *value), ("resolution", bad as f64));
         assert!(errors[0].error.to_string().contains("tissue.resolution"));
-        assert_eq!(count(&mut app), 15, "the old tissue is kept");
+        assert_eq!(soft_tissue_count(&mut app), 15, "the old tissue is kept");
         assert_eq!(triangles(&app), coarse, "the old tissue is kept");
     }
     // A valid setting again builds the finer tissue.
@@ -192,7 +188,7 @@ fn an_out_of_range_tissue_resolution_is_rejected_and_the_old_tissue_kept() {
         .config
         .resolution = 2;
     app.update();
-    assert_eq!(count(&mut app), 15);
+    assert_eq!(soft_tissue_count(&mut app), 15);
     // Level n has about n² times the nodes.
     assert!(
         triangles(&app) > 3 * coarse,

@@ -42,3 +42,9 @@ pub fn wait_for_skins(app: &mut App, hands: &[Entity]) {
     }
     app.world_mut().resource_mut::<HandSettings>().enabled = true;
 }
+
+/// How many tissue meshes (`SoftTissue` entities, soft balls' included) the App has.
+pub fn soft_tissue_count(app: &mut App) -> usize {
+    let world = app.world_mut();
+    world.query::<&SoftTissue>().iter(world).count()
+}
