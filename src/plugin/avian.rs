@@ -413,12 +413,15 @@ type LoadedBody = (
 /// `m Δv = h (F − (k h + c) v_rel + G) / (1 + k h²/m + c h/m)`, with `G` the body's weight
 /// and `v_rel` its velocity relative to the hand's frame; the force applied is that less
 /// `G`, which avian adds itself. At rest it is exactly the measured `F` (where `F = −G` the
-/// body is held); moving, it is damped, never amplified (the iteration's eigenvalues have
-/// modulus `1/√(1 + k h²/m)` for any `k` at least half the true stiffness). The torque
+/// body is held); moving, it is damped (for a linear contact of true stiffness `k₀` and no
+/// sampling lag the step is stable while `k₀ < 2k + 4m/h²`, derived, not measured; the
+/// sample-and-hold between the two clocks is outside that argument). The torque
 /// likewise, with the rotational stiffness and the body's smallest principal inertia
-/// (kg·m²). `k` is an upper bound (the node springs' sum), so the damping is conservative:
-/// a body is never thrown, but one the hand pushes on unbalanced yields at `|F + G| / k h`
-/// (1–3 mm/s for the power grasp on a 60 mm ball), where free it would be squeezed out.
+/// (kg·m²). `k` is an upper bound (the node springs' sum), so the damping is conservative
+/// (a 50 g ball dropped on the palm is not thrown: `tests/avian.rs`), but a body the hand
+/// pushes on unbalanced yields at `|F + G| / k h`
+/// (about 3 mm/s in `tests/avian.rs`'s palm-down hold of a 60 mm ball), where free it would
+/// be squeezed out.
 pub(crate) fn apply_hand_loads(
     time: Res<Time>,
     physics: Option<Res<Time<Physics>>>,
