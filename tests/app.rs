@@ -732,3 +732,50 @@ fn a_soft_ball_falls_in_the_world_and_a_bad_one_is_an_error_naming_its_field() {
         "despawned, its mesh went too"
     );
 }
+
+#[test]
+fn a_soft_ball_dropped_into_the_palm_up_hand_comes_to_rest_in_it() {
+    // The plugin's path: the world's gravity reaches the free body through the settings (the
+    // digits' weight is off), the ball joins the hand's tissue at its transform, and its
+    // transform follows its centre.
+    let mut app = app_with_meshes();
+    let palm_up = Transform::from_rotation(Quat::from_rotation_x(std::f32::consts::PI));
+    let hand = app
+        .world_mut()
+        .spawn((Hand::default(), HandTissue::default(), palm_up))
+        .id();
+    app.update();
+    // 1 cm over the palm pad (hand frame (50, −50, 0) mm), in the world.
+    let above = palm_up.transform_point(Vec3::new(0.05, -0.05, 0.0));
+    let ball = app
+        .world_mut()
+        .spawn((
+            SoftBall::new(hand, 0.02),
+            Transform::from_translation(above),
+        ))
+        .id();
+    let in_hand = |app: &App| {
+        let at = app.world().get::<Transform>(ball).unwrap().translation;
+        palm_up.compute_affine().inverse().transform_point3(at)
+    };
+    let mut trace = Vec::new();
+    for _ in 0..4 {
+        run_steps(&mut app, hand, 50);
+        trace.push(in_hand(&app));
+    }
+    let moved = trace[3].distance(trace[2]);
+    println!(
+        "a soft ball dropped into the palm-up hand: at {:.1?} mm (hand frame) after 0.5, 1, \
+         1.5, 2 s; moved {:.3} mm in the last 0.5 s",
+        trace.iter().map(|p| *p * 1e3).collect::<Vec<_>>(),
+        moved * 1e3
+    );
+    let end = trace[3];
+    assert!(end.is_finite());
+    assert!(moved < 0.5e-3, "still moving: {} mm", moved * 1e3);
+    // In the hand, on its palmar side: not fallen through it, not rolled off it.
+    assert!(
+        end.y < -0.01 && end.length() < 0.1,
+        "the ball is at {end} m"
+    );
+}

@@ -303,30 +303,58 @@ fn a_soft_ball_dropped_on_a_plate_comes_to_rest_carried_by_its_weight() {
     );
 }
 
-/// Open (found in issue 13's last session): a free soft ball pressed on the palm pad by its
-/// own weight rests there on 1 to 5 pinned nodes for about 0.3 s, then sinks through it and
-/// falls on (two of its pins are still counted as held a metre away). Squeezed by fingers
-/// from rest without gravity (above) it holds; on a rigid plate it rests.
+/// A free soft ball dropped 1 cm onto the palm pad of the palm-up hand, under its weight: it
+/// rolls toward the heel of the hand and comes to rest there, on the bones (the free body's
+/// bone obstacles, `tissue::bone_obstacles`) and the tissue, without sinking through the
+/// hand (before them it rested 0.3 s on a few pinned nodes, then fell through).
 #[test]
-#[ignore = "open (issue 13): a soft ball resting on the palm pad under gravity sinks through it after 0.3 s"]
 fn a_soft_ball_dropped_into_the_palm_up_hand_rests_on_the_palm() {
     // Palm up: gravity along the hand frame's +Y (toward the back of the hand). The 40 mm
     // ball starts 1 cm over the palm pad.
     let (mut sim, ball) = with_ball(HandModel::generic(), DVec3::new(0.05, -0.05, 0.0), 0.02);
     sim.free_body_gravity = Some(DVec3::Y * 9.81);
+    let rest_volume = sim.tissue.as_ref().unwrap().parts[ball].mesh.rest_volume;
     let options = TissueStepOptions::default();
-    let mut nearest: f64 = f64::NEG_INFINITY;
-    for _ in 0..150 {
-        sim.step(0.01, &options);
-        let c = sim.tissue.as_ref().unwrap().part_centre(ball).unwrap();
-        nearest = nearest.max(c.y);
+    let (mut penetration, mut worst_volume): (f64, f64) = (0.0, 0.0);
+    let mut centres = Vec::new();
+    for step in 0..200 {
+        let (_, stats) = sim.step(0.01, &options);
+        penetration = penetration.max(stats.max_penetration_after);
+        let t = sim.tissue.as_ref().unwrap();
+        let mesh = &t.parts[ball].mesh;
+        assert!(
+            mesh.positions.iter().all(|p| p.is_finite()),
+            "NaN at step {step}"
+        );
+        worst_volume = worst_volume.max((mesh.volume() / rest_volume - 1.0).abs());
+        centres.push(t.part_centre(ball).unwrap());
     }
+    let end = *centres.last().unwrap();
+    // Over the last 0.5 s.
+    let moved = centres[150..]
+        .iter()
+        .map(|c| c.distance(end))
+        .fold(0.0, f64::max);
+    let top = {
+        let m = &sim.tissue.as_ref().unwrap().parts[ball].mesh;
+        m.positions[..m.surface_count]
+            .iter()
+            .map(|p| p.y)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
     println!(
-        "soft ball dropped 1 cm onto the palm: its centre came to {:.1} mm palmar of the hand frame's origin",
-        -nearest * 1e3
+        "soft ball dropped 1 cm onto the palm: at rest at {:.2?} mm (hand frame; it rolled \
+         toward the heel), its top {:.2} mm palmar of the hand frame's origin, moved {:.3} mm in \
+         the last 0.5 s; penetration {:.4} mm, worst volume error {:.1e}",
+        end * 1e3,
+        -top * 1e3,
+        moved * 1e3,
+        penetration * 1e3,
+        worst_volume
     );
-    assert!(
-        nearest < -0.02,
-        "the ball went into the palm: centre y {nearest} m"
-    );
+    assert!(moved < 0.1e-3, "still moving: {:.3} mm", moved * 1e3);
+    // Palmar of the bones' plane: its top stays below the metacarpals' axes (y ≈ 0).
+    assert!(top < -2e-3, "it went into the hand: top at y = {top} m");
+    assert!(penetration <= 0.05e-3, "{} mm", penetration * 1e3);
+    assert!(worst_volume <= 0.01, "volume error {worst_volume}");
 }

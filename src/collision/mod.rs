@@ -61,6 +61,10 @@ pub struct Collision {
     relative: Vec<crate::skeleton::BonePose>,
     /// Rigid objects of the scene the tissue touches.
     pub objects: Vec<ContactObject>,
+    /// The bones as rigid capsules with the index of their pose, for free soft bodies only
+    /// (the tissue's `bone_obstacles`): a free body has no attached nodes, and without them a
+    /// ball on the palm pad sank through it and the hand.
+    pub(crate) bones: Vec<(usize, ContactObject)>,
 }
 
 impl Collision {

@@ -1,6 +1,7 @@
 //! Soft tissue: damped mass-spring meshes attached to the bones (paper §3), their
 //! integrators and incompressibility. Plain Rust, no ECS.
 
+mod bone_obstacles;
 mod config;
 mod constraint;
 mod integrate;

@@ -8,6 +8,7 @@ use glam::DVec3;
 use crate::collision::{CONTACT_MARGIN, Collision, ContactObject, ObjectError};
 use crate::skeleton::BonePose;
 
+use super::bone_obstacles::BONE_OBJECT;
 use super::constraint::NodeConstraint;
 use super::system::TissueSystem;
 
@@ -71,7 +72,7 @@ impl TissueSystem {
                 if *with == k as u32 {
                     *with = NO_OBJECT;
                     part.sleeping = false;
-                } else if *with != NO_OBJECT && *with > k as u32 {
+                } else if *with != NO_OBJECT && *with < BONE_OBJECT && *with > k as u32 {
                     *with -= 1;
                 }
             }
@@ -131,13 +132,18 @@ impl TissueSystem {
         hold: Option<(f64, f64)>,
     ) -> f64 {
         let mut deepest: f64 = 0.0;
-        let Collision {
-            surfaces, objects, ..
-        } = &mut self.collision;
-        if objects.is_empty() {
+        if !self.touches_objects() {
             return 0.0;
         }
+        let Collision {
+            surfaces,
+            objects,
+            bones,
+            ..
+        } = &mut self.collision;
         for (surface, part) in surfaces.iter_mut().zip(&mut self.parts) {
+            // Free bodies also rest on the bones (`bone_obstacles`).
+            let bones_here: &[(usize, ContactObject)] = if part.free { bones } else { &[] };
             let pose = surface.pose(poses);
             let inverse = pose.rotation.inverse();
             let count = part
@@ -149,7 +155,12 @@ impl TissueSystem {
             for i in 0..count {
                 let w = pose.translation + pose.rotation * part.mesh.positions[i];
                 let on = surface.on_objects.with[i];
-                for (k, object) in objects.iter().enumerate() {
+                let scene = objects.iter().enumerate();
+                let skeleton = bones_here
+                    .iter()
+                    .enumerate()
+                    .map(|(j, (_, o))| (BONE_OBJECT as usize + j, o));
+                for (k, object) in scene.chain(skeleton) {
                     // A node rests on one object at a time.
                     if on != NO_OBJECT && on as usize != k {
                         continue;

@@ -9,6 +9,7 @@ use crate::collision::{Collision, ContactSurface, Hold};
 use crate::geometry::{mirror_points_z, reverse_winding};
 use crate::skeleton::{BoneId, BonePose, pose_of};
 
+use super::bone_obstacles::bone_capsules;
 use super::config::{
     CollisionSchedule, ContactModel, TissueConfig, TissueStepOptions, TissueStepStats,
 };
@@ -172,9 +173,11 @@ impl TissueSystem {
             ));
             parts.push(TissuePart::new(shape.bone, shape.id, mesh));
         }
+        let mut collision = Collision::new(surfaces);
+        collision.bones = bone_capsules(model, layout);
         Self {
             parts,
-            collision: Collision::new(surfaces),
+            collision,
             parents: layout.iter().map(|id| parent_index(layout, *id)).collect(),
             scratch: DeformScratch::default(),
             interpolated: Vec::new(),
@@ -267,6 +270,7 @@ impl TissueSystem {
         options: &TissueStepOptions,
     ) -> TissueStepStats {
         self.update_reach(previous, poses);
+        self.pose_bone_obstacles(previous, poses);
         self.rested = self.at_rest(previous, poses);
         if self.rested {
             return self.rest_stats(poses);
@@ -556,7 +560,7 @@ impl TissueSystem {
         } else {
             (t + 1.0 / substeps as f64, dt / substeps as f64)
         };
-        if !self.collision.objects.is_empty() {
+        if self.touches_objects() {
             let start = Instant::now();
             let deepest = self.touch_objects(poses, t, Some(ahead));
             stats.objects_us += start.elapsed().as_secs_f64() * 1e6;
@@ -773,7 +777,7 @@ impl TissueSystem {
             self.sync(poses, true);
             after = self.collision.detect(poses).deepest;
         }
-        if !self.collision.objects.is_empty() {
+        if self.touches_objects() {
             // Off the objects last, then measure what is left.
             let start = Instant::now();
             self.touch_objects(poses, 1.0, None);
