@@ -5,7 +5,7 @@
 
 use glam::DVec3;
 
-use crate::collision::{CONTACT_MARGIN, Collision, ContactObject, ObjectError};
+use crate::collision::{CONTACT_MARGIN, Collision, ContactObject, ObjectError, overlap};
 use crate::skeleton::BonePose;
 
 use super::bone_obstacles::BONE_OBJECT;
@@ -142,9 +142,29 @@ impl TissueSystem {
             ..
         } = &mut self.collision;
         for (surface, part) in surfaces.iter_mut().zip(&mut self.parts) {
-            // Free bodies also rest on the bones (`bone_obstacles`).
-            let bones_here: &[(usize, ContactObject)] = if part.free { bones } else { &[] };
             let pose = surface.pose(poses);
+            // Free bodies also rest on the bones (`bone_obstacles`): those whose swept box
+            // meets the body's, found once per part (a bit each; past 64 bones, all).
+            let near_bones: u64 = if part.free && !bones.is_empty() {
+                let grow = DVec3::splat(CONTACT_MARGIN);
+                let surface_nodes = part.mesh.surface_count.min(part.mesh.positions.len());
+                let (lo, hi) = part.mesh.positions[..surface_nodes]
+                    .iter()
+                    .map(|&p| pose.translation + pose.rotation * p)
+                    .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), w| {
+                        (lo.min(w), hi.max(w))
+                    });
+                let body = (lo - grow, hi + grow);
+                bones.iter().enumerate().fold(0, |mask, (j, (_, o))| {
+                    if j >= 64 || overlap(o.swept_box(), body) {
+                        mask | 1u64.checked_shl(j as u32).unwrap_or(u64::MAX)
+                    } else {
+                        mask
+                    }
+                })
+            } else {
+                0
+            };
             let inverse = pose.rotation.inverse();
             let count = part
                 .mesh
@@ -156,9 +176,13 @@ impl TissueSystem {
                 let w = pose.translation + pose.rotation * part.mesh.positions[i];
                 let on = surface.on_objects.with[i];
                 let scene = objects.iter().enumerate();
-                let skeleton = bones_here
+                let skeleton = bones
                     .iter()
                     .enumerate()
+                    .filter(|(j, _)| {
+                        let bit = 1u64.checked_shl(*j as u32).unwrap_or(u64::MAX);
+                        near_bones & bit != 0 || on == BONE_OBJECT + *j as u32
+                    })
                     .map(|(j, (_, o))| (BONE_OBJECT as usize + j, o));
                 for (k, object) in scene.chain(skeleton) {
                     // A node rests on one object at a time.
