@@ -4,8 +4,9 @@
 //! cargo run --release --features viewer,avian --example grasp
 //! # drop a ball, close the hand on it after 1 s, screenshot, exit:
 //! cargo run --release --features viewer,avian --example grasp -- --drop ball --close-at 1 --screenshot grasp.png --at 2
-//! # a soft ball in the palm, weightless (see `S`), squeezed by the power grasp:
-//! cargo run --release --features viewer,avian --example grasp -- --drop soft --weightless --close-at 1 --screenshot soft.png --at 2.5
+//! # a soft ball laid in the palm (see `S`), squeezed by the power grasp (`--weightless`
+//! # turns the world's gravity off for the hand's bodies):
+//! cargo run --release --features viewer,avian --example grasp -- --drop soft --close-at 1 --screenshot soft.png --at 1.5
 //! # a 60 mm ball held on the palm while the power grasp closes, let go, the palm turned down:
 //! cargo run --release --features viewer,avian --example grasp -- --hold --screenshot held.png --at 4.5
 //! # a tip pinch of a cube, let go to avian after 1 s:
@@ -205,8 +206,8 @@ fn drop(
 ) {
     let at = Transform::from_xyz(0.05, 0.10, 0.0);
     if kind == Kind::Soft {
-        // Laid on the palm, not dropped: a soft ball pressed on the palm pad by its weight
-        // sinks through it after about 0.3 s (open, issue 13; `--weightless` keeps it up).
+        // Laid on the palm, not dropped from 10 cm: it comes to rest on the heel of the hand
+        // (on the bones and the tissue; `tests/soft_body.rs`).
         commands.spawn((
             Dropped,
             SoftBall::new(hand, 0.02),
