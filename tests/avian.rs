@@ -661,14 +661,26 @@ fn a_soft_ball_squeezed_to_half_by_an_avian_plate_springs_back() {
 
 /// Free soft bodies live in their hand's frame (the core's tissue system is the hand's):
 /// when the hand moves, `hold_soft_balls_in_the_world` moves a ball's nodes back by the
-/// frame's motion (without it this ball was thrown 1.5 m). Still open: an object near the
-/// ball sweeps through it in the hand frame as the hand moves (its previous pose is in the
-/// old frame); after the squeeze above, with the plate left 1 mm over the ball, the same
-/// walk moved the ball 68 mm.
+/// frame's motion (without it this ball was thrown 1.5 m). A static plate 1 mm over it, which
+/// sweeps through the ball's frame as the hand moves, does not push it either. (The last
+/// session saw the walk move the ball 68 mm with the squeezing plate left 1 mm over it after
+/// the squeeze; not reproduced with this plate.)
 #[test]
 fn a_soft_ball_resting_on_a_floor_stays_put_while_the_hand_moves() {
     let (mut app, hand, ball) = soft_ball_on_a_floor();
     let resting = app.world().get::<Transform>(ball).unwrap().translation;
+    let top = soft_ball_nodes(&mut app)
+        .iter()
+        .map(|p| p.y)
+        .fold(f32::MIN, f32::max);
+    app.world_mut().spawn((
+        RigidBody::Static,
+        Collider::cuboid(0.1, 0.01, 0.1),
+        Transform::from_translation(Vec3::new(resting.x, top + 0.001 + 0.005, resting.z)),
+    ));
+    for _ in 0..5 {
+        app.update();
+    }
     for k in 1..=50 {
         let s = k as f32 / 50.0;
         let mut t = app.world_mut().get_mut::<Transform>(hand).unwrap();
@@ -683,7 +695,7 @@ fn a_soft_ball_resting_on_a_floor_stays_put_while_the_hand_moves() {
         .translation
         .distance(resting);
     println!(
-        "the hand moved 11 cm and turned 29° over 0.5 s: the soft ball on the floor moved {:.1} mm",
+        "the hand moved 11 cm and turned 29° over 0.5 s: the soft ball on the floor, a plate 1 mm over it, moved {:.1} mm",
         moved * 1e3
     );
     assert!(moved < 1e-3, "the ball moved {moved} m with the hand");
