@@ -1,8 +1,14 @@
 //! The cost of avian beside the hand: one hand with tissue, palm up and cupped, in a headless
 //! App, (1) without avian, (2) with avian and no bodies, (3) with avian and a 40 mm ball
 //! dropped onto the palm every 0.5 s at a seeded random place (they roll off onto a floor and
-//! stay there), (4) the same balls dropped 1 m away from the hand. Prints the wall time per App update (one 10 ms hand step each; avian at
-//! 64 Hz): mean, median, p95, worst, and the real-time factor, all measured in one run.
+//! stay there), (4) the same balls dropped 1 m away from the hand; and first (0) the hand
+//! alone with its `HandStep` schedule on Bevy's multi-threaded executor, as it was before the
+//! plugin made it single-threaded. Prints the wall time per App
+//! update (one 10 ms hand step each; avian at 64 Hz): mean, median, p95, worst, and the
+//! real-time factor; and, per update, how much of it the hand's step took (`HandStep`), how
+//! much avian's own step (`PhysicsSystems::Prepare` to `Writeback`) and how much the coupling
+//! (the hand's systems in `PhysicsSystems::First`: capsules driven, loads applied), all
+//! measured in one run.
 //!
 //! ```sh
 //! cargo run --release --features avian --example avian_drop
@@ -26,28 +32,91 @@ mod grasp_forces;
 
 const UPDATES: usize = 600;
 
+/// Wall time (µs) of the hand's step, avian's own step and the coupling in this update, and
+/// when each started.
+#[derive(Resource, Default)]
+struct Split {
+    hand: f64,
+    avian: f64,
+    coupling: f64,
+    started: Option<Instant>,
+}
+
+fn start(mut split: ResMut<Split>) {
+    split.started = Some(Instant::now());
+}
+
+/// Adds the time since the last `start` to the part `part` picks.
+fn stop(part: fn(&mut Split) -> &mut f64) -> impl FnMut(ResMut<Split>) {
+    move |mut split: ResMut<Split>| {
+        if let Some(t) = split.started.take() {
+            *part(&mut split) += t.elapsed().as_secs_f64() * 1e6;
+        }
+    }
+}
+
 #[derive(Clone, Copy, PartialEq)]
 enum Scene {
+    /// The hand alone with `HandStep` on Bevy's multi-threaded executor, as before the plugin
+    /// set it single-threaded: the executor's own cost, in the same run.
+    HandOnlyMultiThreaded,
     HandOnly,
     AvianNoBodies,
     AvianDroppedBalls,
     AvianBallsAway,
 }
 
-fn run(scene: Scene) -> (Vec<f64>, u64, usize) {
+/// Per-update wall times (µs): the whole update, the hand's step, avian's step, the coupling.
+#[derive(Default)]
+struct Times {
+    update: Vec<f64>,
+    hand: Vec<f64>,
+    avian: Vec<f64>,
+    coupling: Vec<f64>,
+}
+
+fn run(scene: Scene) -> (Times, u64, usize) {
     let mut app = App::new();
     app.add_plugins((
         MinimalPlugins,
         TransformPlugin,
         bevy::asset::AssetPlugin::default(),
     ));
-    if scene != Scene::HandOnly {
+    let hand_only = matches!(scene, Scene::HandOnly | Scene::HandOnlyMultiThreaded);
+    if !hand_only {
         app.add_plugins(PhysicsPlugins::default());
     }
     app.add_plugins(HandPlugin::default())
         .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
             10,
         )));
+    if scene == Scene::HandOnlyMultiThreaded {
+        app.edit_schedule(HandStep, |s| {
+            s.set_executor(bevy::ecs::schedule::MultiThreadedExecutor::new());
+        });
+    }
+    app.init_resource::<Split>()
+        .add_systems(HandStep, start.before(HandSystems::Drive))
+        .add_systems(
+            HandStep,
+            stop(|s| &mut s.hand).after(HandSystems::Diagnostics),
+        );
+    if !hand_only {
+        app.add_systems(
+            FixedPostUpdate,
+            (
+                start.before(PhysicsSystems::First),
+                stop(|s| &mut s.coupling)
+                    .after(PhysicsSystems::First)
+                    .before(PhysicsSystems::Prepare),
+                start
+                    .after(PhysicsSystems::First)
+                    .before(PhysicsSystems::Prepare),
+                stop(|s| &mut s.avian).after(PhysicsSystems::Writeback),
+            )
+                .chain(),
+        );
+    }
     app.finish();
     app.cleanup();
     let hand = app
@@ -59,7 +128,7 @@ fn run(scene: Scene) -> (Vec<f64>, u64, usize) {
             Transform::from_rotation(Quat::from_rotation_x(std::f32::consts::PI)),
         ))
         .id();
-    if scene != Scene::HandOnly {
+    if !hand_only {
         app.world_mut().spawn((
             RigidBody::Static,
             Collider::half_space(Vec3::Y),
@@ -67,7 +136,7 @@ fn run(scene: Scene) -> (Vec<f64>, u64, usize) {
         ));
     }
     let mut rng = Rng::new(5);
-    let mut times = Vec::with_capacity(UPDATES);
+    let mut times = Times::default();
     let mut balls = 0;
     for update in 0..UPDATES {
         let dropping = matches!(scene, Scene::AvianDroppedBalls | Scene::AvianBallsAway);
@@ -90,9 +159,14 @@ fn run(scene: Scene) -> (Vec<f64>, u64, usize) {
             ));
             balls += 1;
         }
+        *app.world_mut().resource_mut::<Split>() = Split::default();
         let start = Instant::now();
         app.update();
-        times.push(start.elapsed().as_secs_f64() * 1e6);
+        times.update.push(start.elapsed().as_secs_f64() * 1e6);
+        let split = app.world().resource::<Split>();
+        times.hand.push(split.hand);
+        times.avian.push(split.avian);
+        times.coupling.push(split.coupling);
     }
     let steps = app.world().get::<HandStats>(hand).unwrap().steps;
     (times, steps, balls)
@@ -100,6 +174,10 @@ fn run(scene: Scene) -> (Vec<f64>, u64, usize) {
 
 fn main() {
     for (scene, name) in [
+        (
+            Scene::HandOnlyMultiThreaded,
+            "hand alone, HandStep on the multi-threaded executor (before)",
+        ),
         (Scene::HandOnly, "hand alone (no avian)"),
         (Scene::AvianNoBodies, "hand + avian, a floor, no bodies"),
         (
@@ -112,10 +190,25 @@ fn main() {
         ),
     ] {
         let (times, steps, balls) = run(scene);
-        let summary = stats::summarize(&times);
+        let summary = stats::summarize(&times.update);
         println!(
             "{name}: {UPDATES} updates, {steps} hand steps, {balls} balls: {}",
             summary.describe(steps, 0.01)
         );
+        let rest: Vec<f64> = (0..times.update.len())
+            .map(|i| times.update[i] - times.hand[i] - times.avian[i] - times.coupling[i])
+            .collect();
+        for (part, t) in [
+            ("the hand's step", &times.hand),
+            ("avian's step", &times.avian),
+            ("the coupling", &times.coupling),
+            ("the rest of the update (Bevy's schedules)", &rest),
+        ] {
+            let s = stats::summarize(t);
+            println!(
+                "    of it {part}: µs per update mean {:.0}, median {:.0}, p95 {:.0}, max {:.0}",
+                s.mean, s.median, s.p95, s.max
+            );
+        }
     }
 }

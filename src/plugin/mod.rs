@@ -174,6 +174,12 @@ impl Plugin for HandPlugin {
             let clock = HandClock::from_seconds(self.timestep);
             app.insert_resource(Time::new_with(clock))
                 .init_schedule(HandStep)
+                // The stages are chained (hands run in parallel inside them): the
+                // multi-threaded executor only added its own cost, about 170–200 µs a step on
+                // this 2-core machine (`examples/avian_drop`, "the hand's step").
+                .edit_schedule(HandStep, |schedule| {
+                    schedule.set_executor(bevy::ecs::schedule::SingleThreadedExecutor::new());
+                })
                 .add_systems(
                     RunFixedMainLoop,
                     clock::run_hand_steps.in_set(RunFixedMainLoopSystems::AfterFixedMainLoop),
