@@ -165,7 +165,12 @@ const SETTLE_STEPS: u32 = 50;
 /// a second (issue 13's note: a one-off survey of where the ball is put and of the thumb's
 /// opponens found one setting of six that held, its neighbours not). With the tissue's
 /// force not applied (the capsules alone holding it, in a cage the fingers cannot press, and
-/// the ball laid in the cup to roll into place) it slipped 0.43 mm.
+/// the ball laid in the cup to roll into place) it slipped 0.43 mm. Fifteenth session: the
+/// ball's friction changes little (μ 0.3 / 0.8 / 2.0: 5.2 / 5.7 / 5.0 mm), and with the
+/// coupling's stiffness estimate a tenth of its bound the ball is squeezed out during the turn
+/// (the hand's push on it reaches 10–40 N): the bound's damping is what keeps the creep slow.
+/// The thumb does not oppose the fingers here (CMC flexion −2°); the ball escapes toward
+/// the heel of the hand.
 #[test]
 #[ignore = "open (issue 13): the power grasp is not force-balanced on a free ball; it creeps 5.7 mm in 2 s (bound 2 mm)"]
 fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
@@ -415,11 +420,15 @@ const CARRY_STEPS: u32 = 200;
 
 /// The tip pinch of `assets/scenarios/objects/tip_pinch_cube.ron` carried by the hand. Its
 /// forces do not balance on the cube: on the fixed cube of `tests/pinch.rs` the hand's net
-/// push is 5 N (the index presses harder than the thumb opposes, and the cube's edges stop
-/// the fingers 24° from the posed pinch). Let go, the cube stays pinched but is rolled
-/// between the pads as the hand moves.
+/// push is 5 N. Measured in the fifteenth session: the thumb and the index both press the
+/// cube's +X face (the thumb's; their pushes, 1.7 and 4.6 N, both point along −X in the
+/// cube's frame), so nothing opposes the index; and the generic thumb cannot make a 20 mm
+/// tip pinch at all (`opposition_at`, gap 20 mm: the pads miss by 2.0 mm and face 27° apart,
+/// with the thumb's CMC abduction and the index's MCP flexion and abduction at their limits),
+/// where a 20 mm key pinch is reached to 0.01 mm and 2.9°. Let go, the cube stays pinched but
+/// is rolled between the pads as the hand moves.
 #[test]
-#[ignore = "open (issue 13): the tip pinch is not force-balanced on a free cube; it is carried but rolls 15 mm on the pads (bound 2 mm)"]
+#[ignore = "open (issue 13): the generic thumb cannot tip-pinch a 20 mm cube (both pads press one face); carried, the cube rolls 15 mm on the pads (bound 2 mm)"]
 fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
     let mut app = avian_app(Duration::from_millis(10), 64.0);
     // Palm down, as when picking a cube off a table.
