@@ -1,5 +1,10 @@
 //! Soft tissue: damped mass-spring meshes attached to the bones (paper §3), their
 //! integrators and incompressibility. Plain Rust, no ECS.
+//!
+//! The same machinery builds free soft bodies ([`SoftBodySpec`], attached to no bone), which
+//! the scene's rigid objects, the hand's pulps and the bones themselves stop: every bone is
+//! also a capsule that only free bodies' nodes rest on (`bone_obstacles`), since a free body
+//! has no attached nodes to keep it out of the hand.
 
 mod bone_obstacles;
 mod config;
