@@ -175,8 +175,9 @@ impl Plugin for HandPlugin {
             app.insert_resource(Time::new_with(clock))
                 .init_schedule(HandStep)
                 // The stages are chained (hands run in parallel inside them): the
-                // multi-threaded executor only added its own cost, about 170–200 µs a step on
-                // this 2-core machine (`examples/avian_drop`, "the hand's step").
+                // multi-threaded executor only added its own cost, 348 against 66 µs mean for
+                // the settled cup's step in one run on this 2-core machine
+                // (`examples/avian_drop`, "the hand's step").
                 .edit_schedule(HandStep, |schedule| {
                     schedule.set_executor(bevy::ecs::schedule::SingleThreadedExecutor::new());
                 })

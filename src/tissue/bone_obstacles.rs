@@ -3,9 +3,10 @@
 //! The hand's own tissue cannot be pushed through its bones: its inner nodes are attached to
 //! them. A free soft body has nothing of the kind, and the tissue–tissue contact alone let a
 //! 40 mm ball resting on the palm pad under its weight sink through the pad and fall through
-//! the hand (issue 13's note). So each metacarpal and phalanx is also a capsule, its bone's
-//! radius plus the clearance the bones keep from rigid objects, that a free body's nodes rest
-//! on as on a scene object (with friction), moving with the bone through the step. The hand's
+//! the hand (issue 13's note). So each bone — metacarpals, phalanges, carpals, radius and ulna —
+//! is also a capsule, its radius plus the clearance the bones keep from rigid objects, that a
+//! free body's nodes rest on as on a scene object (with friction), moving with the bone
+//! through the step; only the capsules whose swept box meets the body's are tested. The hand's
 //! own tissue does not see them, and they are not scene objects: they take no load, and the
 //! object indices the plugin links to entities are untouched.
 

@@ -142,6 +142,10 @@ impl TissueSystem {
             ..
         } = &mut self.collision;
         for (surface, part) in surfaces.iter_mut().zip(&mut self.parts) {
+            if objects.is_empty() && !part.free {
+                // Only free bodies meet the bones.
+                continue;
+            }
             let pose = surface.pose(poses);
             // Free bodies also rest on the bones (`bone_obstacles`): those whose swept box
             // meets the body's, found once per part (a bit each; past 64 bones, all).
@@ -176,7 +180,8 @@ impl TissueSystem {
                 let w = pose.translation + pose.rotation * part.mesh.positions[i];
                 let on = surface.on_objects.with[i];
                 let scene = objects.iter().enumerate();
-                let skeleton = bones
+                let bones_here: &[(usize, ContactObject)] = if part.free { bones } else { &[] };
+                let skeleton = bones_here
                     .iter()
                     .enumerate()
                     .filter(|(j, _)| {
