@@ -731,6 +731,23 @@ fn a_soft_ball_falls_in_the_world_and_a_bad_one_is_an_error_naming_its_field() {
         tissue_meshes,
         "despawned, its mesh went too"
     );
+    // Taking the component off a live entity lets the ball go the same way.
+    let kept = app
+        .world_mut()
+        .spawn((
+            SoftBall::new(hand, 0.02),
+            Transform::from_xyz(0.3, 0.0, 0.0),
+        ))
+        .id();
+    run_steps(&mut app, hand, 2);
+    assert_eq!(soft_tissue_count(&mut app), tissue_meshes + 1);
+    app.world_mut().entity_mut(kept).remove::<SoftBall>();
+    run_steps(&mut app, hand, 2);
+    assert_eq!(
+        soft_tissue_count(&mut app),
+        tissue_meshes,
+        "the component removed, the mesh went"
+    );
 }
 
 #[test]

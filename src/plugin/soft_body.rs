@@ -8,6 +8,7 @@
 //! velocity is not subtracted, so a ball the hand jerks away from keeps its velocity in the
 //! hand frame for that step (m/s, small against a fall).
 
+use bevy::ecs::system::SystemState;
 use bevy::prelude::*;
 use glam::{DQuat, DVec3};
 
@@ -53,12 +54,11 @@ impl SoftBall {
     }
 }
 
-/// Where a [`SoftBall`] is simulated: its part in the hand's tissue and its mesh entity.
-/// Internal.
+/// Where a [`SoftBall`] is simulated: its part in the hand's tissue (its mesh entity carries
+/// a [`SoftBallMesh`] back to it). Internal.
 #[derive(Component, Clone, Copy, Debug)]
 pub(crate) struct SoftBallPart {
     pub part: usize,
-    pub mesh: Entity,
 }
 
 /// A [`SoftBall`] whose spec was rejected: not retried until it changes. Internal.
@@ -152,55 +152,47 @@ fn add_one(world: &mut World, entity: Entity, ball: &SoftBall, at: Vec3) {
     if world.get::<SoftBallFrame>(hand).is_none() {
         world.entity_mut(hand).insert(SoftBallFrame(frame));
     }
-    world.entity_mut(entity).insert(SoftBallPart {
-        part,
-        mesh: mesh_entity,
-    });
+    world.entity_mut(mesh_entity).insert(SoftBallMesh(entity));
+    world.entity_mut(entity).insert(SoftBallPart { part });
     world.entity_mut(entity).remove::<SoftBallRejected>();
 }
 
+/// On a soft ball's mesh entity: the ball entity it draws, so a despawned ball's mesh is
+/// found without scanning the scene. Internal.
+#[derive(Component, Clone, Copy)]
+pub(crate) struct SoftBallMesh(Entity);
+
 /// Removes the balls whose [`SoftBall`] went (despawned or removed) from their hand's
-/// tissue, with their meshes; the balls after them move down one part.
-pub(crate) fn remove_soft_balls(world: &mut World) {
-    let mut gone = Vec::new();
-    let mut orphans = world.query_filtered::<(Entity, &SoftBallPart), Without<SoftBall>>();
-    for (entity, part) in orphans.iter(world) {
-        gone.push((Some(entity), *part));
+/// tissue, with their meshes; the balls after them move down one part. Reads the removals
+/// only: nothing to do, no query and no allocation.
+pub(crate) fn remove_soft_balls(
+    world: &mut World,
+    removed: &mut SystemState<RemovedComponents<SoftBall>>,
+) {
+    let Ok(mut removals) = removed.get_mut(world) else {
+        return;
+    };
+    let mut gone: Vec<Entity> = removals.read().collect();
+    // A ball re-inserted since (a changed spec) is still a ball.
+    gone.retain(|&ball| world.get::<SoftBall>(ball).is_none());
+    if gone.is_empty() {
+        return;
     }
-    // Despawned balls: their mesh entities are still SoftTissue parts the tissue says are
-    // free but no ball claims.
-    let mut claimed = world.query::<(&SoftBall, &SoftBallPart)>();
-    let claims: Vec<(Entity, usize)> = claimed.iter(world).map(|(b, p)| (b.hand, p.part)).collect();
-    let mut meshes = world.query::<(Entity, &SoftTissue)>();
-    for (mesh, tissue) in meshes.iter(world) {
-        let free = world
-            .get::<HandRig>(tissue.hand)
-            .and_then(|r| r.sim.tissue.as_ref())
-            .and_then(|t| t.parts.get(tissue.part))
-            .is_some_and(|p| p.free);
-        let in_orphans = gone.iter().any(|(_, p)| p.mesh == mesh);
-        if free && !in_orphans && !claims.contains(&(tissue.hand, tissue.part)) {
-            gone.push((
-                None,
-                SoftBallPart {
-                    part: tissue.part,
-                    mesh,
-                },
-            ));
-        }
-    }
+    let mut meshes = world.query::<(Entity, &SoftBallMesh, &SoftTissue)>();
+    let mut parts: Vec<(Entity, Entity, SoftTissue)> = meshes
+        .iter(world)
+        .filter(|(_, ball, _)| gone.contains(&ball.0))
+        .map(|(mesh, ball, tissue)| (mesh, ball.0, *tissue))
+        .collect();
     // Highest part first, so the indices still to remove stay valid.
-    gone.sort_by_key(|(_, p)| std::cmp::Reverse(p.part));
-    for (ball, part) in gone {
-        let Some(hand) = world.get::<SoftTissue>(part.mesh).map(|t| t.hand) else {
-            continue;
-        };
-        remove_part(world, hand, part.part);
-        if world.get_entity(part.mesh).is_ok() {
-            world.despawn(part.mesh);
+    parts.sort_by_key(|(_, _, t)| std::cmp::Reverse(t.part));
+    for (mesh, ball, tissue) in parts {
+        remove_part(world, tissue.hand, tissue.part);
+        if world.get_entity(mesh).is_ok() {
+            world.despawn(mesh);
         }
-        if let Some(ball) = ball {
-            world.entity_mut(ball).remove::<SoftBallPart>();
+        if let Ok(mut ball) = world.get_entity_mut(ball) {
+            ball.remove::<SoftBallPart>();
         }
     }
 }
