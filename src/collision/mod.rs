@@ -27,7 +27,7 @@ pub use contact::{CONTACT_MARGIN, CONTACT_SLIP, Contact, Hold};
 pub use friction::Friction;
 pub use layer::CollisionLayer;
 pub use narrow_phase::Detection;
-pub use object::{ContactObject, ObjectError, Touch, validate_pose};
+pub use object::{BONE_CLEARANCE, ContactObject, ObjectError, Touch, validate_pose};
 pub use prism::Prism;
 pub use resolve::Projection;
 pub use surface::ContactSurface;

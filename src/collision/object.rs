@@ -53,6 +53,11 @@ pub struct Touch {
     pub normal: DVec3,
 }
 
+/// Tissue that stays between a bone and a rigid object however hard the finger presses (m):
+/// the pulp squeezed to this is as far as the bone goes. Free soft bodies keep it from the
+/// bones too (`tissue::bone_obstacles`).
+pub const BONE_CLEARANCE: f64 = 1.5e-3;
+
 /// A rigid shape the tissue cannot enter, posed in the hand frame.
 #[derive(Clone)]
 pub struct ContactObject {

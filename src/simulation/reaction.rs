@@ -22,9 +22,7 @@ use crate::tissue::{TissueSystem, elastic_forces};
 /// How much stiffer than its secant a contact is taken to be.
 const SECANT_SAFETY: f64 = 2.0;
 
-/// Tissue that stays between a bone and a rigid object however hard the finger presses (m):
-/// the pulp squeezed to this is as far as the bone goes.
-pub const BONE_CLEARANCE: f64 = 1.5e-3;
+pub use crate::collision::BONE_CLEARANCE;
 
 /// How far from an object a bone gets a barrier (m, beyond the clearance): farther than a
 /// finger moves in a step, so the barrier is there before the bone arrives.

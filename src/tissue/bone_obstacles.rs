@@ -13,7 +13,7 @@
 use parry3d::shape::SharedShape;
 
 use crate::anatomy::{FixedBoneShape, HandModel};
-use crate::collision::ContactObject;
+use crate::collision::{BONE_CLEARANCE, ContactObject};
 use crate::skeleton::{BoneId, BonePose};
 
 use super::system::TissueSystem;
@@ -22,13 +22,9 @@ use super::system::TissueSystem;
 /// scene object's index.
 pub(crate) const BONE_OBJECT: u32 = 1 << 24;
 
-/// Tissue kept between a free body and a bone's axis beyond its radius (m): the clearance the
-/// bones keep from rigid objects (`simulation::reaction::BONE_CLEARANCE`).
-const CLEARANCE: f64 = 1.5e-3;
-
 /// One capsule per bone of `model`, with its index in `layout`: a metacarpal, phalanx, radius
 /// or ulna along its X from its base to its length; a carpal along its X semi-axis, capped by
-/// the smaller of the others; radius the bone's plus [`CLEARANCE`].
+/// the smaller of the others; radius the bone's plus [`BONE_CLEARANCE`].
 pub(crate) fn bone_capsules(model: &HandModel, layout: &[BoneId]) -> Vec<(usize, ContactObject)> {
     let mut out = Vec::new();
     for (index, id) in layout.iter().enumerate() {
@@ -57,7 +53,7 @@ pub(crate) fn bone_capsules(model: &HandModel, layout: &[BoneId]) -> Vec<(usize,
         let shape = SharedShape::capsule(
             [from as f32, 0.0, 0.0].into(),
             [to as f32, 0.0, 0.0].into(),
-            (radius + CLEARANCE) as f32,
+            (radius + BONE_CLEARANCE) as f32,
         );
         if let Ok(capsule) = ContactObject::new(shape, BonePose::default()) {
             out.push((index, capsule));
