@@ -159,20 +159,15 @@ const TURN_STEPS: u32 = 200;
 /// Steps (10 ms) the ball is left to settle palm down before the 2 s hold is measured.
 const SETTLE_STEPS: u32 = 50;
 
-/// The power grasp of a ball palm down. The fingers wrap it and it is carried over, but
-/// the grasp's forces do not balance on a free ball: the hand pushes it with a few newtons
-/// more than its weight, and it yields at that over the implicit coupling's damping, 1–3 mm
-/// a second (issue 13's note: a one-off survey of where the ball is put and of the thumb's
-/// opponens found one setting of six that held, its neighbours not). With the tissue's
-/// force not applied (the capsules alone holding it, in a cage the fingers cannot press, and
-/// the ball laid in the cup to roll into place) it slipped 0.43 mm. Fifteenth session: the
-/// ball's friction changes little (μ 0.3 / 0.8 / 2.0: 5.2 / 5.7 / 5.0 mm), and with the
-/// coupling's stiffness estimate a tenth of its bound the ball is squeezed out during the turn
-/// (the hand's push on it reaches 10–40 N): the bound's damping is what keeps the creep slow.
-/// The thumb does not oppose the fingers here (CMC flexion −2°); the ball escapes toward
-/// the heel of the hand.
+/// The power grasp of a ball palm down. The fingers wrap it and it is carried over; the
+/// bones, through the squeezed pulp, carry most of the grip (the barriers' push), and their
+/// friction on the ball (`collision::bone_friction`) is what keeps it from sliding along
+/// them. Without that friction it crept 5.7 mm in 2 s, 3.7 mm with every finger frozen
+/// (issue 13's sixteenth-session note): the barriers were frictionless, so only the avian
+/// coupling's damping slowed the slide. With it: 1.76 mm, each half second's slip smaller
+/// than the last (0.52, 0.48, 0.42, 0.34 mm) as the fingers settle — the fingers still drift
+/// (the ring's DIP 23° over the hold), being force-driven.
 #[test]
-#[ignore = "open (issue 13): the power grasp is not force-balanced on a free ball; it creeps 5.7 mm in 2 s (bound 2 mm)"]
 fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
     let mut app = avian_app(Duration::from_millis(10), 64.0);
     let palm_up = Quat::from_rotation_x(std::f32::consts::PI);
@@ -426,9 +421,10 @@ const CARRY_STEPS: u32 = 200;
 /// tip pinch at all (`opposition_at`, gap 20 mm: the pads miss by 2.0 mm and face 27° apart,
 /// with the thumb's CMC abduction and the index's MCP flexion and abduction at their limits),
 /// where a 20 mm key pinch is reached to 0.01 mm and 2.9°. Let go, the cube stays pinched but
-/// is rolled between the pads as the hand moves.
+/// slides on the pads as the hand moves: 15 mm while the bones' push was frictionless,
+/// 3.6 mm with its friction (sixteenth session).
 #[test]
-#[ignore = "open (issue 13): the generic thumb cannot tip-pinch a 20 mm cube (both pads press one face); carried, the cube rolls 15 mm on the pads (bound 2 mm)"]
+#[ignore = "open (issue 13): the generic thumb cannot tip-pinch a 20 mm cube (both pads press one face); carried, the cube slides 3.6 mm on the pads (bound 2 mm)"]
 fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
     let mut app = avian_app(Duration::from_millis(10), 64.0);
     // Palm down, as when picking a cube off a table.

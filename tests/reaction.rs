@@ -231,7 +231,14 @@ fn a_barrier_stops_the_finger_and_its_push_is_the_contact_torque() {
         at,
         ..Default::default()
     };
-    load.add_barrier(&kin, &segs, (last, 0), point, normal, 0.002);
+    load.add_barrier(
+        &kin,
+        &segs,
+        (last, 0, 0),
+        point,
+        (point - normal * 0.0055, normal),
+        0.002,
+    );
     let mut loads = vec![DigitLoad::default(); model.digits.len()];
     loads[digit.index()] = load;
     let mut warm = AngleTable::default();
@@ -242,7 +249,8 @@ fn a_barrier_stops_the_finger_and_its_push_is_the_contact_torque() {
     let sol = solve_loaded_hand(&model, &forces, &loads, &warm, &options);
     assert!(sol.converged, "KKT residual {} N·m", sol.kkt_residual);
     let a = digit_angles(d, &sol.angles);
-    let (object, on_object, _) = load.barrier_forces(&a).next().unwrap();
+    let push = load.barrier_forces(&a).next().unwrap();
+    let (object, on_object) = (push.object, push.force);
     assert_eq!(object, 0);
     assert!(
         on_object.y < -0.5,

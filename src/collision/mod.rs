@@ -10,6 +10,7 @@
 //! [`Collision::resolve`] — and applies the [`Projection`]s and [`Hold`] verdicts to its own
 //! meshes as node constraints.
 
+mod bone_friction;
 mod contact;
 mod friction;
 mod layer;
@@ -22,6 +23,8 @@ mod sweep;
 
 use glam::DVec3;
 
+pub(crate) use bone_friction::BoneAnchor;
+pub use bone_friction::{BONE_STICK_STIFFNESS, BoneSite};
 pub(crate) use contact::NO_CONTACT;
 pub use contact::{CONTACT_MARGIN, CONTACT_SLIP, Contact, Hold};
 pub use friction::Friction;

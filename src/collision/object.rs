@@ -97,6 +97,8 @@ pub struct ContactObject {
     /// Tissue nodes resting on it after the last step, holding force or not (a contact the
     /// active set let go for one integration still rests while it stays on the surface).
     pub resting: usize,
+    /// Where the bones stick to it through the pulp (`bone_friction`).
+    pub(crate) bone_anchors: Vec<super::BoneAnchor>,
 }
 
 fn check_length(field: &'static str, value: f32) -> Result<(), ObjectError> {
@@ -210,6 +212,7 @@ impl ContactObject {
             force: DVec3::ZERO,
             torque: DVec3::ZERO,
             bone_force: DVec3::ZERO,
+            bone_anchors: Vec::new(),
             bone_torque: DVec3::ZERO,
             stiffness: 0.0,
             rotational_stiffness: 0.0,

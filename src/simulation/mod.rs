@@ -27,6 +27,7 @@ use bevy_platform::time::Instant;
 use glam::DVec3;
 
 use crate::anatomy::{Digit, HandModel};
+use crate::collision::BoneSite;
 use crate::skeleton::{
     AngleTable, BARRIER_STIFFNESS, BonePose, DigitLoad, ForceTable, ForceTransition, HandSolution,
     MAX_DOFS, SolverOptions, TargetAngles, TargetError, TargetForces, TargetTransition,
@@ -35,7 +36,9 @@ use crate::skeleton::{
 };
 use crate::skin::{SkinConfig, SkinError, SkinSurface, SkinTemplate};
 use crate::tissue::{TissueConfig, TissueError, TissueStepOptions, TissueStepStats, TissueSystem};
-use reaction::{ReactionScratch, gather_contact_loads, refresh_barriers, to_model_frame};
+use reaction::{
+    ReactionScratch, add_friction_reactions, gather_contact_loads, refresh_barriers, to_model_frame,
+};
 use relaxation::CouplingRelaxation;
 use rest::{DigitRest, settle_digits};
 use timings::micros_since;
@@ -86,6 +89,9 @@ pub struct HandSimulation {
     /// (N·m), to measure the residual against.
     balanced: Vec<[f64; MAX_DOFS]>,
     reaction_scratch: ReactionScratch,
+    /// The bones' friction on the objects this step, as reactions on the digits: (digit index,
+    /// phalanx, point (m), force on the digit (N)), right-hand frame.
+    friction_reactions: Vec<(usize, usize, DVec3, DVec3)>,
     /// Joint targets the drive stage turns into tendon forces, if set.
     targets: Option<TargetTransition>,
     /// What the last drive stage found for the targets.
@@ -133,6 +139,7 @@ impl HandSimulation {
             reaction_residual: 0.0,
             balanced: Vec::new(),
             reaction_scratch: ReactionScratch::default(),
+            friction_reactions: Vec::new(),
             measured: Vec::new(),
             relaxation: Vec::new(),
             rest: Default::default(),
@@ -394,11 +401,31 @@ impl HandSimulation {
         if let Some(tissue) = self.tissue.as_mut().filter(|_| self.reaction) {
             // The bones' push on the objects at the angles this step solved, before the loads
             // are measured afresh.
+            // Each push carries its friction; the bone feels the friction's reaction.
             let to_hand = |v: DVec3| to_model_frame(self.model.side, v);
-            for (digit, load) in self.model.digits.iter().zip(&self.loads) {
-                for (k, force, at) in load.barrier_forces(&digit_angles(digit, &self.angles)) {
-                    if force != DVec3::ZERO {
-                        tissue.add_object_load(k, to_hand(force), to_hand(at), BARRIER_STIFFNESS);
+            self.friction_reactions.clear();
+            for (d, (digit, load)) in self.model.digits.iter().zip(&self.loads).enumerate() {
+                for push in load.barrier_forces(&digit_angles(digit, &self.angles)) {
+                    if push.push <= 0.0 {
+                        continue;
+                    }
+                    let k = push.object;
+                    let at = to_hand(push.point);
+                    tissue.add_object_load(k, to_hand(push.force), at, BARRIER_STIFFNESS);
+                    let site = BoneSite {
+                        digit: digit.digit.index() as u8,
+                        segment: push.site.0 as u8,
+                        sample: push.site.1 as u8,
+                    };
+                    let surface = (to_hand(push.surface), to_hand(push.normal));
+                    let friction = tissue.add_bone_push(k, site, surface, push.push);
+                    if friction != DVec3::ZERO {
+                        self.friction_reactions.push((
+                            d,
+                            push.site.0,
+                            push.surface,
+                            -to_hand(friction),
+                        ));
                     }
                 }
             }
@@ -420,6 +447,11 @@ impl HandSimulation {
             &self.poses,
             &self.angles,
             &mut self.reaction_scratch,
+            &mut self.measured,
+        );
+        add_friction_reactions(
+            &self.reaction_scratch,
+            &self.friction_reactions,
             &mut self.measured,
         );
         let mut residual: f64 = 0.0;

@@ -23,6 +23,7 @@ use crate::tissue::{TissueSystem, elastic_forces};
 const SECANT_SAFETY: f64 = 2.0;
 
 pub use crate::collision::BONE_CLEARANCE;
+use crate::collision::BONE_STICK_STIFFNESS;
 
 /// How far from an object a bone gets a barrier (m, beyond the clearance): farther than a
 /// finger moves in a step, so the barrier is there before the bone arrives.
@@ -161,6 +162,31 @@ pub fn gather_contact_loads(
     }
 }
 
+/// Adds to each digit's load in `loads` the reactions of the bones' friction on the objects
+/// (`(digit, phalanx, point, force on the digit)`, right-hand frame, N and m) at the angles
+/// the loads were just gathered at by [`gather_contact_loads`]: the object pulls the bone as
+/// the bone holds it. Each grows by [`BONE_STICK_STIFFNESS`] along itself as the bone moves
+/// into it.
+pub(crate) fn add_friction_reactions(
+    scratch: &ReactionScratch,
+    reactions: &[(usize, usize, DVec3, DVec3)],
+    loads: &mut [DigitLoad],
+) {
+    for &(d, s, point, force) in reactions {
+        let (Some(frame), Some(load)) = (scratch.digits.get(d), loads.get_mut(d)) else {
+            continue;
+        };
+        load.add_point_force(
+            &frame.kinematics,
+            frame.segments(),
+            (s, None),
+            point,
+            force,
+            BONE_STICK_STIFFNESS,
+        );
+    }
+}
+
 /// The barriers of `loads` taken again with the objects where they are now (each moved to the
 /// pose it reaches at the end of the coming step), about the same angles: the contact torques
 /// must be measured after a tissue step, but the bones need not stop where an object was a
@@ -200,7 +226,7 @@ fn gather_barriers(
             .take(kinematics.bone_count - 1)
         {
             let keep = phalanx.radius + BONE_CLEARANCE;
-            for f in BARRIER_SAMPLES {
+            for (sample, f) in BARRIER_SAMPLES.into_iter().enumerate() {
                 let point =
                     kinematics.bones[1 + s].transform_point(DVec3::X * (f * phalanx.length));
                 let in_hand = to_model_frame(model.side, point);
@@ -213,9 +239,12 @@ fn gather_barriers(
                     load.add_barrier(
                         kinematics,
                         segments,
-                        (s, k),
+                        (s, sample, k),
                         point,
-                        to_model_frame(model.side, touch.normal),
+                        (
+                            to_model_frame(model.side, touch.point),
+                            to_model_frame(model.side, touch.normal),
+                        ),
                         touch.distance - keep,
                     );
                 }

@@ -38,6 +38,32 @@ pub struct Barrier {
     pub point: DVec3,
     /// The object's outward unit normal at the point, right-hand frame.
     pub normal: DVec3,
+    /// The object's surface point nearest the bone's point (m), right-hand frame: where the
+    /// push goes through and its friction sticks.
+    pub surface: DVec3,
+    /// The phalanx the point is on (0 = proximal).
+    pub segment: usize,
+    /// Which of the phalanx's sample points it is.
+    pub sample: usize,
+}
+
+/// One barrier's push on its object at some angles (right-hand frame).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BarrierPush {
+    /// The object (index in the tissue's objects).
+    pub object: usize,
+    /// The push on the object (N): `−push · normal`.
+    pub force: DVec3,
+    /// Its magnitude (N, ≥ 0).
+    pub push: f64,
+    /// The bone's point (m).
+    pub point: DVec3,
+    /// The object's surface point under it (m).
+    pub surface: DVec3,
+    /// The object's outward unit normal (right-hand frame).
+    pub normal: DVec3,
+    /// The phalanx (0 = proximal) and its sample.
+    pub site: (usize, usize),
 }
 
 impl Barrier {
@@ -87,19 +113,21 @@ impl DigitLoad {
         self.barrier_count = 0;
     }
 
-    /// Adds a barrier: the point `point` (m) of phalanx `segment` must stay `gap` (m) or more
-    /// off object `object` along its outward normal `normal` (right-hand frame of
-    /// `kinematics`). Only the nearest [`MAX_BARRIERS`] are kept.
+    /// Adds a barrier: the point `point` (m), sample `sample` of phalanx `segment`, must stay
+    /// `gap` (m) or more off object `object` along its outward normal `normal` at `surface`,
+    /// the object's surface point nearest it (right-hand frame of `kinematics`). Only the
+    /// nearest [`MAX_BARRIERS`] are kept.
+    #[allow(clippy::too_many_arguments)]
     pub fn add_barrier(
         &mut self,
         kinematics: &DigitKinematics,
         segments: &[usize],
-        (segment, object): (usize, usize),
+        (segment, sample, object): (usize, usize, usize),
         point: DVec3,
-        normal: DVec3,
+        (surface, normal): (DVec3, DVec3),
         gap: f64,
     ) {
-        if !(point.is_finite() && normal.is_finite() && gap.is_finite()) {
+        if !(point.is_finite() && normal.is_finite() && surface.is_finite() && gap.is_finite()) {
             return;
         }
         let mut barrier = Barrier {
@@ -107,6 +135,9 @@ impl DigitLoad {
             object,
             point,
             normal,
+            surface,
+            segment,
+            sample,
             ..Default::default()
         };
         for (j, &s) in segments.iter().enumerate().take(MAX_DOFS) {
@@ -134,16 +165,24 @@ impl DigitLoad {
         self.barriers[slot] = barrier;
     }
 
-    /// Each barrier's push on its object at `angles` (rad): the object, the force (N) and a
-    /// point on its line of action (m), right-hand frame. Zero force where the bone is clear.
+    /// Each barrier's push on its object at `angles` (rad). Zero force where the bone is
+    /// clear.
     pub fn barrier_forces(
         &self,
         angles: &[f64; MAX_DOFS],
-    ) -> impl Iterator<Item = (usize, DVec3, DVec3)> + '_ {
+    ) -> impl Iterator<Item = BarrierPush> + '_ {
         let angles = *angles;
         self.barriers[..self.barrier_count].iter().map(move |b| {
             let push = BARRIER_STIFFNESS * b.overlap(&angles, &self.at);
-            (b.object, -push * b.normal, b.point)
+            BarrierPush {
+                object: b.object,
+                force: -push * b.normal,
+                push,
+                point: b.point,
+                surface: b.surface,
+                normal: b.normal,
+                site: (b.segment, b.sample),
+            }
         })
     }
 

@@ -14,7 +14,7 @@ mod tables;
 mod transition;
 mod wrist;
 
-pub use contact_load::{BARRIER_STIFFNESS, Barrier, DigitLoad, MAX_BARRIERS};
+pub use contact_load::{BARRIER_STIFFNESS, Barrier, BarrierPush, DigitLoad, MAX_BARRIERS};
 pub use equilibrium::{
     DigitSolution, HandSolution, SolverOptions, solve_digit, solve_hand, solve_loaded_digit,
     solve_loaded_hand,

@@ -5,7 +5,9 @@
 
 use glam::DVec3;
 
-use crate::collision::{CONTACT_MARGIN, Collision, ContactObject, ObjectError, overlap};
+use crate::collision::{
+    BONE_STICK_STIFFNESS, BoneSite, CONTACT_MARGIN, Collision, ContactObject, ObjectError, overlap,
+};
 use crate::skeleton::BonePose;
 
 use super::bone_obstacles::BONE_OBJECT;
@@ -315,11 +317,33 @@ impl TissueSystem {
         }
     }
 
+    /// Adds to object `k`'s load the bone at `site` pushing it with `push` (N ≥ 0) through
+    /// `surface` (m, hand frame) against its outward normal `normal` (hand frame), with the
+    /// friction of the bone's stick there (`collision::bone_friction`). Returns the friction
+    /// force on the object (N, hand frame); zero for an unknown object or bad input.
+    pub fn add_bone_push(
+        &mut self,
+        k: usize,
+        site: BoneSite,
+        (surface, normal): (DVec3, DVec3),
+        push: f64,
+    ) -> DVec3 {
+        let Some(object) = self.collision.objects.get_mut(k) else {
+            return DVec3::ZERO;
+        };
+        let friction = object.bone_friction(site, surface, normal, push);
+        if friction != DVec3::ZERO {
+            self.add_object_load(k, friction, surface, BONE_STICK_STIFFNESS);
+        }
+        friction
+    }
+
     pub(crate) fn object_loads(&mut self, poses: &[BonePose]) {
         let Collision {
             surfaces, objects, ..
         } = &mut self.collision;
         for object in objects.iter_mut() {
+            object.prune_bone_anchors();
             object.force = DVec3::ZERO;
             object.torque = DVec3::ZERO;
             object.bone_force = DVec3::ZERO;
