@@ -13,7 +13,10 @@ use bevy_hand::prelude::*;
 
 #[path = "common/grasp_forces.rs"]
 mod grasp_forces;
-use grasp_forces::{TIP_PINCH_CUBE, cup, power_grasp, tip_pinch_close, tip_pinch_grip};
+use grasp_forces::{
+    LATERAL_PINCH_CUBE, TIP_PINCH_CUBE, cup, lateral_pinch_close, lateral_pinch_grip, power_grasp,
+    tip_pinch_close, tip_pinch_grip,
+};
 
 /// `MinimalPlugins`, transforms, avian at `physics_hz` and the hand (10 ms), every update
 /// advancing virtual time by `frame`.
@@ -426,16 +429,55 @@ const CARRY_STEPS: u32 = 200;
 #[test]
 #[ignore = "open (issue 13): the generic thumb cannot tip-pinch a 20 mm cube (both pads press one face); carried, the cube slides 3.6 mm on the pads (bound 2 mm)"]
 fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
+    let worst = carry_a_pinched_cube(
+        "tip pinch",
+        (tip_pinch_close(), tip_pinch_grip()),
+        TIP_PINCH_CUBE,
+        2,
+    );
+    assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
+}
+
+/// The lateral ("key") pinch of `assets/scenarios/objects/lateral_pinch_cube.ron` carried the
+/// same way: the thumb's pad presses the cube on the radial side of the index's middle
+/// phalanx, the pinch this thumb can make on a 20 mm cube (the pads reach it to 0.01 mm,
+/// 2.9° from facing). Slip is measured on the thumb's distal phalanx and the index's middle.
+/// It slides more than the tip pinch (sixteenth session: 8.9 mm on the pads, 4.5 mm in the
+/// hand frame; the hand's push on the held cube before it is let go is 3.3 N, the thumb's
+/// 4.7 N against the index's 0.4 N), and no less with the thumb's grip cut to a fifth (the
+/// push then 0.2 N, but from one node: 11 mm). So the thumb's reach is not the only thing
+/// that loses the cube; the likely other is that the digits are force sources: only their
+/// joint springs resist the two digits and the cube moving together along the grip.
+#[test]
+#[ignore = "open (issue 13): the key pinch slides 8.9 mm on the pads when carried (bound 2 mm)"]
+fn a_cube_in_a_lateral_pinch_goes_with_the_moving_hand() {
+    let worst = carry_a_pinched_cube(
+        "lateral pinch",
+        (lateral_pinch_close(), lateral_pinch_grip()),
+        LATERAL_PINCH_CUBE,
+        1,
+    );
+    assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
+}
+
+/// A 20 mm, 10 g cube closed on by `close` (kinematic, 0.6 s), gripped by `grip` (0.4 s), let
+/// go to avian and carried along a wrist path; the worst slip (m) on the thumb's distal
+/// phalanx and the index's phalanx `index_pad`.
+fn carry_a_pinched_cube(
+    label: &str,
+    (close, grip): (TendonForces, TendonForces),
+    (place, turn): ([f32; 3], [f32; 3]),
+    index_pad: usize,
+) -> f32 {
     let mut app = avian_app(Duration::from_millis(10), 64.0);
     // Palm down, as when picking a cube off a table.
     let hand = app
         .world_mut()
-        .spawn((Hand::default(), HandTissue::default(), tip_pinch_close()))
+        .spawn((Hand::default(), HandTissue::default(), close))
         .id();
     app.update();
     // The 20 mm, 10 g cube where the pinch closes on it, held kinematic while the pads close
     // (0.6 s) and grip (0.4 s); then it is let go to avian.
-    let (place, turn) = TIP_PINCH_CUBE;
     let at = app
         .world()
         .get::<GlobalTransform>(hand)
@@ -455,7 +497,7 @@ fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
     for _ in 0..60 {
         app.update();
     }
-    close_and_let_go(&mut app, (hand, cube), tip_pinch_grip(), 40, 30);
+    close_and_let_go(&mut app, (hand, cube), grip, 40, 30);
     let start = pose_in_hand_frame(&app, hand, cube);
     let released = start.translation.distance(Vec3::from(place));
     // Slip is the cube's motion on the two pads: in the frames of the thumb's and the index's
@@ -464,7 +506,7 @@ fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
     use bevy_hand::skeleton::BoneId;
     let pads = [
         BoneId::Phalanx(Digit::Thumb, 1),
-        BoneId::Phalanx(Digit::Index, 2),
+        BoneId::Phalanx(Digit::Index, index_pad),
     ];
     let on_pads = |app: &mut App| pads.map(|id| in_bone_frame(app, hand, id, cube));
     let pads_start = on_pads(&mut app);
@@ -530,7 +572,7 @@ fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
         .copied()
         .unwrap_or_default();
     println!(
-        "20 mm, 10 g cube in a tip pinch: {:.2} mm from where it was pinched once let go; carried 15 cm and turned 60° and 30° over 2 s, held 0.5 s: slip on the pads at 0.5 s intervals {} mm, worst {:.2} mm (in the hand frame {:.2} mm), end {:?} mm (hand frame); the hand's load on it {:?} N from {} nodes",
+        "20 mm, 10 g cube in a {label}: {:.2} mm from where it was pinched once let go; carried 15 cm and turned 60° and 30° over 2 s, held 0.5 s: slip on the pads at 0.5 s intervals {} mm, worst {:.2} mm (in the hand frame {:.2} mm), end {:?} mm (hand frame); the hand's load on it {:?} N from {} nodes",
         released * 1e3,
         trace.join(" "),
         worst * 1e3,
@@ -540,7 +582,7 @@ fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
         load.contacts
     );
     assert!(end.translation.is_finite());
-    assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
+    worst
 }
 
 /// The soft ball's surface nodes (m, hand frame: the hand is unturned at the origin).

@@ -74,3 +74,57 @@ pub fn tip_pinch_grip() -> TendonForces {
 /// scenario's rotation vector, rad).
 pub const TIP_PINCH_CUBE: ([f32; 3], [f32; 3]) =
     ([0.0957, -0.0310, -0.0162], [1.8509, 0.4495, -0.3731]);
+
+/// Thumb (FPL, EPL, EPB, OP) and index (EXT, INL, INR, FDP, FDS) forces (N), over
+/// `transition` (s).
+fn thumb_and_index_all(thumb: [f64; 4], index: [f64; 5], transition: f64) -> TendonForces {
+    let mut f = TendonForces::default().with_transition(transition);
+    for (kind, n) in [
+        TendonKind::Fpl,
+        TendonKind::Epl,
+        TendonKind::Epb,
+        TendonKind::Op,
+    ]
+    .into_iter()
+    .zip(thumb)
+    {
+        f = f.with(Digit::Thumb, kind, n);
+    }
+    for (kind, n) in [
+        TendonKind::Ext,
+        TendonKind::Inl,
+        TendonKind::Inr,
+        TendonKind::Fdp,
+        TendonKind::Fds,
+    ]
+    .into_iter()
+    .zip(index)
+    {
+        f = f.with(Digit::Index, kind, n);
+    }
+    f
+}
+
+/// The lateral ("key") pinch of `assets/scenarios/objects/lateral_pinch_cube.ron` (`cargo
+/// run --example opposition`'s): the thumb's pad closing onto a 20 mm cube on the radial
+/// side of the index's middle phalanx with no grip, over 0.4 s.
+pub fn lateral_pinch_close() -> TendonForces {
+    thumb_and_index_all(
+        [9.924, 10.216, 4.310, 3.129],
+        [0.304, 0.0, 0.535, 1.998, 2.333],
+        0.4,
+    )
+}
+
+/// The same pinch pressing the cube with 2 N per digit, over 0.3 s.
+pub fn lateral_pinch_grip() -> TendonForces {
+    thumb_and_index_all(
+        [49.677, 52.838, 10.899, 27.298],
+        [0.139, 0.457, 0.0, 1.886, 2.349],
+        0.3,
+    )
+}
+
+/// Where the lateral pinch holds its cube in the hand frame: centre (m) and rotation (rad).
+pub const LATERAL_PINCH_CUBE: ([f32; 3], [f32; 3]) =
+    ([0.1063, -0.0449, -0.0400], [-2.4007, -1.6615, 2.5808]);
