@@ -412,7 +412,7 @@ type LoadedBody = (
 ///
 /// `m Δv = h (F − (k h + c) v_rel + G) / (1 + k h²/m + c h/m)`, with `G` the body's weight
 /// and `v_rel` its velocity relative to the hand's frame; the force applied is that less
-/// `G`, which avian adds itself. At rest it is exactly the measured `F` (where `F = −G` the
+/// `G`, which avian adds itself (`implicit_hand_force`). At rest it is exactly the measured `F` (where `F = −G` the
 /// body is held); moving, it is damped (for a linear contact of true stiffness `k₀` and no
 /// sampling lag the step is stable while `k₀ < 2k + 4m/h²`, derived, not measured; the
 /// sample-and-hold between the two clocks is outside that argument). The torque
@@ -468,15 +468,74 @@ pub(crate) fn apply_hand_loads(
         let v_rel = forces.velocity_at_point(at) - hand_v;
         let w_rel = forces.angular_velocity() - hand_w;
         let weight = g * scale.map_or(1.0, |s| s.0) * m;
-        let k = load.stiffness.max(0.0);
-        let alpha = k * h * h / m;
-        let c = load.damping.max(0.0);
-        let force = (load.force - (k * h + c) * v_rel - alpha * weight) / (1.0 + alpha + c * h / m);
+        let force = implicit_hand_force(load, m, h, v_rel, weight);
         let kr = load.rotational_stiffness.max(0.0);
         let torque = (load.torque - kr * h * w_rel) / (1.0 + kr * h * h / inertia);
         if force.is_finite() && torque.is_finite() {
             forces.apply_force_at_point(force, at);
             forces.apply_torque(torque);
         }
+    }
+}
+
+/// The force (N) to apply to a body of mass `m` (kg) for an avian step of `h` (s) so that its
+/// velocity change is the linearly implicit one under the hand's `load`, at velocity `v_rel`
+/// (m/s) relative to the hand, with its weight `weight` (N) left to avian:
+/// `m Δv = h (F + G − (k h + c) v_rel) / (1 + α + β)`, `α = k h²/m`, `β = c h/m`, so the
+/// applied force is that less `G`: `(F − (k h + c) v_rel − (α + β) G) / (1 + α + β)`.
+fn implicit_hand_force(load: &HandObjectLoad, m: f32, h: f32, v_rel: Vec3, weight: Vec3) -> Vec3 {
+    let k = load.stiffness.max(0.0);
+    let c = load.damping.max(0.0);
+    let (alpha, beta) = (k * h * h / m, c * h / m);
+    (load.force - (k * h + c) * v_rel - (alpha + beta) * weight) / (1.0 + alpha + beta)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const M: f32 = 0.01;
+    const H: f32 = 1.0 / 64.0;
+
+    fn load(force: Vec3, stiffness: f32, damping: f32) -> HandObjectLoad {
+        HandObjectLoad {
+            force,
+            stiffness,
+            damping,
+            contacts: 1,
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn a_body_the_hand_holds_against_its_weight_feels_no_net_force() {
+        // The damping's share of the weight was once left out: a held body then crept along
+        // its weight at β G / (k h + c), for a 10 g cube with 4 N·s/m of tissue damping as if
+        // it weighed 7× more.
+        let weight = Vec3::new(0.0, -9.81 * M, 0.0);
+        for (k, c) in [(0.0, 0.0), (3e4, 0.0), (0.0, 4.0), (3e4, 4.0)] {
+            let f = implicit_hand_force(&load(-weight, k, c), M, H, Vec3::ZERO, weight);
+            assert!(
+                (f + weight).length() < 1e-6,
+                "k {k} c {c}: net {:?} N",
+                f + weight
+            );
+        }
+    }
+
+    #[test]
+    fn the_velocity_change_is_backward_euler_in_the_load_s_stiffness_and_damping() {
+        let weight = Vec3::new(0.0, -9.81 * M, 0.0);
+        let (k, c) = (2e3, 3.0);
+        let (force, v) = (Vec3::new(0.3, 0.2, -0.1), Vec3::new(0.05, -0.02, 0.01));
+        let f = implicit_hand_force(&load(force, k, c), M, H, v, weight);
+        let dv = (f + weight) * H / M;
+        // m (v' − v) = h (F − k h v' − c v' + G), solved for v'.
+        let v_next = v + dv;
+        let residual = M * (v_next - v) - H * (force - k * H * v_next - c * v_next + weight);
+        assert!(residual.length() < 1e-7, "{residual:?}");
+        // Without stiffness or damping the load is applied as it is.
+        let free = implicit_hand_force(&load(force, 0.0, 0.0), M, H, v, weight);
+        assert!((free - force).length() < 1e-7);
     }
 }
