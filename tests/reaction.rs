@@ -601,3 +601,89 @@ fn a_moving_object_stops_the_bone_where_it_is_now_not_where_it_was() {
         closest * 1e3
     );
 }
+
+#[test]
+fn a_ball_slid_along_the_bone_that_presses_it_is_held_back_by_friction_within_the_cone() {
+    // The ball of the test above, risen 8 mm into the index's proximal phalanx (its barrier
+    // pushing; the finger turning back under it leaves the stick stretched distally), then
+    // slid distally along the phalanx, 0.1 mm a step: the stick's friction on the ball falls
+    // step by step, turns against the slide, never passes the static cone μₛN, and once the
+    // stick has given slides at the kinetic μₖN (`collision::bone_friction`).
+    let mut sim = HandSimulation::new(HandModel::generic(), None);
+    let config = TissueConfig {
+        digits: [false, true, false, false, false],
+        palm: false,
+        ..Default::default()
+    };
+    sim.set_tissue(Some(&config)).unwrap();
+    let d = sim.model.digit(Digit::Index).clone();
+    let radius = 0.01;
+    let kinematics = digit_kinematics(&d, &digit_angles(&d, &sim.angles));
+    let middle = kinematics.bones[1].transform_point(DVec3::X * (0.5 * d.phalanges[0].length));
+    let start = middle - DVec3::Y * (d.phalanges[0].radius + BONE_CLEARANCE + radius + 3e-3);
+    let at = |x: f64, y: f64| BonePose {
+        rotation: DQuat::IDENTITY,
+        translation: start + DVec3::new(x, y, 0.0),
+    };
+    let ball = ContactObject::new(SharedShape::ball(radius as f32), at(0.0, 0.0)).unwrap();
+    let k = sim.tissue.as_mut().unwrap().add_object(ball);
+    let friction = sim.tissue.as_ref().unwrap().objects()[k].friction;
+    let options = TissueStepOptions::default();
+    // The finger presses back: 1 N of FDP.
+    let mut forces = ForceTable::default();
+    forces[Digit::Index.index()][TendonKind::Fdp.index()] = 1.0;
+    sim.drive.retarget(&forces, 0.0).unwrap();
+    for step in 1..=8 {
+        let pose = at(0.0, 1e-3 * step as f64);
+        sim.tissue.as_mut().unwrap().move_object(k, pose).unwrap();
+        sim.step(0.01, &options);
+    }
+    let mut along = Vec::new();
+    let mut largest_ratio = 0.0_f64;
+    for step in 1..=30 {
+        let pose = at(1e-4 * step as f64, 8e-3);
+        sim.tissue.as_mut().unwrap().move_object(k, pose).unwrap();
+        sim.step(0.01, &options);
+        let object = &sim.tissue.as_ref().unwrap().objects()[k];
+        let (f, push) = (object.bone_friction, object.bone_push);
+        assert!(
+            push > 0.0,
+            "step {step}: the bone presses the ball ({push} N)"
+        );
+        along.push(f.x);
+        largest_ratio = largest_ratio.max(f.length() / push);
+    }
+    let object = &sim.tissue.as_ref().unwrap().objects()[k];
+    let sliding = object.bone_friction.length() / object.bone_push;
+    println!(
+        "ball slid 3 mm along the pressing phalanx: the bones' friction along the slide {} N; at most {largest_ratio:.3} of their push (μs {}), at the end {sliding:.3} (μk {})",
+        along
+            .iter()
+            .step_by(3)
+            .map(|x| format!("{x:.3}"))
+            .collect::<Vec<_>>()
+            .join(" "),
+        friction.static_coefficient,
+        friction.dynamic_coefficient
+    );
+    assert!(
+        along[..6].windows(2).all(|w| w[1] < w[0]),
+        "sticking, the slide stretches the stick against it: {:?}",
+        &along[..6]
+    );
+    assert!(
+        along[20..].iter().all(|&x| x < -0.1),
+        "sliding, the friction opposes the slide: {:?}",
+        &along[20..]
+    );
+    assert!(
+        largest_ratio <= friction.static_coefficient + 1e-9,
+        "friction {largest_ratio} of the push, past μs {}",
+        friction.static_coefficient
+    );
+    assert!(
+        (sliding - friction.dynamic_coefficient).abs() < 0.05 * friction.dynamic_coefficient,
+        "sliding at {sliding} of the push, not μk {}",
+        friction.dynamic_coefficient
+    );
+}

@@ -79,6 +79,12 @@ pub struct ContactObject {
     pub bone_force: DVec3,
     /// Of that torque, the bones' (N·m, hand frame, about its origin).
     pub bone_torque: DVec3,
+    /// Of the bones' force, their friction (N, hand frame; `bone_friction`): each pushing
+    /// bone's at most μₛ times its push.
+    pub bone_friction: DVec3,
+    /// The bones' pushes on it, summed as magnitudes (N): what their friction cone is taken
+    /// on.
+    pub bone_push: f64,
     /// How fast that force grows as the object moves into the hand (N/m): the summed
     /// stiffness bounds of the tissue's contacts and the bones' barriers that carry it, an
     /// upper bound of the load's stiffness along any direction. An engine that applies the
@@ -214,6 +220,8 @@ impl ContactObject {
             bone_force: DVec3::ZERO,
             bone_anchors: Vec::new(),
             bone_torque: DVec3::ZERO,
+            bone_friction: DVec3::ZERO,
+            bone_push: 0.0,
             stiffness: 0.0,
             rotational_stiffness: 0.0,
             damping: 0.0,

@@ -332,6 +332,10 @@ impl TissueSystem {
             return DVec3::ZERO;
         };
         let friction = object.bone_friction(site, surface, normal, push);
+        if push.is_finite() && push > 0.0 {
+            object.bone_push += push;
+            object.bone_friction += friction;
+        }
         if friction != DVec3::ZERO {
             self.add_object_load(k, friction, surface, BONE_STICK_STIFFNESS);
         }
@@ -348,6 +352,8 @@ impl TissueSystem {
             object.torque = DVec3::ZERO;
             object.bone_force = DVec3::ZERO;
             object.bone_torque = DVec3::ZERO;
+            object.bone_friction = DVec3::ZERO;
+            object.bone_push = 0.0;
             object.stiffness = 0.0;
             object.rotational_stiffness = 0.0;
             object.damping = 0.0;
