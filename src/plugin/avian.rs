@@ -28,9 +28,11 @@
 //!   torque, linearly implicit in the load's stiffness and damping
 //!   ([`HandAvianSettings::apply_tissue_loads`]).
 //!
-//! The hands step on their own clock (`Time<HandClock>`, 10 ms) after `FixedMain`, avian on
-//! `Time<Fixed>` inside it; a load is held between hand steps, so each avian step applies the
-//! latest one for its own δ (sample and hold).
+//! The hands step on their own clock (`Time<HandClock>`, 10 ms), avian on `Time<Fixed>`; in
+//! each fixed step the hands first step up to the fixed clock's time (`FixedFirst`), then
+//! avian steps (`FixedPostUpdate`), so the two interleave whatever the frame rate; a load is
+//! held between hand steps, so each avian step applies the latest one for its own δ (sample
+//! and hold).
 
 use avian3d::prelude::{
     AngularVelocity, Collider, ColliderOf, ComputedAngularInertia, ComputedCenterOfMass,

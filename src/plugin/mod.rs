@@ -99,8 +99,10 @@ pub enum HandSystems {
 /// ```
 ///
 /// **How δ is chosen.** By default the hands keep their own clock, `Time<HandClock>`, with the
-/// paper's δ = 10 ms: [`HandStep`] runs once per 10 ms of virtual time, from `RunFixedMainLoop`
-/// after `FixedMain`. The app's `Time<Fixed>` is left alone, so avian (in `FixedPostUpdate`)
+/// paper's δ = 10 ms: [`HandStep`] runs once per 10 ms of virtual time — in each fixed step
+/// (`FixedFirst`) up to the fixed clock's time, so it interleaves with fixed-step physics, and
+/// from `RunFixedMainLoop` after `FixedMain` up to virtual time. The app's `Time<Fixed>` is
+/// left alone, so avian (in `FixedPostUpdate`)
 /// and any other fixed-step user keep the rate they set. Change δ with
 /// [`HandPlugin::with_timestep`]; or step the hands in a schedule of your own with
 /// [`HandPlugin::new`] (for example `FixedUpdate`, to share avian's step), where δ is that
@@ -181,6 +183,7 @@ impl Plugin for HandPlugin {
                 .edit_schedule(HandStep, |schedule| {
                     schedule.set_executor(bevy::ecs::schedule::SingleThreadedExecutor::new());
                 })
+                .add_systems(FixedFirst, clock::run_hand_steps_in_fixed_step)
                 .add_systems(
                     RunFixedMainLoop,
                     clock::run_hand_steps.in_set(RunFixedMainLoopSystems::AfterFixedMainLoop),
