@@ -434,6 +434,7 @@ fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
         (tip_pinch_close(), tip_pinch_grip()),
         TIP_PINCH_CUBE,
         2,
+        None,
     );
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }
@@ -456,18 +457,72 @@ fn a_cube_in_a_lateral_pinch_goes_with_the_moving_hand() {
         (lateral_pinch_close(), lateral_pinch_grip()),
         LATERAL_PINCH_CUBE,
         1,
+        None,
     );
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }
 
-/// A 20 mm, 10 g cube closed on by `close` (kinematic, 0.6 s), gripped by `grip` (0.4 s), let
-/// go to avian and carried along a wrist path; the worst slip (m) on the thumb's distal
-/// phalanx and the index's phalanx `index_pad`.
+/// The key pinch again, but closed by position: joint targets bring the thumb and index to
+/// the opposition pose (`skeleton::opposition_at`, the scenario's) over 0.4 s, the cube held
+/// kinematic; then the targets go, the forces stay where they left them, and the grip's forces
+/// press it as before. Sixteenth session: worst 1.91 mm on the pads (2.64 in the hand frame),
+/// against 9.4 mm closed by force — and 2.16 / 2.19 / 1.98 mm with the targets moving over
+/// 0.3 / 0.5 / 0.2 s: at the bound, not under it, so not counted as passing. The same for the
+/// tip pinch gives 6.0 mm, worse than closing it by force.
+#[test]
+#[ignore = "open (issue 13): closed by position the key pinch slides 1.9-2.2 mm (bound 2 mm): at the bound"]
+fn a_cube_in_a_lateral_pinch_closed_by_position_goes_with_the_moving_hand() {
+    use bevy_hand::skeleton::{
+        AngleTable, OppositionGoal, OppositionSite, TargetAngles, opposition_at,
+    };
+    let model = HandModel::generic();
+    let mut prefer = AngleTable::default();
+    for (kind, degrees) in [DofKind::McpFlexion, DofKind::Pip, DofKind::Dip]
+        .into_iter()
+        .zip([60.0f64, 70.0, 30.0])
+    {
+        prefer[Digit::Index.index()][kind.index()] = degrees.to_radians();
+    }
+    let goal = OppositionGoal {
+        finger: Digit::Index,
+        site: OppositionSite::RadialSide,
+        gap: 0.02,
+        prefer: Some(prefer),
+    };
+    let found = opposition_at(&model, &goal).expect("a thumb");
+    let mut angles = TargetAngles::default();
+    for digit in [Digit::Thumb, Digit::Index] {
+        for dof in &model.digit(digit).dofs {
+            angles.set(
+                digit,
+                dof.kind,
+                Some(found.angles[digit.index()][dof.kind.index()]),
+            );
+        }
+    }
+    let worst = carry_a_pinched_cube(
+        "lateral pinch closed by position",
+        (lateral_pinch_close(), lateral_pinch_grip()),
+        LATERAL_PINCH_CUBE,
+        1,
+        Some(JointTargets {
+            angles,
+            transition: 0.4,
+        }),
+    );
+    assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
+}
+
+/// A 20 mm, 10 g cube closed on by `close` (kinematic, 0.6 s; by the joint targets
+/// `by_position` instead, if given, taken away after, the forces left where they put them),
+/// gripped by `grip` (0.4 s), let go to avian and carried along a wrist path; the worst slip
+/// (m) on the thumb's distal phalanx and the index's phalanx `index_pad`.
 fn carry_a_pinched_cube(
     label: &str,
     (close, grip): (TendonForces, TendonForces),
     (place, turn): ([f32; 3], [f32; 3]),
     index_pad: usize,
+    by_position: Option<JointTargets>,
 ) -> f32 {
     let mut app = avian_app(Duration::from_millis(10), 64.0);
     // Palm down, as when picking a cube off a table.
@@ -494,8 +549,15 @@ fn carry_a_pinched_cube(
             at,
         ))
         .id();
+    let closing_by_position = by_position.is_some();
+    if let Some(targets) = by_position {
+        app.world_mut().entity_mut(hand).insert(targets);
+    }
     for _ in 0..60 {
         app.update();
+    }
+    if closing_by_position {
+        app.world_mut().entity_mut(hand).remove::<JointTargets>();
     }
     close_and_let_go(&mut app, (hand, cube), grip, 40, 30);
     let start = pose_in_hand_frame(&app, hand, cube);
