@@ -538,13 +538,13 @@ fn a_wrap_of_a_fixed_30_mm_cylinder_keeps_the_tissue_within_its_bounds() {
     }
 }
 
-#[test]
-fn a_moving_object_stops_the_bone_where_it_is_now_not_where_it_was() {
-    // A 20 mm ball rises into the index's proximal phalanx from the palmar side at 0.1 m/s
-    // (1 mm a step, 8 mm in all: the MCP is pushed back about 14°, short of its −30° limit).
-    // The bones' barriers take the ball where it is at the end of the step, so no axis sample
-    // comes nearer than the clearance by more than the barrier's give (a step behind, it
-    // would come 1 mm nearer).
+/// The radius of `index_over_a_ball`'s ball (m).
+const BALL_RADIUS: f64 = 0.01;
+
+/// A hand with tissue on the index alone, its reaction on, and a 20 mm ball 3 mm palmar of
+/// where the bones' clearance ends under the middle of the index's proximal phalanx: the
+/// simulation, the ball's object index and its centre (m, hand frame).
+fn index_over_a_ball() -> (HandSimulation, usize, DVec3) {
     let mut sim = HandSimulation::new(HandModel::generic(), None);
     sim.reaction = true;
     let config = TissueConfig {
@@ -553,22 +553,39 @@ fn a_moving_object_stops_the_bone_where_it_is_now_not_where_it_was() {
         ..Default::default()
     };
     sim.set_tissue(Some(&config)).unwrap();
-    let d = sim.model.digit(Digit::Index).clone();
+    let d = sim.model.digit(Digit::Index);
     let proximal = &d.phalanges[0];
+    let kinematics = digit_kinematics(d, &digit_angles(d, &sim.angles));
+    let middle = kinematics.bones[1].transform_point(DVec3::X * (0.5 * proximal.length));
+    let start = middle - DVec3::Y * (proximal.radius + BONE_CLEARANCE + BALL_RADIUS + 3e-3);
+    let at = BonePose {
+        rotation: DQuat::IDENTITY,
+        translation: start,
+    };
+    let ball = ContactObject::new(SharedShape::ball(BALL_RADIUS as f32), at).unwrap();
+    let k = sim.tissue.as_mut().unwrap().add_object(ball);
+    (sim, k, start)
+}
+
+#[test]
+fn a_moving_object_stops_the_bone_where_it_is_now_not_where_it_was() {
+    // A 20 mm ball rises into the index's proximal phalanx from the palmar side at 0.1 m/s
+    // (1 mm a step, 8 mm in all: the MCP is pushed back about 14°, short of its −30° limit).
+    // The bones' barriers take the ball where it is at the end of the step, so no axis sample
+    // comes nearer than the clearance by more than the barrier's give (a step behind, it
+    // would come 1 mm nearer).
+    let (mut sim, k, start) = index_over_a_ball();
+    let d = sim.model.digit(Digit::Index).clone();
     let axis_point = |sim: &HandSimulation, s: usize, f: f64| {
         let a = digit_angles(&d, &sim.angles);
         digit_kinematics(&d, &a).bones[1 + s]
             .transform_point(DVec3::X * (f * d.phalanges[s].length))
     };
-    let radius = 0.01;
-    let middle = axis_point(&sim, 0, 0.5);
-    let start = middle - DVec3::Y * (proximal.radius + BONE_CLEARANCE + radius + 3e-3);
+    let radius = BALL_RADIUS;
     let at = |y: f64| BonePose {
         rotation: DQuat::IDENTITY,
         translation: start + DVec3::Y * y,
     };
-    let ball = ContactObject::new(SharedShape::ball(radius as f32), at(0.0)).unwrap();
-    let k = sim.tissue.as_mut().unwrap().add_object(ball);
     let options = TissueStepOptions::default();
     let mut closest = f64::INFINITY;
     for step in 1..=8 {
@@ -609,24 +626,11 @@ fn a_ball_slid_along_the_bone_that_presses_it_is_held_back_by_friction_within_th
     // slid distally along the phalanx, 0.1 mm a step: the stick's friction on the ball falls
     // step by step, turns against the slide, never passes the static cone μₛN, and once the
     // stick has given slides at the kinetic μₖN (`collision::bone_friction`).
-    let mut sim = HandSimulation::new(HandModel::generic(), None);
-    let config = TissueConfig {
-        digits: [false, true, false, false, false],
-        palm: false,
-        ..Default::default()
-    };
-    sim.set_tissue(Some(&config)).unwrap();
-    let d = sim.model.digit(Digit::Index).clone();
-    let radius = 0.01;
-    let kinematics = digit_kinematics(&d, &digit_angles(&d, &sim.angles));
-    let middle = kinematics.bones[1].transform_point(DVec3::X * (0.5 * d.phalanges[0].length));
-    let start = middle - DVec3::Y * (d.phalanges[0].radius + BONE_CLEARANCE + radius + 3e-3);
+    let (mut sim, k, start) = index_over_a_ball();
     let at = |x: f64, y: f64| BonePose {
         rotation: DQuat::IDENTITY,
         translation: start + DVec3::new(x, y, 0.0),
     };
-    let ball = ContactObject::new(SharedShape::ball(radius as f32), at(0.0, 0.0)).unwrap();
-    let k = sim.tissue.as_mut().unwrap().add_object(ball);
     let friction = sim.tissue.as_ref().unwrap().objects()[k].friction;
     let options = TissueStepOptions::default();
     // The finger presses back: 1 N of FDP.

@@ -36,26 +36,8 @@ pub fn power_grasp() -> TendonForces {
 }
 
 /// Thumb (FPL, EPL, EPB, OP) and index (INL, FDP, FDS) forces (N), over `transition` (s).
-fn thumb_and_index(thumb: [f64; 4], index: [f64; 3], transition: f64) -> TendonForces {
-    let mut f = TendonForces::default().with_transition(transition);
-    for (kind, n) in [
-        TendonKind::Fpl,
-        TendonKind::Epl,
-        TendonKind::Epb,
-        TendonKind::Op,
-    ]
-    .into_iter()
-    .zip(thumb)
-    {
-        f = f.with(Digit::Thumb, kind, n);
-    }
-    for (kind, n) in [TendonKind::Inl, TendonKind::Fdp, TendonKind::Fds]
-        .into_iter()
-        .zip(index)
-    {
-        f = f.with(Digit::Index, kind, n);
-    }
-    f
+fn thumb_and_index(thumb: [f64; 4], [inl, fdp, fds]: [f64; 3], transition: f64) -> TendonForces {
+    thumb_and_index_all(thumb, [0.0, inl, 0.0, fdp, fds], transition)
 }
 
 /// The tip pinch of `assets/scenarios/objects/tip_pinch_cube.ron` (`cargo run --example
