@@ -37,7 +37,8 @@ use crate::skeleton::{
 use crate::skin::{SkinConfig, SkinError, SkinSurface, SkinTemplate};
 use crate::tissue::{TissueConfig, TissueError, TissueStepOptions, TissueStepStats, TissueSystem};
 use reaction::{
-    ReactionScratch, add_friction_reactions, gather_contact_loads, refresh_barriers, to_model_frame,
+    FrictionReaction, ReactionScratch, add_friction_reactions, gather_contact_loads,
+    refresh_barriers, to_model_frame,
 };
 use relaxation::CouplingRelaxation;
 use rest::{DigitRest, settle_digits};
@@ -89,9 +90,8 @@ pub struct HandSimulation {
     /// (N·m), to measure the residual against.
     balanced: Vec<[f64; MAX_DOFS]>,
     reaction_scratch: ReactionScratch,
-    /// The bones' friction on the objects this step, as reactions on the digits: (digit index,
-    /// phalanx, point (m), force on the digit (N)), right-hand frame.
-    friction_reactions: Vec<(usize, usize, DVec3, DVec3)>,
+    /// The bones' friction on the objects this step, as reactions on the digits.
+    friction_reactions: Vec<FrictionReaction>,
     /// Joint targets the drive stage turns into tendon forces, if set.
     targets: Option<TargetTransition>,
     /// What the last drive stage found for the targets.
@@ -400,8 +400,8 @@ impl HandSimulation {
     fn gather_reaction(&mut self) {
         if let Some(tissue) = self.tissue.as_mut().filter(|_| self.reaction) {
             // The bones' push on the objects at the angles this step solved, before the loads
-            // are measured afresh.
-            // Each push carries its friction; the bone feels the friction's reaction.
+            // are measured afresh; each push carries its friction, whose reaction the bone
+            // feels in the next equilibrium.
             let to_hand = |v: DVec3| to_model_frame(self.model.side, v);
             self.friction_reactions.clear();
             for (d, (digit, load)) in self.model.digits.iter().zip(&self.loads).enumerate() {
@@ -420,12 +420,12 @@ impl HandSimulation {
                     let surface = (to_hand(push.surface), to_hand(push.normal));
                     let friction = tissue.add_bone_push(k, site, surface, push.push);
                     if friction != DVec3::ZERO {
-                        self.friction_reactions.push((
-                            d,
-                            push.site.0,
-                            push.surface,
-                            -to_hand(friction),
-                        ));
+                        self.friction_reactions.push(FrictionReaction {
+                            digit: d,
+                            segment: push.site.0,
+                            point: push.surface,
+                            force: -to_hand(friction),
+                        });
                     }
                 }
             }

@@ -162,26 +162,39 @@ pub fn gather_contact_loads(
     }
 }
 
-/// Adds to each digit's load in `loads` the reactions of the bones' friction on the objects
-/// (`(digit, phalanx, point, force on the digit)`, right-hand frame, N and m) at the angles
-/// the loads were just gathered at by [`gather_contact_loads`]: the object pulls the bone as
-/// the bone holds it. Each grows by [`BONE_STICK_STIFFNESS`] along itself as the bone moves
-/// into it.
+/// The reaction on a bone of its friction on an object (right-hand frame).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct FrictionReaction {
+    /// The digit (its place in the model's digits).
+    pub digit: usize,
+    /// The phalanx (0 = proximal).
+    pub segment: usize,
+    /// Where it acts (m).
+    pub point: DVec3,
+    /// The force on the bone (N).
+    pub force: DVec3,
+}
+
+/// Adds to each digit's load in `loads` the reactions of the bones' friction on the objects,
+/// at the angles the loads were just gathered at by [`gather_contact_loads`]: the object pulls
+/// the bone as the bone holds it. Each grows by [`BONE_STICK_STIFFNESS`] along itself as the
+/// bone moves into it.
 pub(crate) fn add_friction_reactions(
     scratch: &ReactionScratch,
-    reactions: &[(usize, usize, DVec3, DVec3)],
+    reactions: &[FrictionReaction],
     loads: &mut [DigitLoad],
 ) {
-    for &(d, s, point, force) in reactions {
-        let (Some(frame), Some(load)) = (scratch.digits.get(d), loads.get_mut(d)) else {
+    for r in reactions {
+        let (Some(frame), Some(load)) = (scratch.digits.get(r.digit), loads.get_mut(r.digit))
+        else {
             continue;
         };
         load.add_point_force(
             &frame.kinematics,
             frame.segments(),
-            (s, None),
-            point,
-            force,
+            (r.segment, None),
+            r.point,
+            r.force,
             BONE_STICK_STIFFNESS,
         );
     }
