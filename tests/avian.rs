@@ -215,7 +215,7 @@ fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
         .copied()
         .unwrap_or_default();
     println!(
-        "60 mm, 100 g ball grasped palm up at {:?} mm, turned palm down: at {:?} mm; held 2 s: slip at 0.5 s intervals {} mm, worst {:.2} mm, end {:?} mm; the hand's load on it {:?} N (bones {:?} N) from {} nodes",
+        "60 mm, 100 g ball grasped palm up at {:?} mm, turned palm down: at {:?} mm; held 2 s: slip at 0.5 s intervals {} mm, worst {:.2} mm, end {:?} mm; the hand's load on it {:?} N (bones {:?} N, of it their friction {:?} N) from {} nodes",
         grasped * 1e3,
         start * 1e3,
         trace.join(" "),
@@ -223,6 +223,7 @@ fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
         now * 1e3,
         load.force,
         load.bone_force,
+        load.bone_friction,
         load.contacts
     );
     assert!(now.is_finite(), "the ball's pose stayed finite");

@@ -64,6 +64,8 @@ pub struct HandObjectLoad {
     pub bone_force: Vec3,
     /// Of the torque, the bones' (N·m).
     pub bone_torque: Vec3,
+    /// Of the bones' force, their friction (N): each pushing bone's at most μₛ times its push.
+    pub bone_friction: Vec3,
     /// How fast the force grows as the object moves into the hands (N/m): an upper bound,
     /// the summed stiffness of the tissue's contacts and the bones' barriers that carry it.
     pub stiffness: f32,
@@ -88,6 +90,7 @@ impl HandObjectLoad {
         self.torque += other.torque;
         self.bone_force += other.bone_force;
         self.bone_torque += other.bone_torque;
+        self.bone_friction += other.bone_friction;
         self.stiffness += other.stiffness;
         self.rotational_stiffness += other.rotational_stiffness;
         self.damping += other.damping;
@@ -265,6 +268,7 @@ pub(crate) fn report_object_loads(
                 torque: rotation * object.torque.as_vec3(),
                 bone_force: rotation * object.bone_force.as_vec3(),
                 bone_torque: rotation * object.bone_torque.as_vec3(),
+                bone_friction: rotation * object.bone_friction.as_vec3(),
                 stiffness: object.stiffness as f32,
                 rotational_stiffness: object.rotational_stiffness as f32,
                 damping: object.damping as f32,
