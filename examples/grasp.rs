@@ -11,12 +11,16 @@
 //! cargo run --release --features viewer,avian --example grasp -- --hold --screenshot held.png --at 4.5
 //! # a tip pinch of a cube, let go to avian after 1 s:
 //! cargo run --release --features viewer,avian --example grasp -- --pinch --screenshot pinch.png --at 3
+//! # a key pinch of the cube closed by position (joint targets), then gripped by force:
+//! cargo run --release --features viewer,avian --example grasp -- --key-pinch --screenshot key.png --at 3
 //! ```
 //!
 //! Keys: `B` ball (40 mm, 50 g), `C` cube (30 mm, 30 g), `Y` cylinder (30 × 60 mm, 40 g)
 //! dropped 10 cm above the palm, `S` a soft ball (40 mm, the tissue's material) laid on it; `G` close the
 //! hand (a power grasp), `O` back to the light cup it starts in, `P` a tip pinch of a 20 mm
-//! cube (held still while the pads close, then let go), `T` turn the palm down and back up
+//! cube (held still while the pads close, then let go), `K` a key pinch of it (the thumb's pad
+//! on the side of the index, the pose reached by joint targets, then gripped by force; it
+//! holds best, `tests/avian.rs`), `T` turn the palm down and back up
 //! over 2 s, `X` clear.
 //! The panel's tendon sliders and presets work as in the `hand` viewer. Every avian collider
 //! is an object for the hand's tissue with no component of ours; the bones are kinematic
@@ -36,7 +40,10 @@ use bevy_hand::prelude::*;
 #[path = "../tests/common/grasp_forces.rs"]
 mod grasp_forces;
 use bevy_hand::ui::HandPanelPlugin;
-use grasp_forces::{TIP_PINCH_CUBE, cup, power_grasp, tip_pinch_close, tip_pinch_grip};
+use grasp_forces::{
+    LATERAL_PINCH_CUBE, TIP_PINCH_CUBE, cup, lateral_pinch_close, lateral_pinch_grip,
+    lateral_pinch_targets, power_grasp, tip_pinch_close, tip_pinch_grip,
+};
 
 /// Command-line options.
 #[derive(Resource, Default)]
@@ -46,6 +53,7 @@ struct Options {
     /// Turn the palm down from this time (s).
     turn_at: Option<f32>,
     pinch: bool,
+    key_pinch: bool,
     hold: bool,
     screenshot: Option<String>,
     /// Virtual time of the screenshot (s).
@@ -69,14 +77,24 @@ struct Placed {
     /// When it was placed (s, virtual time).
     since: f32,
     body: Entity,
-    /// The hand's forces from each time (s after `since`), in order.
-    script: Vec<(f32, TendonForces)>,
+    /// What the hand is driven by from each time (s after `since`), in order.
+    script: Vec<(f32, Drive)>,
     next: usize,
     /// When it is let go (s after `since`).
     release_at: f32,
     released: bool,
     /// Turn the palm down this long after the release (s).
     turn_after: Option<f32>,
+}
+
+/// One entry of a placed body's script.
+#[derive(Clone)]
+enum Drive {
+    /// These tendon forces.
+    Forces(TendonForces),
+    /// These joint targets (the forces follow them), or none: the forces stay where the
+    /// targets left them.
+    Targets(Option<JointTargets>),
 }
 
 /// The palm's turn in progress: when it began (s) and whether it goes down.
@@ -113,6 +131,7 @@ fn options() -> Options {
             "--close-at" => o.close_at = args.next().and_then(|s| s.parse().ok()),
             "--turn-at" => o.turn_at = args.next().and_then(|s| s.parse().ok()),
             "--pinch" => o.pinch = true,
+            "--key-pinch" => o.key_pinch = true,
             "--hold" => o.hold = true,
             "--weightless" => o.weightless = true,
             "--screenshot" => o.screenshot = args.next(),
@@ -265,13 +284,15 @@ fn keys(
             drop(&mut commands, &mut meshes, &mut materials, kind, hand);
         }
     }
-    if input.just_pressed(KeyCode::KeyP) {
-        start_pinch(
-            &mut commands,
-            (&mut meshes, &mut materials),
-            &hand_transform,
-            time.elapsed_secs(),
-        );
+    for (key, pinch) in [(KeyCode::KeyP, Pinch::Tip), (KeyCode::KeyK, Pinch::Key)] {
+        if input.just_pressed(key) {
+            start_pinch(
+                &mut commands,
+                (&mut meshes, &mut materials),
+                (&hand_transform, pinch),
+                time.elapsed_secs(),
+            );
+        }
     }
     if input.just_pressed(KeyCode::KeyT) {
         let down = turning.is_none_or(|t| !t.down);
@@ -279,6 +300,16 @@ fn keys(
             since: time.elapsed_secs(),
             down,
         });
+    }
+    if [KeyCode::KeyG, KeyCode::KeyO, KeyCode::KeyX]
+        .iter()
+        .any(|k| input.just_pressed(*k))
+    {
+        // The user takes over: a pinch's script and its targets stop.
+        commands.remove_resource::<Placed>();
+        for (hand, _, _) in hands.iter() {
+            commands.entity(hand).remove::<JointTargets>();
+        }
     }
     let mut hands = hands.iter_mut().map(|(_, f, _)| f);
     if input.just_pressed(KeyCode::KeyG) {
@@ -318,12 +349,19 @@ fn scripted(
         drop(&mut commands, &mut meshes, &mut materials, kind, hand);
         done.0 = true;
     }
-    if (options.hold || options.pinch) && !done.2 && time.elapsed_secs() >= 0.5 {
+    if (options.hold || options.pinch || options.key_pinch) && !done.2 && time.elapsed_secs() >= 0.5
+    {
         let assets = (&mut *meshes, &mut *materials);
+        let now = time.elapsed_secs();
         if options.hold {
-            place_ball_to_hold(&mut commands, assets, &hand_transform, time.elapsed_secs());
+            place_ball_to_hold(&mut commands, assets, &hand_transform, now);
         } else {
-            start_pinch(&mut commands, assets, &hand_transform, time.elapsed_secs());
+            let pinch = if options.key_pinch {
+                Pinch::Key
+            } else {
+                Pinch::Tip
+            };
+            start_pinch(&mut commands, assets, (&hand_transform, pinch), now);
         }
         done.2 = true;
     }
@@ -347,15 +385,41 @@ fn scripted(
     }
 }
 
-/// Puts a kinematic 20 mm cube where the tip pinch closes (`tests/avian.rs`'s pinch): the
-/// pads close (0.6 s) and grip (0.4 s), then the cube is let go.
+/// Which pinch of the cube.
+#[derive(Clone, Copy)]
+enum Pinch {
+    /// Thumb pad to index pad, closed by force.
+    Tip,
+    /// Thumb pad to the index's side, closed by position, gripped by force.
+    Key,
+}
+
+/// Puts a kinematic 20 mm cube where the pinch closes (`tests/avian.rs`'s pinches): the pads
+/// close (0.6 s) and grip (0.4 s), then the cube is let go.
 fn start_pinch(
     commands: &mut Commands,
     (meshes, materials): (&mut Assets<Mesh>, &mut Assets<StandardMaterial>),
-    hand: &GlobalTransform,
+    (hand, pinch): (&GlobalTransform, Pinch),
     now: f32,
 ) {
-    let (place, turn) = TIP_PINCH_CUBE;
+    let ((place, turn), script) = match pinch {
+        Pinch::Tip => (
+            TIP_PINCH_CUBE,
+            vec![
+                (0.0, Drive::Forces(tip_pinch_close())),
+                (0.6, Drive::Forces(tip_pinch_grip())),
+            ],
+        ),
+        Pinch::Key => (
+            LATERAL_PINCH_CUBE,
+            vec![
+                (0.0, Drive::Forces(lateral_pinch_close())),
+                (0.0, Drive::Targets(Some(lateral_pinch_targets()))),
+                (0.6, Drive::Targets(None)),
+                (0.6, Drive::Forces(lateral_pinch_grip())),
+            ],
+        ),
+    };
     let at = hand.compute_transform()
         * Transform::from_translation(Vec3::from(place))
             .with_rotation(Quat::from_scaled_axis(Vec3::from(turn)));
@@ -374,7 +438,7 @@ fn start_pinch(
     commands.insert_resource(Placed {
         since: now,
         body,
-        script: vec![(0.0, tip_pinch_close()), (0.6, tip_pinch_grip())],
+        script,
         next: 0,
         release_at: 1.0,
         released: false,
@@ -406,7 +470,7 @@ fn place_ball_to_hold(
     commands.insert_resource(Placed {
         since: now,
         body,
-        script: vec![(0.0, power_grasp())],
+        script: vec![(0.0, Drive::Forces(power_grasp()))],
         next: 0,
         release_at: 1.0,
         released: false,
@@ -421,17 +485,25 @@ fn placed(
     time: Res<Time>,
     placed: Option<ResMut<Placed>>,
     mut commands: Commands,
-    mut hands: Query<&mut TendonForces, With<Hand>>,
+    mut hands: Query<(Entity, &mut TendonForces), With<Hand>>,
 ) {
     let Some(mut placed) = placed else {
         return;
     };
     let t = time.elapsed_secs() - placed.since;
-    while let Some((at, forces)) = placed.script.get(placed.next).cloned()
+    while let Some((at, drive)) = placed.script.get(placed.next).cloned()
         && t >= at
     {
-        for mut f in &mut hands {
-            *f = forces.clone();
+        for (hand, mut f) in &mut hands {
+            match &drive {
+                Drive::Forces(forces) => *f = forces.clone(),
+                Drive::Targets(Some(targets)) => {
+                    commands.entity(hand).insert(targets.clone());
+                }
+                Drive::Targets(None) => {
+                    commands.entity(hand).remove::<JointTargets>();
+                }
+            }
         }
         placed.next += 1;
     }

@@ -14,8 +14,8 @@ use bevy_hand::prelude::*;
 #[path = "common/grasp_forces.rs"]
 mod grasp_forces;
 use grasp_forces::{
-    LATERAL_PINCH_CUBE, TIP_PINCH_CUBE, cup, lateral_pinch_close, lateral_pinch_grip, power_grasp,
-    tip_pinch_close, tip_pinch_grip,
+    LATERAL_PINCH_CUBE, TIP_PINCH_CUBE, cup, lateral_pinch_close, lateral_pinch_grip,
+    lateral_pinch_targets, power_grasp, tip_pinch_close, tip_pinch_grip,
 };
 
 /// `MinimalPlugins`, transforms, avian at `physics_hz` and the hand (10 ms), every update
@@ -473,43 +473,12 @@ fn a_cube_in_a_lateral_pinch_goes_with_the_moving_hand() {
 #[test]
 #[ignore = "open (issue 13): closed by position the key pinch slides 1.9-2.2 mm (bound 2 mm): at the bound"]
 fn a_cube_in_a_lateral_pinch_closed_by_position_goes_with_the_moving_hand() {
-    use bevy_hand::skeleton::{
-        AngleTable, OppositionGoal, OppositionSite, TargetAngles, opposition_at,
-    };
-    let model = HandModel::generic();
-    let mut prefer = AngleTable::default();
-    for (kind, degrees) in [DofKind::McpFlexion, DofKind::Pip, DofKind::Dip]
-        .into_iter()
-        .zip([60.0f64, 70.0, 30.0])
-    {
-        prefer[Digit::Index.index()][kind.index()] = degrees.to_radians();
-    }
-    let goal = OppositionGoal {
-        finger: Digit::Index,
-        site: OppositionSite::RadialSide,
-        gap: 0.02,
-        prefer: Some(prefer),
-    };
-    let found = opposition_at(&model, &goal).expect("a thumb");
-    let mut angles = TargetAngles::default();
-    for digit in [Digit::Thumb, Digit::Index] {
-        for dof in &model.digit(digit).dofs {
-            angles.set(
-                digit,
-                dof.kind,
-                Some(found.angles[digit.index()][dof.kind.index()]),
-            );
-        }
-    }
     let worst = carry_a_pinched_cube(
         "lateral pinch closed by position",
         (lateral_pinch_close(), lateral_pinch_grip()),
         LATERAL_PINCH_CUBE,
         1,
-        Some(JointTargets {
-            angles,
-            transition: 0.4,
-        }),
+        Some(lateral_pinch_targets()),
     );
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }

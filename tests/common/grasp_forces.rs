@@ -110,3 +110,41 @@ pub fn lateral_pinch_grip() -> TendonForces {
 /// Where the lateral pinch holds its cube in the hand frame: centre (m) and rotation (rad).
 pub const LATERAL_PINCH_CUBE: ([f32; 3], [f32; 3]) =
     ([0.1063, -0.0449, -0.0400], [-2.4007, -1.6615, 2.5808]);
+
+/// Joint targets that bring the thumb and index to the lateral pinch's pose
+/// (`skeleton::opposition_at`, as `cargo run --example opposition` finds it) over 0.4 s: the
+/// pinch closed by position rather than by force.
+pub fn lateral_pinch_targets() -> JointTargets {
+    use bevy_hand::skeleton::{
+        AngleTable, OppositionGoal, OppositionSite, TargetAngles, opposition_at,
+    };
+    let model = HandModel::generic();
+    let mut prefer = AngleTable::default();
+    for (kind, degrees) in [DofKind::McpFlexion, DofKind::Pip, DofKind::Dip]
+        .into_iter()
+        .zip([60.0f64, 70.0, 30.0])
+    {
+        prefer[Digit::Index.index()][kind.index()] = degrees.to_radians();
+    }
+    let goal = OppositionGoal {
+        finger: Digit::Index,
+        site: OppositionSite::RadialSide,
+        gap: 0.02,
+        prefer: Some(prefer),
+    };
+    let found = opposition_at(&model, &goal).expect("the generic hand has a thumb");
+    let mut angles = TargetAngles::default();
+    for digit in [Digit::Thumb, Digit::Index] {
+        for dof in &model.digit(digit).dofs {
+            angles.set(
+                digit,
+                dof.kind,
+                Some(found.angles[digit.index()][dof.kind.index()]),
+            );
+        }
+    }
+    JointTargets {
+        angles,
+        transition: 0.4,
+    }
+}
