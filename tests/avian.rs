@@ -241,11 +241,13 @@ fn a_ball_dropped_into_the_cupped_hand_comes_to_rest_in_it() {
     let mut last = Vec3::ZERO;
     let mut settled = None;
     let mut steps = 0;
-    // Up to 10 s; at rest once it has moved under 0.1 mm a step for 1 s.
+    // Up to 10 s; at rest once it has moved under 0.01 mm a step (1 mm/s) for 1 s. (Under
+    // 0.1 mm a step, as this test first asked, it was "at rest" at 0.16 s while the palm pad,
+    // dented by the fall, still lifted it by 2–3 mm/s; it comes to rest at 7.6 s.)
     while steps < 1000 && settled.is_none_or(|s| steps - s < 100) {
         app.update();
         let p = in_hand_frame(&app, hand, ball);
-        if p.distance(last) > 1e-4 {
+        if p.distance(last) > 1e-5 {
             settled = None;
         } else if settled.is_none() {
             settled = Some(steps);
@@ -263,7 +265,7 @@ fn a_ball_dropped_into_the_cupped_hand_comes_to_rest_in_it() {
         settled.map(|s| s * 10)
     );
     assert!(place.is_finite());
-    assert!(speed < 0.01, "still moving at {speed} m/s");
+    assert!(speed < 1e-3, "still moving at {speed} m/s");
     assert!(settled.is_some_and(|s| steps - s >= 100), "it kept moving");
     // In the hand: palmar of the palm, over the palm or the fingers, between the edges.
     assert!(
