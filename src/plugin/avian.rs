@@ -421,9 +421,9 @@ type LoadedBody = (
 /// likewise, with the rotational stiffness and the body's smallest principal inertia
 /// (kg·m²). `k` is an upper bound (the node springs' sum), so the damping is conservative
 /// (a 50 g ball dropped on the palm is not thrown: `tests/avian.rs`), but a body the hand
-/// pushes on unbalanced yields at `|F + G| / k h`
-/// (about 3 mm/s in `tests/avian.rs`'s palm-down hold of a 60 mm ball), where free it would
-/// be squeezed out.
+/// pushes on unbalanced yields at `|F + G| / k h`, where free it would be squeezed out (the
+/// palm-down hold of `tests/avian.rs` crept about 3 mm/s before the bones' push carried
+/// friction and this step took the damping's share of the weight out too; 0.5 mm/s after).
 pub(crate) fn apply_hand_loads(
     time: Res<Time>,
     physics: Option<Res<Time<Physics>>>,
