@@ -4,7 +4,7 @@ use bevy::prelude::*;
 
 use crate::anatomy::JointKind;
 use crate::plugin::{Bone, Hand, HandRig, JointAngles};
-use crate::skeleton::{BoneId, local_axis, pose_of};
+use crate::skeleton::{BoneId, dof_local_axis, pose_of};
 
 /// What [`HandDebugPlugin`] draws.
 #[derive(Resource, Clone, Debug, PartialEq, Reflect)]
@@ -102,7 +102,7 @@ fn draw_joints(
                 // The axis in the bone's own frame equals the axis before the rotation, since a
                 // rotation leaves its own axis fixed (exact for a joint's last DOF: MCP
                 // flexion, CMC abduction; the other is drawn in the bone's frame too).
-                let axis = global.rotation() * local_axis(dof.kind.axis()).as_vec3();
+                let axis = global.rotation() * dof_local_axis(dof).as_vec3();
                 let torque = angles.drive_torque[row][k] as f32;
                 let tip = global.translation() + axis * torque * settings.torque_scale;
                 gizmos.arrow(global.translation(), tip, Color::srgb(0.2, 0.4, 1.0));

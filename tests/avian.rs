@@ -485,6 +485,134 @@ fn a_cube_in_a_lateral_pinch_closed_by_position_goes_with_the_moving_hand() {
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }
 
+/// The control for the carried pinches: the same pinches let go in a hand that stays still.
+/// Seventeenth session: the tip pinch slides 2.7 mm still (carried 3.1) and the key pinch
+/// closed by force 9.1 mm (carried 9.4), so what loses those two is the pinch itself, not the
+/// motion; the key pinch closed by position creeps 0.7 mm in the 2.5 s (carried 1.9), and on
+/// for longer (2.3 mm 3.8 s after it is let go, jumping 1.6 mm at about 3.3 s).
+#[test]
+fn pinched_cubes_let_go_in_a_still_hand_show_what_the_carry_adds() {
+    let pinch = |close, grip, (place, turn): ([f32; 3], [f32; 3]), index_pad, by_position| Pinch {
+        model: HandModel::generic(),
+        close,
+        grip,
+        place,
+        turn,
+        index_pad,
+        by_position,
+    };
+    let tip = pinch(tip_pinch_close(), tip_pinch_grip(), TIP_PINCH_CUBE, 2, None);
+    let key = |by_position| {
+        pinch(
+            lateral_pinch_close(),
+            lateral_pinch_grip(),
+            LATERAL_PINCH_CUBE,
+            1,
+            by_position,
+        )
+    };
+    let tip = tip.carried("tip pinch", Carry::Still);
+    let key_by_force = key(None).carried("lateral pinch", Carry::Still);
+    let key_by_position = key(Some(lateral_pinch_targets()))
+        .carried("lateral pinch closed by position", Carry::Still);
+    println!(
+        "still hand, worst slip on the pads: tip pinch {:.2} mm, lateral pinch {:.2} mm, lateral pinch closed by position {:.2} mm",
+        tip * 1e3,
+        key_by_force * 1e3,
+        key_by_position * 1e3
+    );
+    assert!(key_by_position <= 1e-3, "{:.2} mm", key_by_position * 1e3);
+}
+
+/// An experiment on the tip pinch's geometry: a hand whose thumb and index hinge about
+/// oblique axes ([`DofModel::axis_tilt`](bevy_hand::anatomy::DofModel)) and whose thumb MCP
+/// and IP may hyperextend 30°, the values a random search over tilts (seventeenth session)
+/// found to bring the pads 20 mm apart within 10° of facing (the generic hand: 27°, with the
+/// index at its MCP flexion and abduction limits). Not an anatomy we claim: a check of
+/// whether facing pads are enough. They are not: the cube still slides 2.8 mm carried with a
+/// 2 N grip (2.1 mm at 3 N, 2.5 at 4 N, 3.7 at 1 N), and 2.3 mm in a still hand.
+#[test]
+#[ignore = "open (issue 13): an experiment; with pads that face, the carried tip pinch still slides 2.8 mm (bound 2 mm)"]
+fn a_cube_in_a_tip_pinch_by_oblique_thumb_and_index_axes_goes_with_the_moving_hand() {
+    use bevy_hand::anatomy::JointLimits;
+    use bevy_hand::skeleton::{
+        AngleTable, OppositionGoal, OppositionSite, SolverOptions, opposition_at,
+    };
+    let mut model = HandModel::generic();
+    let tilt = |model: &mut HandModel, digit: Digit, kind: DofKind, degrees: f32| {
+        let dofs = &mut model.digits[digit.index()].dofs;
+        let dof = dofs.iter_mut().find(|d| d.kind == kind).expect("the DOF");
+        dof.axis_tilt = f64::from(degrees).to_radians();
+    };
+    for (kind, degrees) in [
+        (DofKind::CmcFlexion, -16.0),
+        (DofKind::CmcAbduction, -30.0),
+        (DofKind::McpFlexion, -29.0),
+        (DofKind::Ip, 22.0),
+    ] {
+        tilt(&mut model, Digit::Thumb, kind, degrees);
+    }
+    for (kind, degrees) in [
+        (DofKind::McpFlexion, -29.0),
+        (DofKind::Pip, 28.0),
+        (DofKind::Dip, 28.0),
+    ] {
+        tilt(&mut model, Digit::Index, kind, degrees);
+    }
+    for dof in &mut model.digits[Digit::Thumb.index()].dofs {
+        if matches!(dof.kind, DofKind::McpFlexion | DofKind::Ip) {
+            dof.limits = JointLimits {
+                min: -30f64.to_radians(),
+                ..dof.limits
+            };
+        }
+    }
+    let mut prefer = AngleTable::default();
+    for (kind, degrees) in [
+        (DofKind::McpFlexion, 45.0f64),
+        (DofKind::Pip, 55.0),
+        (DofKind::Dip, 20.0),
+    ] {
+        prefer[Digit::Index.index()][kind.index()] = degrees.to_radians();
+    }
+    let goal = OppositionGoal {
+        finger: Digit::Index,
+        site: OppositionSite::Pad,
+        gap: 0.02,
+        prefer: Some(prefer),
+    };
+    let found = opposition_at(&model, &goal).expect("the hand has a thumb");
+    println!(
+        "oblique axes: the pads 20 mm apart missed by {:.2} mm, {:.1}° from facing",
+        found.miss * 1e3,
+        found.facing.to_degrees()
+    );
+    assert!(found.facing < 10f64.to_radians());
+    // The cube between the pads, shifted clear of the thumb's IP as in the scenario.
+    let frame = found.between(&model);
+    let centre = (frame.translation + frame.rotation * bevy::math::DVec3::Y * 6e-3).as_vec3();
+    let turn = frame.rotation.to_scaled_axis().as_vec3();
+    let forces = |grip: f64, transition: f64| TendonForces {
+        target: found
+            .grip_forces(&model, grip, &SolverOptions::default())
+            .expect("grip forces")
+            .forces,
+        transition,
+        ..Default::default()
+    };
+    let pinch = Pinch {
+        close: forces(0.0, 0.4),
+        grip: forces(2.0, 0.3),
+        model: model.clone(),
+        place: centre.to_array(),
+        turn: turn.to_array(),
+        index_pad: 2,
+        by_position: None,
+    };
+    let worst = pinch.carried("tip pinch by oblique axes", Carry::Moving);
+    assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
+}
+
 /// A 20 mm, 10 g cube closed on by `close` (kinematic, 0.6 s; by the joint targets
 /// `by_position` instead, if given, taken away after, the forces left where they put them),
 /// gripped by `grip` (0.4 s), let go to avian and carried along a wrist path; the worst slip
@@ -496,127 +624,180 @@ fn carry_a_pinched_cube(
     index_pad: usize,
     by_position: Option<JointTargets>,
 ) -> f32 {
-    let mut app = avian_app(Duration::from_millis(10), 64.0);
-    // Palm down, as when picking a cube off a table.
-    let hand = app
-        .world_mut()
-        .spawn((Hand::default(), HandTissue::default(), close))
-        .id();
-    app.update();
-    // The 20 mm, 10 g cube where the pinch closes on it, held kinematic while the pads close
-    // (0.6 s) and grip (0.4 s); then it is let go to avian.
-    let at = app
-        .world()
-        .get::<GlobalTransform>(hand)
-        .unwrap()
-        .compute_transform()
-        * Transform::from_translation(Vec3::from(place))
-            .with_rotation(Quat::from_scaled_axis(Vec3::from(turn)));
-    let cube = app
-        .world_mut()
-        .spawn((
-            RigidBody::Kinematic,
-            Collider::cuboid(0.02, 0.02, 0.02),
-            Mass(0.01),
-            at,
-        ))
-        .id();
-    let closing_by_position = by_position.is_some();
-    if let Some(targets) = by_position {
-        app.world_mut().entity_mut(hand).insert(targets);
-    }
-    for _ in 0..60 {
+    let pinch = Pinch {
+        model: HandModel::generic(),
+        close,
+        grip,
+        place,
+        turn,
+        index_pad,
+        by_position,
+    };
+    pinch.carried(label, Carry::Moving)
+}
+
+/// Whether the hand moves along the wrist path once the pinched cube is let go.
+#[derive(Clone, Copy, PartialEq)]
+enum Carry {
+    /// 15 cm forward and 10 cm up, turning 60° and 30°, over 2 s, then 0.5 s still.
+    Moving,
+    /// Still for the same 2.5 s: the control, what the pinch does with nothing moving it.
+    Still,
+}
+
+/// A pinch of a 20 mm, 10 g cube, as [`carry_a_pinched_cube`] takes it, by a hand of `model`.
+struct Pinch {
+    model: HandModel,
+    close: TendonForces,
+    grip: TendonForces,
+    /// The cube's centre (m) and rotation vector (rad), hand frame.
+    place: [f32; 3],
+    turn: [f32; 3],
+    index_pad: usize,
+    by_position: Option<JointTargets>,
+}
+
+impl Pinch {
+    /// The worst slip (m) on the pads over the wrist path or its still control.
+    fn carried(self, label: &str, carry: Carry) -> f32 {
+        let Pinch {
+            model,
+            close,
+            grip,
+            place,
+            turn,
+            index_pad,
+            by_position,
+        } = self;
+        let mut app = avian_app(Duration::from_millis(10), 64.0);
+        // Palm down, as when picking a cube off a table.
+        let hand = app
+            .world_mut()
+            .spawn((Hand::new(model), HandTissue::default(), close))
+            .id();
         app.update();
-    }
-    if closing_by_position {
-        app.world_mut().entity_mut(hand).remove::<JointTargets>();
-    }
-    close_and_let_go(&mut app, (hand, cube), grip, 40, 30);
-    let start = pose_in_hand_frame(&app, hand, cube);
-    let released = start.translation.distance(Vec3::from(place));
-    // Slip is the cube's motion on the two pads: in the frames of the thumb's and the index's
-    // distal phalanxes. (In the hand frame it also moves as the fingers sag under their own
-    // weight when the hand turns.)
-    use bevy_hand::skeleton::BoneId;
-    let pads = [
-        BoneId::Phalanx(Digit::Thumb, 1),
-        BoneId::Phalanx(Digit::Index, index_pad),
-    ];
-    let on_pads = |app: &mut App| pads.map(|id| in_bone_frame(app, hand, id, cube));
-    let pads_start = on_pads(&mut app);
-    // The wrist path: 15 cm forward and 10 cm up, turning 60° about the vertical and 30°
-    // about the forearm, over 2 s (smooth: the speed is zero at both ends), then 0.5 s still.
-    let (mut worst, mut worst_in_hand) = (0.0f32, 0.0f32);
-    let mut trace = Vec::new();
-    for k in 1..=CARRY_STEPS + 50 {
-        let s = (k.min(CARRY_STEPS) as f32 / CARRY_STEPS as f32).clamp(0.0, 1.0);
-        let eased = s * s * (3.0 - 2.0 * s);
-        let mut transform = app.world_mut().get_mut::<Transform>(hand).unwrap();
-        transform.translation = Vec3::new(0.15, 0.10, 0.0) * eased;
-        transform.rotation = Quat::from_rotation_y(std::f32::consts::FRAC_PI_3 * eased)
-            * Quat::from_rotation_x(std::f32::consts::FRAC_PI_6 * eased);
-        app.update();
-        let now = on_pads(&mut app);
-        let slip = now
-            .iter()
-            .zip(&pads_start)
-            .map(|(a, b)| a.distance(*b))
-            .fold(0.0f32, f32::max);
-        worst = worst.max(slip);
-        let in_hand = pose_in_hand_frame(&app, hand, cube);
-        worst_in_hand = worst_in_hand.max(in_hand.translation.distance(start.translation));
-        if k % 50 == 0 {
-            trace.push(format!("{:.2}", slip * 1e3));
+        // The 20 mm, 10 g cube where the pinch closes on it, held kinematic while the pads close
+        // (0.6 s) and grip (0.4 s); then it is let go to avian.
+        let at = app
+            .world()
+            .get::<GlobalTransform>(hand)
+            .unwrap()
+            .compute_transform()
+            * Transform::from_translation(Vec3::from(place))
+                .with_rotation(Quat::from_scaled_axis(Vec3::from(turn)));
+        let cube = app
+            .world_mut()
+            .spawn((
+                RigidBody::Kinematic,
+                Collider::cuboid(0.02, 0.02, 0.02),
+                Mass(0.01),
+                at,
+            ))
+            .id();
+        let closing_by_position = by_position.is_some();
+        if let Some(targets) = by_position {
+            app.world_mut().entity_mut(hand).insert(targets);
         }
-        if k % 20 == 0 {
-            let a = app.world().get::<JointAngles>(hand).unwrap();
-            let l = app
-                .world()
-                .get::<HandObjectLoad>(cube)
-                .copied()
-                .unwrap_or_default();
-            let turned = in_hand.rotation.angle_between(start.rotation).to_degrees();
-            println!(
-                "{k}: slip {:.2} in hand {:.2} turned {turned:.1} deg; thumb {:?} index {:?}; F {:?} bones {:?} n {}",
-                slip * 1e3,
-                in_hand.translation.distance(start.translation) * 1e3,
-                [
-                    DofKind::CmcFlexion,
-                    DofKind::CmcAbduction,
-                    DofKind::McpFlexion,
-                    DofKind::Ip
-                ]
-                .map(|d| (a.get(Digit::Thumb, d).to_degrees() * 10.0).round() / 10.0),
-                [DofKind::McpFlexion, DofKind::Pip, DofKind::Dip].map(|d| (a
-                    .get(Digit::Index, d)
-                    .to_degrees()
-                    * 10.0)
-                    .round()
-                    / 10.0),
-                l.force,
-                l.bone_force,
-                l.contacts
-            );
+        for _ in 0..60 {
+            app.update();
         }
+        if closing_by_position {
+            app.world_mut().entity_mut(hand).remove::<JointTargets>();
+        }
+        close_and_let_go(&mut app, (hand, cube), grip, 40, 30);
+        let start = pose_in_hand_frame(&app, hand, cube);
+        let released = start.translation.distance(Vec3::from(place));
+        // Slip is the cube's motion on the two pads: in the frames of the thumb's and the index's
+        // distal phalanxes. (In the hand frame it also moves as the fingers sag under their own
+        // weight when the hand turns.)
+        use bevy_hand::skeleton::BoneId;
+        let pads = [
+            BoneId::Phalanx(Digit::Thumb, 1),
+            BoneId::Phalanx(Digit::Index, index_pad),
+        ];
+        let on_pads = |app: &mut App| pads.map(|id| in_bone_frame(app, hand, id, cube));
+        let pads_start = on_pads(&mut app);
+        // The wrist path: 15 cm forward and 10 cm up, turning 60° about the vertical and 30°
+        // about the forearm, over 2 s (smooth: the speed is zero at both ends), then 0.5 s still.
+        let (mut worst, mut worst_in_hand) = (0.0f32, 0.0f32);
+        let mut trace = Vec::new();
+        for k in 1..=CARRY_STEPS + 50 {
+            let s = (k.min(CARRY_STEPS) as f32 / CARRY_STEPS as f32).clamp(0.0, 1.0);
+            let eased = match carry {
+                Carry::Moving => s * s * (3.0 - 2.0 * s),
+                Carry::Still => 0.0,
+            };
+            let mut transform = app.world_mut().get_mut::<Transform>(hand).unwrap();
+            transform.translation = Vec3::new(0.15, 0.10, 0.0) * eased;
+            transform.rotation = Quat::from_rotation_y(std::f32::consts::FRAC_PI_3 * eased)
+                * Quat::from_rotation_x(std::f32::consts::FRAC_PI_6 * eased);
+            app.update();
+            let now = on_pads(&mut app);
+            let slip = now
+                .iter()
+                .zip(&pads_start)
+                .map(|(a, b)| a.distance(*b))
+                .fold(0.0f32, f32::max);
+            worst = worst.max(slip);
+            let in_hand = pose_in_hand_frame(&app, hand, cube);
+            worst_in_hand = worst_in_hand.max(in_hand.translation.distance(start.translation));
+            if k % 50 == 0 {
+                trace.push(format!("{:.2}", slip * 1e3));
+            }
+            if k % 20 == 0 {
+                let a = app.world().get::<JointAngles>(hand).unwrap();
+                let l = app
+                    .world()
+                    .get::<HandObjectLoad>(cube)
+                    .copied()
+                    .unwrap_or_default();
+                let turned = in_hand.rotation.angle_between(start.rotation).to_degrees();
+                println!(
+                    "{k}: slip {:.2} in hand {:.2} turned {turned:.1} deg; thumb {:?} index {:?}; F {:?} bones {:?} n {}",
+                    slip * 1e3,
+                    in_hand.translation.distance(start.translation) * 1e3,
+                    [
+                        DofKind::CmcFlexion,
+                        DofKind::CmcAbduction,
+                        DofKind::McpFlexion,
+                        DofKind::Ip
+                    ]
+                    .map(|d| (a.get(Digit::Thumb, d).to_degrees() * 10.0).round() / 10.0),
+                    [DofKind::McpFlexion, DofKind::Pip, DofKind::Dip].map(|d| (a
+                        .get(Digit::Index, d)
+                        .to_degrees()
+                        * 10.0)
+                        .round()
+                        / 10.0),
+                    l.force,
+                    l.bone_force,
+                    l.contacts
+                );
+            }
+        }
+        let end = pose_in_hand_frame(&app, hand, cube);
+        let load = app
+            .world()
+            .get::<HandObjectLoad>(cube)
+            .copied()
+            .unwrap_or_default();
+        let path = match carry {
+            Carry::Moving => "carried 15 cm and turned 60° and 30° over 2 s, held 0.5 s",
+            Carry::Still => "the hand still for 2.5 s",
+        };
+        println!(
+            "20 mm, 10 g cube in a {label}: {:.2} mm from where it was pinched once let go; {path}: slip on the pads at 0.5 s intervals {} mm, worst {:.2} mm (in the hand frame {:.2} mm), end {:?} mm (hand frame); the hand's load on it {:?} N from {} nodes",
+            released * 1e3,
+            trace.join(" "),
+            worst * 1e3,
+            worst_in_hand * 1e3,
+            end.translation * 1e3,
+            load.force,
+            load.contacts
+        );
+        assert!(end.translation.is_finite());
+        worst
     }
-    let end = pose_in_hand_frame(&app, hand, cube);
-    let load = app
-        .world()
-        .get::<HandObjectLoad>(cube)
-        .copied()
-        .unwrap_or_default();
-    println!(
-        "20 mm, 10 g cube in a {label}: {:.2} mm from where it was pinched once let go; carried 15 cm and turned 60° and 30° over 2 s, held 0.5 s: slip on the pads at 0.5 s intervals {} mm, worst {:.2} mm (in the hand frame {:.2} mm), end {:?} mm (hand frame); the hand's load on it {:?} N from {} nodes",
-        released * 1e3,
-        trace.join(" "),
-        worst * 1e3,
-        worst_in_hand * 1e3,
-        end.translation * 1e3,
-        load.force,
-        load.contacts
-    );
-    assert!(end.translation.is_finite());
-    worst
 }
 
 /// The soft ball's surface nodes (m, hand frame: the hand is unturned at the origin).

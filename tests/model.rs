@@ -5,7 +5,8 @@ use std::collections::HashMap;
 use bevy_hand::anatomy::{Digit, DofKind, HandModel, HandModelReadError, ModelError, Side};
 use bevy_hand::geometry::{BONE_TRIANGLES, bone_meshes};
 use bevy_hand::skeleton::{
-    AngleTable, BoneId, BonePose, Preset, SolverOptions, bone_layout, pose_hand, solve_hand,
+    AngleTable, BoneId, BonePose, Preset, SolverOptions, bone_layout, digit_kinematics, pose_hand,
+    solve_hand,
 };
 
 #[test]
@@ -340,4 +341,94 @@ fn the_pinch_preset_brings_the_thumb_and_index_pads_together() {
     assert!((deg(Digit::Index, DofKind::McpFlexion) - 54.0).abs() < 0.1);
     assert!((deg(Digit::Index, DofKind::Pip) - 70.0).abs() < 0.1);
     assert!((deg(Digit::Thumb, DofKind::Ip) - 28.65).abs() < 0.1);
+}
+
+/// A hand whose thumb and index hinge about oblique axes (rad), as the thumb's do.
+fn tilted_hand(tilt: f64) -> HandModel {
+    let mut m = HandModel::generic();
+    for digit in [0, 1] {
+        for dof in &mut m.digits[digit].dofs {
+            dof.axis_tilt = tilt;
+        }
+    }
+    m
+}
+
+#[test]
+fn a_tilted_hinge_turns_the_bone_about_its_length_as_it_bends() {
+    // A hinge leaning θ from square to the bone keeps the bone at the angle (π/2 − θ) from its
+    // axis however far it turns: the bone sweeps a cone about the axis, not a plane, so it
+    // turns about its own length as it bends. Square (θ = 0) it stays in the flexion plane.
+    let m = tilted_hand(0.3);
+    m.validate().unwrap();
+    let index = m.digit(Digit::Index);
+    let pip = index.dof_index(DofKind::Pip).unwrap();
+    for angle in [0.0, 0.4, 1.2] {
+        let mut a = [0.0; 4];
+        a[pip] = angle;
+        let k = digit_kinematics(index, &a);
+        let middle = k.bones[2].rotation * glam::DVec3::X;
+        let axis = k.axes[pip];
+        assert!(
+            (middle.dot(axis) - 0.3f64.sin()).abs() < 1e-12,
+            "at {angle} rad: {}",
+            middle.dot(axis)
+        );
+    }
+    let square = digit_kinematics(HandModel::generic().digit(Digit::Index), &{
+        let mut a = [0.0; 4];
+        a[pip] = 1.2;
+        a
+    });
+    let middle = square.bones[2].rotation * glam::DVec3::X;
+    assert!(middle.dot(square.axes[pip]).abs() < 1e-12);
+}
+
+#[test]
+fn a_tilted_dof_s_axis_is_the_axis_its_bones_turn_about() {
+    // The contact loads' torques are axis · (lever × force): the axis must be the motion's.
+    // The fingertip's velocity for each DOF, by central differences, is axis × (tip − pivot).
+    let m = tilted_hand(-0.4);
+    for digit in [Digit::Thumb, Digit::Index] {
+        let model = m.digit(digit);
+        let a = [0.3, -0.1, 0.6, 0.4];
+        let k = digit_kinematics(model, &a);
+        for j in 0..model.dofs.len() {
+            let h = 1e-6;
+            let (mut up, mut down) = (a, a);
+            up[j] += h;
+            down[j] -= h;
+            let numeric =
+                (digit_kinematics(model, &up).tip - digit_kinematics(model, &down).tip) / (2.0 * h);
+            let analytic = k.axes[j].cross(k.tip - k.pivots[j]);
+            assert!(
+                (numeric - analytic).length() < 1e-7,
+                "{digit:?} DOF {j}: {numeric} vs {analytic}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_tilt_past_square_or_not_finite_is_rejected_naming_the_dof() {
+    let mut m = HandModel::generic();
+    m.digits[0].dofs[2].axis_tilt = 2.0;
+    let e = expect_err(&m);
+    assert!(
+        matches!(&e, ModelError::TiltOutOfRange { field, value } if field == "digits[0] (thumb).dofs[2] (MCP).axis_tilt" && *value == 2.0),
+        "{e}"
+    );
+    m.digits[0].dofs[2].axis_tilt = f64::NAN;
+    assert!(matches!(expect_err(&m), ModelError::NonFinite { .. }));
+    // A left hand of oblique axes is still the mirror of the right.
+    let right = tilted_hand(0.25);
+    let left = right.mirrored();
+    let mut angles = AngleTable::default();
+    angles[0][DofKind::CmcFlexion.index()] = 0.5;
+    angles[1][DofKind::Pip.index()] = 0.8;
+    for (r, l) in poses(&right, &angles).iter().zip(&poses(&left, &angles)) {
+        let a = r.transform_point(glam::DVec3::new(0.01, 0.004, 0.003));
+        let b = l.transform_point(glam::DVec3::new(0.01, 0.004, -0.003));
+        assert!((a - glam::DVec3::new(b.x, b.y, -b.z)).length() < 1e-12);
+    }
 }

@@ -192,6 +192,7 @@ fn dof(kind: DofKind, segment: usize, limits_deg: (f64, f64), stiffness: f64) ->
         limits: JointLimits::degrees(limits_deg.0, limits_deg.1),
         stiffness,
         rest_angle: 0.0,
+        axis_tilt: 0.0,
     }
 }
 

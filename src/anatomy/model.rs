@@ -82,6 +82,12 @@ pub struct DofModel {
     /// Angle (rad) at which the spring exerts no torque.
     #[serde(default)]
     pub rest_angle: f64,
+    /// How far the axis leans from square to the bone towards the bone's length (rad,
+    /// within ±π/2; 0 = square). A leaning hinge turns the bone about its own length as it
+    /// bends, as the thumb's oblique CMC, MCP and IP axes pronate it while it flexes
+    /// (Hollister et al. 1992, 1995).
+    #[serde(default)]
+    pub axis_tilt: f64,
 }
 
 /// One tendon and its moment arm about each DOF of its digit.

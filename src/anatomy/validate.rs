@@ -79,6 +79,14 @@ pub enum ModelError {
         /// Upper limit (rad).
         max: f64,
     },
+    /// A DOF's axis leans past square to the bone's length.
+    #[error("{field}: axis tilt {value} rad lies outside [-π/2, π/2]")]
+    TiltOutOfRange {
+        /// Path of the field.
+        field: String,
+        /// The tilt (rad).
+        value: f64,
+    },
     /// A digit is missing, duplicated or out of order.
     #[error("digits[{index}]: expected the {expected:?} here, found {found}")]
     MissingDigit {
@@ -186,6 +194,19 @@ pub(super) fn joint_spring(
     Ok(())
 }
 
+/// A DOF's axis tilt: finite and within ±π/2 (past it the axis would point back along the
+/// bone and the DOF's sense flip).
+fn axis_tilt(field: &str, tilt: f64) -> Result<(), ModelError> {
+    finite(|| field.to_string(), tilt)?;
+    if tilt.abs() > std::f64::consts::FRAC_PI_2 {
+        return Err(ModelError::TiltOutOfRange {
+            field: field.to_string(),
+            value: tilt,
+        });
+    }
+    Ok(())
+}
+
 fn direction(field: impl Fn() -> String, v: [f64; 3]) -> Result<glam::DVec3, ModelError> {
     vector(&field, v)?;
     let d = glam::DVec3::from_array(v);
@@ -287,6 +308,7 @@ impl HandModel {
                     });
                 }
                 joint_spring(&f(), &dof.limits, dof.stiffness, dof.rest_angle)?;
+                axis_tilt(&format!("{}.axis_tilt", f()), dof.axis_tilt)?;
             }
             for (t, tendon) in d.tendons.iter().enumerate() {
                 let f = || format!("{p}.tendons[{t}] ({})", tendon.kind.name());

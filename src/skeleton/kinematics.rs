@@ -7,7 +7,8 @@
 use glam::{DQuat, DVec3};
 
 use crate::anatomy::{
-    Digit, DigitModel, DofAxis, FixedBoneModel, HandModel, JointKind, MetacarpalModel, Side,
+    Digit, DigitModel, DofAxis, DofModel, FixedBoneModel, HandModel, JointKind, MetacarpalModel,
+    Side,
 };
 
 use super::tables::AngleTable;
@@ -111,6 +112,13 @@ pub fn local_axis(axis: DofAxis) -> DVec3 {
     }
 }
 
+/// The local axis `dof` turns about: its kind's [`local_axis`] leaned by its
+/// [`axis_tilt`](crate::anatomy::DofModel::axis_tilt) towards the bone's length (+X).
+pub fn dof_local_axis(dof: &DofModel) -> DVec3 {
+    let (sin, cos) = dof.axis_tilt.sin_cos();
+    local_axis(dof.kind.axis()) * cos + DVec3::X * sin
+}
+
 /// Poses and joint geometry of one digit, in the right-hand frame.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct DigitKinematics {
@@ -140,7 +148,7 @@ pub fn digit_kinematics(model: &DigitModel, angles: &[f64; MAX_DOFS]) -> DigitKi
             if dof.kind.joint() != JointKind::Cmc || dof.kind.axis() != pass {
                 continue;
             }
-            let local = local_axis(pass);
+            let local = dof_local_axis(dof);
             k.pivots[j] = base.translation;
             k.axes[j] = rotation * local;
             rotation *= DQuat::from_axis_angle(local, angles[j]);
@@ -161,7 +169,7 @@ pub fn digit_kinematics(model: &DigitModel, angles: &[f64; MAX_DOFS]) -> DigitKi
                 {
                     continue;
                 }
-                let local = local_axis(pass);
+                let local = dof_local_axis(dof);
                 k.pivots[j] = joint;
                 k.axes[j] = rotation * local;
                 rotation *= DQuat::from_axis_angle(local, angles[j]);

@@ -22,8 +22,8 @@ pub use equilibrium::{
 pub use inverse::{TargetAngles, TargetError, TargetForces, TargetTransition, forces_for_targets};
 pub use kinematics::{
     BoneId, BonePose, DigitKinematics, MAX_DOFS, MAX_PHALANGES, bone_layout, digit_angles,
-    digit_kinematics, fixed_bone_pose, frame_rotation, local_axis, metacarpal_pose, pose_hand,
-    pose_hand_at, pose_of,
+    digit_kinematics, dof_local_axis, fixed_bone_pose, frame_rotation, local_axis, metacarpal_pose,
+    pose_hand, pose_hand_at, pose_of,
 };
 pub use opposition::{
     Opposition, OppositionGoal, OppositionSite, opposition, opposition_at, pad, site, site_segment,
