@@ -432,13 +432,7 @@ const CARRY_STEPS: u32 = 200;
 #[test]
 #[ignore = "open (issue 13): the generic thumb cannot tip-pinch a 20 mm cube (both pads press one face); carried, the cube slides 3.6 mm on the pads (bound 2 mm)"]
 fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
-    let worst = carry_a_pinched_cube(
-        "tip pinch",
-        (tip_pinch_close(), tip_pinch_grip()),
-        TIP_PINCH_CUBE,
-        2,
-        None,
-    );
+    let worst = tip_pinch().carried("tip pinch", Carry::Moving);
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }
 
@@ -455,13 +449,7 @@ fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
 #[test]
 #[ignore = "open (issue 13): the key pinch slides 8.9 mm on the pads when carried (bound 2 mm)"]
 fn a_cube_in_a_lateral_pinch_goes_with_the_moving_hand() {
-    let worst = carry_a_pinched_cube(
-        "lateral pinch",
-        (lateral_pinch_close(), lateral_pinch_grip()),
-        LATERAL_PINCH_CUBE,
-        1,
-        None,
-    );
+    let worst = key_pinch(None).carried("lateral pinch", Carry::Moving);
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }
 
@@ -475,13 +463,8 @@ fn a_cube_in_a_lateral_pinch_goes_with_the_moving_hand() {
 #[test]
 #[ignore = "open (issue 13): closed by position the key pinch slides 1.9-2.2 mm (bound 2 mm): at the bound"]
 fn a_cube_in_a_lateral_pinch_closed_by_position_goes_with_the_moving_hand() {
-    let worst = carry_a_pinched_cube(
-        "lateral pinch closed by position",
-        (lateral_pinch_close(), lateral_pinch_grip()),
-        LATERAL_PINCH_CUBE,
-        1,
-        Some(lateral_pinch_targets()),
-    );
+    let worst = key_pinch(Some(lateral_pinch_targets()))
+        .carried("lateral pinch closed by position", Carry::Moving);
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }
 
@@ -489,31 +472,12 @@ fn a_cube_in_a_lateral_pinch_closed_by_position_goes_with_the_moving_hand() {
 /// Seventeenth session: the tip pinch slides 2.7 mm still (carried 3.1) and the key pinch
 /// closed by force 9.1 mm (carried 9.4), so what loses those two is the pinch itself, not the
 /// motion; the key pinch closed by position creeps 0.7 mm in the 2.5 s (carried 1.9), and on
-/// for longer (2.3 mm 3.8 s after it is let go, jumping 1.6 mm at about 3.3 s).
+/// for longer (2.3 mm 3.8 s after it is let go, jumping 1.6 mm at about 3 s).
 #[test]
 fn pinched_cubes_let_go_in_a_still_hand_show_what_the_carry_adds() {
-    let pinch = |close, grip, (place, turn): ([f32; 3], [f32; 3]), index_pad, by_position| Pinch {
-        model: HandModel::generic(),
-        close,
-        grip,
-        place,
-        turn,
-        index_pad,
-        by_position,
-    };
-    let tip = pinch(tip_pinch_close(), tip_pinch_grip(), TIP_PINCH_CUBE, 2, None);
-    let key = |by_position| {
-        pinch(
-            lateral_pinch_close(),
-            lateral_pinch_grip(),
-            LATERAL_PINCH_CUBE,
-            1,
-            by_position,
-        )
-    };
-    let tip = tip.carried("tip pinch", Carry::Still);
-    let key_by_force = key(None).carried("lateral pinch", Carry::Still);
-    let key_by_position = key(Some(lateral_pinch_targets()))
+    let tip = tip_pinch().carried("tip pinch", Carry::Still);
+    let key_by_force = key_pinch(None).carried("lateral pinch", Carry::Still);
+    let key_by_position = key_pinch(Some(lateral_pinch_targets()))
         .carried("lateral pinch closed by position", Carry::Still);
     println!(
         "still hand, worst slip on the pads: tip pinch {:.2} mm, lateral pinch {:.2} mm, lateral pinch closed by position {:.2} mm",
@@ -613,27 +577,34 @@ fn a_cube_in_a_tip_pinch_by_oblique_thumb_and_index_axes_goes_with_the_moving_ha
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }
 
-/// A 20 mm, 10 g cube closed on by `close` (kinematic, 0.6 s; by the joint targets
-/// `by_position` instead, if given, taken away after, the forces left where they put them),
-/// gripped by `grip` (0.4 s), let go to avian and carried along a wrist path; the worst slip
-/// (m) on the thumb's distal phalanx and the index's phalanx `index_pad`.
-fn carry_a_pinched_cube(
-    label: &str,
-    (close, grip): (TendonForces, TendonForces),
-    (place, turn): ([f32; 3], [f32; 3]),
-    index_pad: usize,
-    by_position: Option<JointTargets>,
-) -> f32 {
-    let pinch = Pinch {
+/// The tip pinch of `assets/scenarios/objects/tip_pinch_cube.ron`, slip measured on the
+/// index's distal phalanx.
+fn tip_pinch() -> Pinch {
+    let (place, turn) = TIP_PINCH_CUBE;
+    Pinch {
         model: HandModel::generic(),
-        close,
-        grip,
+        close: tip_pinch_close(),
+        grip: tip_pinch_grip(),
         place,
         turn,
-        index_pad,
+        index_pad: 2,
+        by_position: None,
+    }
+}
+
+/// The key pinch of `assets/scenarios/objects/lateral_pinch_cube.ron`, closed by force or by
+/// the joint targets `by_position`; slip measured on the index's middle phalanx.
+fn key_pinch(by_position: Option<JointTargets>) -> Pinch {
+    let (place, turn) = LATERAL_PINCH_CUBE;
+    Pinch {
+        model: HandModel::generic(),
+        close: lateral_pinch_close(),
+        grip: lateral_pinch_grip(),
+        place,
+        turn,
+        index_pad: 1,
         by_position,
-    };
-    pinch.carried(label, Carry::Moving)
+    }
 }
 
 /// Whether the hand moves along the wrist path once the pinched cube is let go.
@@ -645,20 +616,25 @@ enum Carry {
     Still,
 }
 
-/// A pinch of a 20 mm, 10 g cube, as [`carry_a_pinched_cube`] takes it, by a hand of `model`.
+/// A 20 mm, 10 g cube pinched by a hand of `model`: closed on by `close` (kinematic, 0.6 s;
+/// by the joint targets `by_position` instead, if given, taken away after, the forces left
+/// where they put them), gripped by `grip` (0.4 s), let go to avian.
 struct Pinch {
     model: HandModel,
     close: TendonForces,
     grip: TendonForces,
-    /// The cube's centre (m) and rotation vector (rad), hand frame.
+    /// The cube's centre (m), hand frame.
     place: [f32; 3],
+    /// The cube's rotation vector (rad), hand frame.
     turn: [f32; 3],
+    /// The index's phalanx the slip is measured on (the thumb's is its distal one).
     index_pad: usize,
     by_position: Option<JointTargets>,
 }
 
 impl Pinch {
-    /// The worst slip (m) on the pads over the wrist path or its still control.
+    /// The worst slip (m) on the thumb's distal phalanx and the index's `index_pad` over the
+    /// wrist path, or over its still control.
     fn carried(self, label: &str, carry: Carry) -> f32 {
         let Pinch {
             model,
