@@ -479,11 +479,18 @@ fn pinched_cubes_let_go_in_a_still_hand_show_what_the_carry_adds() {
     let key_by_force = key_pinch(None).carried("lateral pinch", Carry::Still);
     let key_by_position = key_pinch(Some(lateral_pinch_targets()))
         .carried("lateral pinch closed by position", Carry::Still);
+    // The last again, measured from 1.3 s after the release: it has not come to rest.
+    let later = Pinch {
+        settle: 130,
+        ..key_pinch(Some(lateral_pinch_targets()))
+    }
+    .carried("lateral pinch closed by position, from 1.3 s", Carry::Still);
     println!(
-        "still hand, worst slip on the pads: tip pinch {:.2} mm, lateral pinch {:.2} mm, lateral pinch closed by position {:.2} mm",
+        "still hand, worst slip on the pads: tip pinch {:.2} mm, lateral pinch {:.2} mm, lateral pinch closed by position {:.2} mm ({:.2} mm measured from 1.3 s)",
         tip * 1e3,
         key_by_force * 1e3,
-        key_by_position * 1e3
+        key_by_position * 1e3,
+        later * 1e3
     );
     assert!(key_by_position <= 1e-3, "{:.2} mm", key_by_position * 1e3);
 }
@@ -494,7 +501,7 @@ fn pinched_cubes_let_go_in_a_still_hand_show_what_the_carry_adds() {
 /// found to bring the pads 20 mm apart within 10° of facing (the generic hand: 27°, with the
 /// index at its MCP flexion and abduction limits). Not an anatomy we claim: a check of
 /// whether facing pads are enough. They are not: the cube still slides 2.8 mm carried with a
-/// 2 N grip (2.1 mm at 3 N, 2.5 at 4 N, 3.7 at 1 N), and 2.3 mm in a still hand.
+/// 2 N grip (2.1 mm at 3 N, 2.5 at 4 N, 3.5 at 6 N, 3.7 at 1 N), and 1.9 mm in a still hand.
 #[test]
 #[ignore = "open (issue 13): an experiment; with pads that face, the carried tip pinch still slides 2.8 mm (bound 2 mm)"]
 fn a_cube_in_a_tip_pinch_by_oblique_thumb_and_index_axes_goes_with_the_moving_hand() {
@@ -564,16 +571,30 @@ fn a_cube_in_a_tip_pinch_by_oblique_thumb_and_index_axes_goes_with_the_moving_ha
         transition,
         ..Default::default()
     };
-    let pinch = Pinch {
+    let gripping = |grip: f64| Pinch {
         close: forces(0.0, 0.4),
-        grip: forces(2.0, 0.3),
+        grip: forces(grip, 0.3),
         model: model.clone(),
         place: centre.to_array(),
         turn: turn.to_array(),
         index_pad: 2,
         by_position: None,
+        settle: RELEASE_SETTLE,
     };
-    let worst = pinch.carried("tip pinch by oblique axes", Carry::Moving);
+    let worst = gripping(2.0).carried("tip pinch by oblique axes", Carry::Moving);
+    let still = gripping(2.0).carried("tip pinch by oblique axes", Carry::Still);
+    println!(
+        "oblique axes, 2 N grip, the hand still: worst slip {:.2} mm",
+        still * 1e3
+    );
+    // The same gripped harder or softer (N), for the figures.
+    for grip in [1.0, 3.0, 4.0, 6.0] {
+        let slip = gripping(grip).carried("tip pinch by oblique axes", Carry::Moving);
+        println!(
+            "oblique axes, {grip} N grip: worst slip {:.2} mm",
+            slip * 1e3
+        );
+    }
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }
 
@@ -589,6 +610,7 @@ fn tip_pinch() -> Pinch {
         turn,
         index_pad: 2,
         by_position: None,
+        settle: RELEASE_SETTLE,
     }
 }
 
@@ -604,6 +626,7 @@ fn key_pinch(by_position: Option<JointTargets>) -> Pinch {
         turn,
         index_pad: 1,
         by_position,
+        settle: RELEASE_SETTLE,
     }
 }
 
@@ -630,7 +653,12 @@ struct Pinch {
     /// The index's phalanx the slip is measured on (the thumb's is its distal one).
     index_pad: usize,
     by_position: Option<JointTargets>,
+    /// Steps (10 ms) from the release to the start of the measure.
+    settle: u32,
 }
+
+/// Steps (10 ms) a let-go pinch settles before its slip is measured.
+const RELEASE_SETTLE: u32 = 30;
 
 impl Pinch {
     /// The worst slip (m) on the thumb's distal phalanx and the index's `index_pad` over the
@@ -644,6 +672,7 @@ impl Pinch {
             turn,
             index_pad,
             by_position,
+            settle,
         } = self;
         let mut app = avian_app(Duration::from_millis(10), 64.0);
         // Palm down, as when picking a cube off a table.
@@ -680,7 +709,7 @@ impl Pinch {
         if closing_by_position {
             app.world_mut().entity_mut(hand).remove::<JointTargets>();
         }
-        close_and_let_go(&mut app, (hand, cube), grip, 40, 30);
+        close_and_let_go(&mut app, (hand, cube), grip, 40, settle);
         let start = pose_in_hand_frame(&app, hand, cube);
         let released = start.translation.distance(Vec3::from(place));
         // Slip is the cube's motion on the two pads: in the frames of the thumb's and the index's
