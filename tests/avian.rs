@@ -712,9 +712,10 @@ impl Pinch {
         close_and_let_go(&mut app, (hand, cube), grip, 40, settle);
         let start = pose_in_hand_frame(&app, hand, cube);
         let released = start.translation.distance(Vec3::from(place));
-        // Slip is the cube's motion on the two pads: in the frames of the thumb's and the index's
-        // distal phalanxes. (In the hand frame it also moves as the fingers sag under their own
-        // weight when the hand turns.)
+        // Slip is the cube's motion on the two pads: in the frames of the thumb's distal phalanx
+        // and the index's `index_pad`. (In the hand frame it also moves as the digits, force
+        // sources, give way together under its turning weight; the digits' own weight is off,
+        // `HandSettings::gravity_enabled`'s default.)
         use bevy_hand::skeleton::BoneId;
         let pads = [
             BoneId::Phalanx(Digit::Thumb, 1),
