@@ -156,22 +156,38 @@ fn in_hand_frame(app: &App, hand: Entity, ball: Entity) -> Vec3 {
     hand.affine().inverse().transform_point3(ball)
 }
 
-/// Steps (10 ms) the hand takes to turn from palm up to palm down.
-const TURN_STEPS: u32 = 200;
-
-/// Steps (10 ms) the ball is left to settle palm down before the 2 s hold is measured.
-const SETTLE_STEPS: u32 = 50;
-
 /// The power grasp of a ball palm down. The fingers wrap it and it is carried over; the
 /// bones, through the squeezed pulp, carry most of the grip (the barriers' push), and their
 /// friction on the ball (`collision::bone_friction`) is what keeps it from sliding along
 /// them. Without that friction it crept 5.7 mm in 2 s, 3.7 mm with every finger frozen
 /// (issue 13's sixteenth-session note): the barriers were frictionless, so only the avian
-/// coupling's damping slowed the slide. With it: 1.76 mm, each half second's slip smaller
-/// than the last (0.52, 0.48, 0.42, 0.34 mm) as the fingers settle — the fingers still drift
-/// (the ring's DIP 23° over the hold), being force-driven.
+/// coupling's damping slowed the slide. With it, the coupling's gravity fixed and the clocks
+/// interleaved: 1.31 mm (sixteenth session); with the hand moving through each frame's steps
+/// rather than a frame behind (`plugin::motion`): 1.02 mm, each half second's slip less
+/// than the last (0.35, 0.24, 0.23, 0.20 mm). The fingers still drift, being force-driven.
 #[test]
 fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
+    let worst = hold_a_ball_palm_down(Duration::from_millis(10));
+    assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
+}
+
+/// The palm-down hold again with the hand's transform set once every 20, 33, 50 and 100 ms
+/// frame (the viewer's software-rendered frames are that slow): a frame of several hand and
+/// avian steps moves the hand through them in step with time (`plugin::motion`). Before,
+/// the hand jumped the frame's turn at its first step: slip 6.3, 3.6, 7.9 and 4.5 mm
+/// (seventeenth session), against 1.3 at 10 ms frames.
+#[test]
+fn the_palm_down_hold_holds_at_slow_frame_rates_too() {
+    for ms in [20, 33, 50, 100] {
+        let worst = hold_a_ball_palm_down(Duration::from_millis(ms));
+        assert!(worst <= 2e-3, "{ms} ms frames: slip {:.2} mm", worst * 1e3);
+    }
+}
+
+/// The 60 mm, 100 g ball of test 1 grasped palm up (10 ms frames), then turned palm down over
+/// 2 s, settled 0.5 s and held 2 s in frames of `frame` each (the hand's transform set once
+/// a frame); the worst slip (m) over the hold, in the hand frame.
+fn hold_a_ball_palm_down(frame: Duration) -> f32 {
     let mut app = avian_app(Duration::from_millis(10), 64.0);
     let palm_up = Quat::from_rotation_x(std::f32::consts::PI);
     let hand = palm_up_hand(&mut app, cup(), 50);
@@ -186,25 +202,29 @@ fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
         .insert(RigidBody::Kinematic);
     close_and_let_go(&mut app, (hand, ball), power_grasp(), 100, 50);
     let grasped = in_hand_frame(&app, hand, ball);
+    app.insert_resource(TimeUpdateStrategy::ManualDuration(frame));
+    let frames = |seconds: f64| (seconds / frame.as_secs_f64()).round() as u32;
     // Turn the palm down over 2 s about the world's Z, the hand's lateral axis (the
     // fingertips go up and over), let it settle 0.5 s, and hold 2 s.
-    for k in 1..=TURN_STEPS {
-        let angle = std::f32::consts::PI * k as f32 / TURN_STEPS as f32;
+    let turn_frames = frames(2.0);
+    for k in 1..=turn_frames {
+        let angle = std::f32::consts::PI * k as f32 / turn_frames as f32;
         let turn = Quat::from_rotation_z(angle) * palm_up;
         app.world_mut().get_mut::<Transform>(hand).unwrap().rotation = turn;
         app.update();
     }
-    for _ in 0..SETTLE_STEPS {
+    for _ in 0..frames(0.5) {
         app.update();
     }
     let start = in_hand_frame(&app, hand, ball);
     let mut worst = 0.0f32;
     let mut trace = Vec::new();
-    for k in 1..=200 {
+    let hold_frames = frames(2.0);
+    for k in 1..=hold_frames {
         app.update();
         let slip = in_hand_frame(&app, hand, ball).distance(start);
         worst = worst.max(slip);
-        if k % 50 == 0 {
+        if k % (hold_frames / 4).max(1) == 0 {
             trace.push(format!("{:.2}", slip * 1e3));
         }
     }
@@ -215,8 +235,9 @@ fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
         .copied()
         .unwrap_or_default();
     println!(
-        "60 mm, 100 g ball grasped palm up at {:?} mm, turned palm down: at {:?} mm; held 2 s: slip at 0.5 s intervals {} mm, worst {:.2} mm, end {:?} mm; the hand's load on it {:?} N (bones {:?} N, of it their friction {:?} N) from {} nodes",
+        "60 mm, 100 g ball grasped palm up at {:?} mm, turned palm down in {} ms frames: at {:?} mm; held 2 s: slip at 0.5 s intervals {} mm, worst {:.2} mm, end {:?} mm; the hand's load on it {:?} N (bones {:?} N, of it their friction {:?} N) from {} nodes",
         grasped * 1e3,
+        frame.as_millis(),
         start * 1e3,
         trace.join(" "),
         worst * 1e3,
@@ -227,7 +248,7 @@ fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
         load.contacts
     );
     assert!(now.is_finite(), "the ball's pose stayed finite");
-    assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
+    worst
 }
 
 #[test]
@@ -428,9 +449,10 @@ const CARRY_STEPS: u32 = 200;
 /// with the thumb's CMC abduction and the index's MCP flexion and abduction at their limits),
 /// where a 20 mm key pinch is reached to 0.01 mm and 2.9°. Let go, the cube stays pinched but
 /// slides on the pads as the hand moves: 15 mm while the bones' push was frictionless,
-/// 3.6 mm with its friction (sixteenth session).
+/// 3.6 mm with its friction (sixteenth session), 3.0 mm with the hand moving through its
+/// frames' steps (seventeenth), and 2.7 mm with the hand still (the control below).
 #[test]
-#[ignore = "open (issue 13): the generic thumb cannot tip-pinch a 20 mm cube (both pads press one face); carried, the cube slides 3.6 mm on the pads (bound 2 mm)"]
+#[ignore = "open (issue 13): the generic thumb cannot tip-pinch a 20 mm cube (both pads press one face); carried, the cube slides 3.0 mm on the pads (bound 2 mm)"]
 fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
     let worst = tip_pinch().carried("tip pinch", Carry::Moving);
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
@@ -446,8 +468,9 @@ fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
 /// push then 0.2 N, but from one node: 11 mm). So the thumb's reach is not the only thing
 /// that loses the cube; the likely other is that the digits are force sources: only their
 /// joint springs resist the two digits and the cube moving together along the grip.
+/// Seventeenth session: 8.6 mm carried, 9.1 mm with the hand still.
 #[test]
-#[ignore = "open (issue 13): the key pinch slides 8.9 mm on the pads when carried (bound 2 mm)"]
+#[ignore = "open (issue 13): the key pinch slides 8.6 mm on the pads when carried (bound 2 mm)"]
 fn a_cube_in_a_lateral_pinch_goes_with_the_moving_hand() {
     let worst = key_pinch(None).carried("lateral pinch", Carry::Moving);
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
@@ -459,9 +482,10 @@ fn a_cube_in_a_lateral_pinch_goes_with_the_moving_hand() {
 /// press it as before. Sixteenth session: worst 1.91 mm on the pads (2.64 in the hand frame),
 /// against 9.4 mm closed by force — and 2.16 / 2.19 / 1.98 mm with the targets moving over
 /// 0.3 / 0.5 / 0.2 s: at the bound, not under it, so not counted as passing. The same for the
-/// tip pinch gives 6.0 mm, worse than closing it by force.
+/// tip pinch gives 6.0 mm, worse than closing it by force. Seventeenth session, the hand
+/// moving through its frames' steps: 2.4 mm, growing steadily (0.7 mm with the hand still).
 #[test]
-#[ignore = "open (issue 13): closed by position the key pinch slides 1.9-2.2 mm (bound 2 mm): at the bound"]
+#[ignore = "open (issue 13): closed by position the key pinch slides 2.4 mm when carried (bound 2 mm)"]
 fn a_cube_in_a_lateral_pinch_closed_by_position_goes_with_the_moving_hand() {
     let worst = key_pinch(Some(lateral_pinch_targets()))
         .carried("lateral pinch closed by position", Carry::Moving);
@@ -469,9 +493,9 @@ fn a_cube_in_a_lateral_pinch_closed_by_position_goes_with_the_moving_hand() {
 }
 
 /// The control for the carried pinches: the same pinches let go in a hand that stays still.
-/// Seventeenth session: the tip pinch slides 2.7 mm still (carried 3.1) and the key pinch
-/// closed by force 9.1 mm (carried 9.4), so what loses those two is the pinch itself, not the
-/// motion; the key pinch closed by position creeps 0.7 mm in the 2.5 s (carried 1.9), and on
+/// Seventeenth session: the tip pinch slides 2.7 mm still (carried 3.0) and the key pinch
+/// closed by force 9.1 mm (carried 8.6), so what loses those two is the pinch itself, not the
+/// motion; the key pinch closed by position creeps 0.7 mm in the 2.5 s (carried 2.4), and on
 /// for longer (2.3 mm 3.8 s after it is let go, jumping 1.6 mm at about 3 s).
 #[test]
 fn pinched_cubes_let_go_in_a_still_hand_show_what_the_carry_adds() {
@@ -500,10 +524,10 @@ fn pinched_cubes_let_go_in_a_still_hand_show_what_the_carry_adds() {
 /// and IP may hyperextend 30°, the values a random search over tilts (seventeenth session)
 /// found to bring the pads 20 mm apart within 10° of facing (the generic hand: 27°, with the
 /// index at its MCP flexion and abduction limits). Not an anatomy we claim: a check of
-/// whether facing pads are enough. They are not: the cube still slides 2.8 mm carried with a
-/// 2 N grip (2.1 mm at 3 N, 2.5 at 4 N, 3.5 at 6 N, 3.7 at 1 N), and 1.9 mm in a still hand.
+/// whether facing pads are enough. They are not: the cube still slides 4.2 mm carried with a
+/// 2 N grip (4.7 mm at 1 N, 2.2 at 3 N, 2.0 at 4 N, 1.8 at 6 N), and 1.9 mm in a still hand.
 #[test]
-#[ignore = "open (issue 13): an experiment; with pads that face, the carried tip pinch still slides 2.8 mm (bound 2 mm)"]
+#[ignore = "open (issue 13): an experiment; with pads that face, the carried tip pinch still slides 4.2 mm (bound 2 mm)"]
 fn a_cube_in_a_tip_pinch_by_oblique_thumb_and_index_axes_goes_with_the_moving_hand() {
     use bevy_hand::anatomy::JointLimits;
     use bevy_hand::skeleton::{

@@ -64,6 +64,12 @@ impl HandClock {
     pub fn overstep(&self) -> Duration {
         self.overstep
     }
+
+    /// Virtual time the hands skipped in frames past their step budget: the hands' time plus
+    /// this is virtual time.
+    pub fn dropped(&self) -> Duration {
+        self.dropped
+    }
 }
 
 impl Default for HandClock {

@@ -11,6 +11,7 @@ mod contacts;
 mod diagnostics;
 mod error;
 mod mesh;
+mod motion;
 mod objects;
 mod pose_asset;
 #[cfg(feature = "render")]
@@ -189,6 +190,17 @@ impl Plugin for HandPlugin {
                     clock::run_hand_steps.in_set(RunFixedMainLoopSystems::AfterFixedMainLoop),
                 );
         }
+        // A hand moved by its transform moves smoothly through a frame's steps.
+        app.add_systems(
+            PreUpdate,
+            motion::take_hand_motion.after(rig::rebuild_changed_hands),
+        )
+        .add_systems(
+            RunFixedMainLoop,
+            motion::end_hand_motion
+                .in_set(RunFixedMainLoopSystems::AfterFixedMainLoop)
+                .after(clock::run_hand_steps),
+        );
         app.configure_sets(
             self.schedule,
             (
@@ -208,7 +220,9 @@ impl Plugin for HandPlugin {
         .add_systems(
             self.schedule,
             (
-                systems::drive.in_set(HandSystems::Drive),
+                (motion::place_hands_at_step_time, systems::drive)
+                    .chain()
+                    .in_set(HandSystems::Drive),
                 // Objects first: the bones' barriers and the tissue both take them where
                 // they are this step.
                 (
@@ -275,6 +289,7 @@ impl Plugin for HandPlugin {
                 .add_systems(
                     FixedPostUpdate,
                     (
+                        motion::place_hands_at_fixed_time,
                         avian::track_hand_frames,
                         (avian::drive_bone_colliders, avian::apply_hand_loads),
                     )
