@@ -122,6 +122,7 @@ pub(crate) fn place_hands_at_step_time(
 
 /// At the start of each fixed step's physics (avian): every hand where its motion is at the
 /// fixed clock's time.
+#[cfg(feature = "avian")]
 pub(crate) fn place_hands_at_fixed_time(
     time: Res<Time<Fixed>>,
     mut hands: Query<(&HandMotion, &mut GlobalTransform)>,
