@@ -61,7 +61,7 @@ pub use tissue::{HandTissue, SoftTissue, tissue_surface_positions};
 ///
 /// | phase | what it does |
 /// |---|---|
-/// | `Drive` | samples the tendon-force transition for this step (paper §2.3) |
+/// | `Drive` | places each hand where its frame's motion has it at this step's time (a hand moved by its `Transform` moves through a frame's steps, not in one jump); samples the tendon-force transition for this step (paper §2.3) |
 /// | `Equilibrium` | the scene's [`HandObject`]s into each hand's frame; solves the joint angles (with the objects' barriers where they are now, reaction on), then forward kinematics places the bones (§2.2) |
 /// | `Tissue` | the tissue step: rigid follow (§3.2), collision (§3.3), deformation and incompressibility (§3.4), substepped together; then [`TissueContactStarted`] / [`TissueContactEnded`] and [`ObjectContactStarted`] / [`ObjectContactEnded`] messages and each object's [`HandObjectLoad`] |
 /// | `Skin` | places the skin over the bones and the deformed tissue (§4) |
