@@ -14,7 +14,7 @@ use bevy_hand::prelude::*;
 #[path = "common/grasp_forces.rs"]
 mod grasp_forces;
 use grasp_forces::{
-    LATERAL_PINCH_CUBE, TIP_PINCH_CUBE, cup, lateral_pinch_close, lateral_pinch_grip,
+    LATERAL_PINCH_CUBE, TIP_PINCH_CUBE, cup, index_bent, lateral_pinch_close, lateral_pinch_grip,
     lateral_pinch_targets, power_grasp, tip_pinch_close, tip_pinch_grip,
 };
 
@@ -229,11 +229,7 @@ fn hold_a_ball_palm_down(frame: Duration) -> f32 {
         }
     }
     let now = in_hand_frame(&app, hand, ball);
-    let load = app
-        .world()
-        .get::<HandObjectLoad>(ball)
-        .copied()
-        .unwrap_or_default();
+    let load = load_on(&app, ball);
     println!(
         "60 mm, 100 g ball grasped palm up at {:?} mm, turned palm down in {} ms frames: at {:?} mm; held 2 s: slip at 0.5 s intervals {} mm, worst {:.2} mm, end {:?} mm; the hand's load on it {:?} N (bones {:?} N, of it their friction {:?} N) from {} nodes",
         grasped * 1e3,
@@ -328,11 +324,7 @@ fn a_ball_dropped_10_cm_onto_the_palm_is_stopped_by_its_bones_not_passed_through
         } else if stopped_at.is_some() {
             rebound = rebound.max(v);
         }
-        let l = app
-            .world()
-            .get::<HandObjectLoad>(ball)
-            .copied()
-            .unwrap_or_default();
+        let l = load_on(&app, ball);
         println!(
             "{step} p {:?} v {:?} F {:?} bones {:?} k {} n {}",
             p * 1e3,
@@ -405,6 +397,14 @@ fn a_kinematic_avian_ball_raised_into_the_palm_pad_is_pushed_back() {
     );
     assert!(most.contacts > 0, "the tissue rested on the ball");
     assert!(most.force.y < 0.0, "the palm pushes the ball back down");
+}
+
+/// The hands' load on `body` this step (N, N·m; zero when none touches it).
+fn load_on(app: &App, body: Entity) -> HandObjectLoad {
+    app.world()
+        .get::<HandObjectLoad>(body)
+        .copied()
+        .unwrap_or_default()
 }
 
 /// The cube's pose in the hand frame.
@@ -530,9 +530,7 @@ fn pinched_cubes_let_go_in_a_still_hand_show_what_the_carry_adds() {
 #[ignore = "open (issue 13): an experiment; with pads that face, the carried tip pinch still slides 4.2 mm (bound 2 mm)"]
 fn a_cube_in_a_tip_pinch_by_oblique_thumb_and_index_axes_goes_with_the_moving_hand() {
     use bevy_hand::anatomy::JointLimits;
-    use bevy_hand::skeleton::{
-        AngleTable, OppositionGoal, OppositionSite, SolverOptions, opposition_at,
-    };
+    use bevy_hand::skeleton::{OppositionGoal, OppositionSite, SolverOptions, opposition_at};
     let mut model = HandModel::generic();
     let tilt = |model: &mut HandModel, digit: Digit, kind: DofKind, degrees: f32| {
         let dofs = &mut model.digits[digit.index()].dofs;
@@ -562,14 +560,7 @@ fn a_cube_in_a_tip_pinch_by_oblique_thumb_and_index_axes_goes_with_the_moving_ha
             };
         }
     }
-    let mut prefer = AngleTable::default();
-    for (kind, degrees) in [
-        (DofKind::McpFlexion, 45.0f64),
-        (DofKind::Pip, 55.0),
-        (DofKind::Dip, 20.0),
-    ] {
-        prefer[Digit::Index.index()][kind.index()] = degrees.to_radians();
-    }
+    let prefer = index_bent([45.0, 55.0, 20.0]);
     let goal = OppositionGoal {
         finger: Digit::Index,
         site: OppositionSite::Pad,
@@ -776,11 +767,7 @@ impl Pinch {
             }
             if k % 20 == 0 {
                 let a = app.world().get::<JointAngles>(hand).unwrap();
-                let l = app
-                    .world()
-                    .get::<HandObjectLoad>(cube)
-                    .copied()
-                    .unwrap_or_default();
+                let l = load_on(&app, cube);
                 let turned = in_hand.rotation.angle_between(start.rotation).to_degrees();
                 println!(
                     "{k}: slip {:.2} in hand {:.2} turned {turned:.1} deg; thumb {:?} index {:?}; F {:?} bones {:?} n {}",
@@ -806,11 +793,7 @@ impl Pinch {
             }
         }
         let end = pose_in_hand_frame(&app, hand, cube);
-        let load = app
-            .world()
-            .get::<HandObjectLoad>(cube)
-            .copied()
-            .unwrap_or_default();
+        let load = load_on(&app, cube);
         let path = match carry {
             Carry::Moving => "carried 15 cm and turned 60° and 30° over 2 s, held 0.5 s",
             Carry::Still => "the hand still for 2.5 s",

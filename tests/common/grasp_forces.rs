@@ -115,17 +115,9 @@ pub const LATERAL_PINCH_CUBE: ([f32; 3], [f32; 3]) =
 /// (`skeleton::opposition_at`, as `cargo run --example opposition` finds it) over 0.4 s: the
 /// pinch closed by position rather than by force.
 pub fn lateral_pinch_targets() -> JointTargets {
-    use bevy_hand::skeleton::{
-        AngleTable, OppositionGoal, OppositionSite, TargetAngles, opposition_at,
-    };
+    use bevy_hand::skeleton::{OppositionGoal, OppositionSite, TargetAngles, opposition_at};
     let model = HandModel::generic();
-    let mut prefer = AngleTable::default();
-    for (kind, degrees) in [DofKind::McpFlexion, DofKind::Pip, DofKind::Dip]
-        .into_iter()
-        .zip([60.0f64, 70.0, 30.0])
-    {
-        prefer[Digit::Index.index()][kind.index()] = degrees.to_radians();
-    }
+    let prefer = index_bent([60.0, 70.0, 30.0]);
     let goal = OppositionGoal {
         finger: Digit::Index,
         site: OppositionSite::RadialSide,
@@ -147,4 +139,17 @@ pub fn lateral_pinch_targets() -> JointTargets {
         angles,
         transition: 0.4,
     }
+}
+
+/// Angles (rad) with only the index bent: its MCP, PIP and DIP flexion `degrees`, the pose an
+/// opposition search prefers.
+pub fn index_bent(degrees: [f64; 3]) -> bevy_hand::skeleton::AngleTable {
+    let mut angles = bevy_hand::skeleton::AngleTable::default();
+    for (kind, d) in [DofKind::McpFlexion, DofKind::Pip, DofKind::Dip]
+        .into_iter()
+        .zip(degrees)
+    {
+        angles[Digit::Index.index()][kind.index()] = d.to_radians();
+    }
+    angles
 }
