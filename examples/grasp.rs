@@ -19,9 +19,12 @@
 //! dropped 10 cm above the palm, `S` a soft ball (40 mm, the tissue's material) laid on it; `G` close the
 //! hand (a power grasp), `O` back to the light cup it starts in, `P` a tip pinch of a 20 mm
 //! cube (held still while the pads close, then let go), `K` a key pinch of it (the thumb's pad
-//! on the side of the index, the pose reached by joint targets, then gripped by force; it
-//! holds best, `tests/avian.rs`), `T` turn the palm down and back up
-//! over 2 s, `X` clear.
+//! on the side of the index, the pose reached by joint targets, then gripped by force), `T`
+//! turn the palm down and back up over 2 s, `X` clear. The pinches and `--hold` close by
+//! force and, as the cube or ball is let go, hold the digits at the angles reached
+//! (`JointTargets::holding`), as `tests/avian.rs` does: held by force alone, a grasp creeps.
+//! The tip pinch is no pinch in the generic hand (its pads press one face of the cube) and
+//! loses the cube; the key pinch holds it.
 //! The panel's tendon sliders and presets work as in the `hand` viewer. Every avian collider
 //! is an object for the hand's tissue with no component of ours; the bones are kinematic
 //! capsules for avian (`bevy_hand::plugin::avian`).
@@ -95,6 +98,9 @@ enum Drive {
     /// These joint targets (the forces follow them), or none: the forces stay where the
     /// targets left them.
     Targets(Option<JointTargets>),
+    /// Hold these digits at the angles they have reached ([`JointTargets::holding`]): the
+    /// grasp held by position, as the tests hold theirs (held by force, it creeps).
+    Hold(&'static [Digit]),
 }
 
 /// The palm's turn in progress: when it began (s) and whether it goes down.
@@ -408,6 +414,7 @@ fn start_pinch(
             vec![
                 (0.0, Drive::Forces(tip_pinch_close())),
                 (0.6, Drive::Forces(tip_pinch_grip())),
+                (1.0, Drive::Hold(&[Digit::Thumb, Digit::Index])),
             ],
         ),
         Pinch::Key => (
@@ -417,6 +424,7 @@ fn start_pinch(
                 (0.0, Drive::Targets(Some(lateral_pinch_targets()))),
                 (0.6, Drive::Targets(None)),
                 (0.6, Drive::Forces(lateral_pinch_grip())),
+                (1.0, Drive::Hold(&[Digit::Thumb, Digit::Index])),
             ],
         ),
     };
@@ -470,7 +478,10 @@ fn place_ball_to_hold(
     commands.insert_resource(Placed {
         since: now,
         body,
-        script: vec![(0.0, Drive::Forces(power_grasp()))],
+        script: vec![
+            (0.0, Drive::Forces(power_grasp())),
+            (1.0, Drive::Hold(&Digit::ALL)),
+        ],
         next: 0,
         release_at: 1.0,
         released: false,
@@ -485,7 +496,7 @@ fn placed(
     time: Res<Time>,
     placed: Option<ResMut<Placed>>,
     mut commands: Commands,
-    mut hands: Query<(Entity, &mut TendonForces), With<Hand>>,
+    mut hands: Query<(Entity, &mut TendonForces, &JointAngles), With<Hand>>,
 ) {
     let Some(mut placed) = placed else {
         return;
@@ -494,8 +505,13 @@ fn placed(
     while let Some((at, drive)) = placed.script.get(placed.next).cloned()
         && t >= at
     {
-        for (hand, mut f) in &mut hands {
+        for (hand, mut f, angles) in &mut hands {
             match &drive {
+                Drive::Hold(digits) => {
+                    commands
+                        .entity(hand)
+                        .insert(JointTargets::holding(angles, digits));
+                }
                 Drive::Forces(forces) => *f = forces.clone(),
                 Drive::Targets(Some(targets)) => {
                     commands.entity(hand).insert(targets.clone());

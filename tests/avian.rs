@@ -8,7 +8,8 @@ use avian3d::prelude::Friction;
 use avian3d::prelude::*;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
-use bevy_hand::plugin::{HandObject, HandObjectLoad, HandStep};
+use bevy_hand::plugin::avian::AvianStepTime;
+use bevy_hand::plugin::{HandClock, HandObject, HandObjectLoad, HandStep};
 use bevy_hand::prelude::*;
 
 #[path = "common/grasp_forces.rs"]
@@ -40,6 +41,89 @@ fn avian_app(frame: Duration, physics_hz: f64) -> App {
 struct Steps {
     hand: u32,
     physics: u32,
+}
+
+/// What the hands saw of a body at each of their steps: (their clock's time, its position).
+#[derive(Resource, Default)]
+struct SeenAtHandSteps(Vec<(Duration, Vec3)>);
+
+/// Marks the body [`SeenAtHandSteps`] records.
+#[derive(Component)]
+struct Coasting;
+
+/// The hands step at 100 Hz and avian at 64 Hz, so most hand steps fall between two avian
+/// steps. A body coasting at 1 m/s, seen by the hands where avian's last step left it, was up
+/// to 15.6 mm behind where it was at their step (`plugin::avian`'s
+/// `bodies_to_global_transforms` now moves it on by its velocity): the hand would meet a
+/// carried cube up to 1.6 mm off at 0.1 m/s. Each hand step must see it on its straight line
+/// at the step's time, to f32 rounding.
+#[test]
+fn the_hands_see_a_moving_avian_body_where_it_is_at_their_own_step_time() {
+    let mut app = avian_app(Duration::from_millis(10), 64.0);
+    app.init_resource::<SeenAtHandSteps>();
+    app.add_systems(
+        HandStep,
+        (|clock: Res<Time<HandClock>>,
+          bodies: Query<&GlobalTransform, With<Coasting>>,
+          mut seen: ResMut<SeenAtHandSteps>| {
+            let now = clock.elapsed() + clock.context().dropped();
+            for body in &bodies {
+                seen.0.push((now, body.translation()));
+            }
+        })
+        .after(HandSystems::Equilibrium)
+        .before(HandSystems::Tissue),
+    );
+    app.world_mut()
+        .spawn((Hand::default(), HandTissue::default()));
+    app.update();
+    // Far from the hand, coasting at 1 m/s along X with no gravity and nothing to touch.
+    let speed = 1.0;
+    let ball = app
+        .world_mut()
+        .spawn((
+            Coasting,
+            RigidBody::Dynamic,
+            Collider::sphere(0.01),
+            GravityScale(0.0),
+            LinearVelocity(Vec3::X * speed),
+            Transform::from_xyz(0.0, 0.5, 0.0),
+        ))
+        .id();
+    for _ in 0..10 {
+        app.update();
+    }
+    // Its line, from where avian's last step left it and when.
+    let at = app
+        .world()
+        .resource::<AvianStepTime>()
+        .0
+        .expect("avian stepped");
+    let x = app.world().get::<Position>(ball).unwrap().0;
+    app.world_mut().resource_mut::<SeenAtHandSteps>().0.clear();
+    for _ in 0..20 {
+        app.update();
+    }
+    let seen = &app.world().resource::<SeenAtHandSteps>().0;
+    assert!(seen.len() >= 20, "{} hand steps seen", seen.len());
+    let mut worst = 0.0f32;
+    let mut between = 0;
+    for &(time, position) in seen {
+        let dt = time.as_secs_f32() - at.as_secs_f32();
+        let want = x + Vec3::X * speed * dt;
+        worst = worst.max(position.distance(want));
+        // Steps not on an avian step's time: where the old reading was off.
+        if (dt * 64.0 - (dt * 64.0).round()).abs() > 0.05 {
+            between += 1;
+        }
+    }
+    println!(
+        "a body at 1 m/s seen at {} hand steps ({between} between avian steps): at most {:.2e} m off its line",
+        seen.len(),
+        worst
+    );
+    assert!(between >= 10);
+    assert!(worst <= 2e-6, "{worst} m off");
 }
 
 #[test]
@@ -130,18 +214,33 @@ fn drop_ball(
     ball.id()
 }
 
-/// Drives `hand` with `forces` for `steps` updates, then lets the kinematic `body` go to
-/// avian (dynamic) and steps `settle` more.
+/// How a closed grasp is held once its object is let go.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Hold {
+    /// By the tendon forces that closed it.
+    ByForce,
+    /// At the angles those forces reached, by joint targets ([`JointTargets::holding`]) for
+    /// the digits named.
+    ByPosition(&'static [Digit]),
+}
+
+/// Drives `hand` with `forces` for `steps` updates, holds it as `hold` says, then lets the
+/// kinematic `body` go to avian (dynamic) and steps `settle` more.
 fn close_and_let_go(
     app: &mut App,
     (hand, body): (Entity, Entity),
-    forces: TendonForces,
-    steps: u32,
+    (forces, steps): (TendonForces, u32),
+    hold: Hold,
     settle: u32,
 ) {
     *app.world_mut().get_mut::<TendonForces>(hand).unwrap() = forces;
     for _ in 0..steps {
         app.update();
+    }
+    if let Hold::ByPosition(digits) = hold {
+        let angles = app.world().get::<JointAngles>(hand).unwrap();
+        let targets = JointTargets::holding(angles, digits);
+        app.world_mut().entity_mut(hand).insert(targets);
     }
     app.world_mut().entity_mut(body).insert(RigidBody::Dynamic);
     for _ in 0..settle {
@@ -152,22 +251,36 @@ fn close_and_let_go(
 /// The ball's centre in the hand frame (m).
 fn in_hand_frame(app: &App, hand: Entity, ball: Entity) -> Vec3 {
     let hand = app.world().get::<GlobalTransform>(hand).unwrap();
-    let ball = app.world().get::<Position>(ball).unwrap().0;
+    let ball = body_now(app, ball).translation;
     hand.affine().inverse().transform_point3(ball)
 }
 
-/// The power grasp of a ball palm down. The fingers wrap it and it is carried over; the
-/// bones, through the squeezed pulp, carry most of the grip (the barriers' push), and their
-/// friction on the ball (`collision::bone_friction`) is what keeps it from sliding along
-/// them. Without that friction it crept 5.7 mm in 2 s, 3.7 mm with every finger frozen
-/// (issue 13's sixteenth-session note): the barriers were frictionless, so only the avian
-/// coupling's damping slowed the slide. With it, the coupling's gravity fixed and the clocks
-/// interleaved: 1.31 mm (sixteenth session); with the hand moving through each frame's steps
-/// rather than a frame behind (`plugin::motion`): 1.02 mm, each half second's slip less
-/// than the last (0.35, 0.24, 0.23, 0.20 mm). The fingers still drift, being force-driven.
+/// Every digit, for a grasp held by position.
+const ALL_DIGITS: &[Digit] = &Digit::ALL;
+
+/// The power grasp of a ball palm down, closed by tendon forces and held at the angles they
+/// reached ([`Hold::ByPosition`]). The fingers wrap it and it is carried over; the bones,
+/// through the squeezed pulp, carry most of the grip (the barriers' push), and their friction
+/// on the ball (`collision::bone_friction`) keeps it from sliding along them.
+///
+/// History: 5.7 mm in 2 s with frictionless bones (sixteenth session); 1.31 mm with their
+/// friction; 1.02 mm with the hand moving through each frame's steps (seventeenth). Those
+/// were held by force, and measured with the ball where avian's last step left it, up to
+/// 15.6 ms before the hand's pose they were compared with; and the hand met it there too.
+/// With the ball moved on to the hands' step time (`plugin::avian`,
+/// `bodies_to_global_transforms`) and measured at the frame's time (eighteenth session), the
+/// turn moves it 1.5 mm instead of 4.6 mm, but held by force it then creeps 3.6 mm in the 2 s
+/// (printed here): force-driven fingers give way. Held by position: 0.4 mm.
 #[test]
 fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
-    let worst = hold_a_ball_palm_down(Duration::from_millis(10));
+    let ten = Duration::from_millis(10);
+    let by_force = hold_a_ball_palm_down(ten, Hold::ByForce);
+    let worst = hold_a_ball_palm_down(ten, Hold::ByPosition(ALL_DIGITS));
+    println!(
+        "palm-down power grasp, worst slip over the 2 s hold: held by force {:.2} mm, held by position {:.2} mm",
+        by_force * 1e3,
+        worst * 1e3
+    );
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }
 
@@ -175,19 +288,19 @@ fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
 /// frame (the viewer's software-rendered frames are that slow): a frame of several hand and
 /// avian steps moves the hand through them in step with time (`plugin::motion`). Before,
 /// the hand jumped the frame's turn at its first step: slip 6.3, 3.6, 7.9 and 4.5 mm
-/// (seventeenth session), against 1.3 at 10 ms frames.
+/// (seventeenth session, held by force), against 1.3 at 10 ms frames.
 #[test]
 fn the_palm_down_hold_holds_at_slow_frame_rates_too() {
     for ms in [20, 33, 50, 100] {
-        let worst = hold_a_ball_palm_down(Duration::from_millis(ms));
+        let worst = hold_a_ball_palm_down(Duration::from_millis(ms), Hold::ByPosition(ALL_DIGITS));
         assert!(worst <= 2e-3, "{ms} ms frames: slip {:.2} mm", worst * 1e3);
     }
 }
 
-/// The 60 mm, 100 g ball of test 1 grasped palm up (10 ms frames), then turned palm down over
-/// 2 s, settled 0.5 s and held 2 s in frames of `frame` each (the hand's transform set once
-/// a frame); the worst slip (m) over the hold, in the hand frame.
-fn hold_a_ball_palm_down(frame: Duration) -> f32 {
+/// The 60 mm, 100 g ball of test 1 grasped palm up (10 ms frames) and held as `hold` says,
+/// then turned palm down over 2 s, settled 0.5 s and held 2 s in frames of `frame` each (the
+/// hand's transform set once a frame); the worst slip (m) over the hold, in the hand frame.
+fn hold_a_ball_palm_down(frame: Duration, hold: Hold) -> f32 {
     let mut app = avian_app(Duration::from_millis(10), 64.0);
     let palm_up = Quat::from_rotation_x(std::f32::consts::PI);
     let hand = palm_up_hand(&mut app, cup(), 50);
@@ -200,7 +313,7 @@ fn hold_a_ball_palm_down(frame: Duration) -> f32 {
     app.world_mut()
         .entity_mut(ball)
         .insert(RigidBody::Kinematic);
-    close_and_let_go(&mut app, (hand, ball), power_grasp(), 100, 50);
+    close_and_let_go(&mut app, (hand, ball), (power_grasp(), 100), hold, 50);
     let grasped = in_hand_frame(&app, hand, ball);
     app.insert_resource(TimeUpdateStrategy::ManualDuration(frame));
     let frames = |seconds: f64| (seconds / frame.as_secs_f64()).round() as u32;
@@ -231,7 +344,7 @@ fn hold_a_ball_palm_down(frame: Duration) -> f32 {
     let now = in_hand_frame(&app, hand, ball);
     let load = load_on(&app, ball);
     println!(
-        "60 mm, 100 g ball grasped palm up at {:?} mm, turned palm down in {} ms frames: at {:?} mm; held 2 s: slip at 0.5 s intervals {} mm, worst {:.2} mm, end {:?} mm; the hand's load on it {:?} N (bones {:?} N, of it their friction {:?} N) from {} nodes",
+        "60 mm, 100 g ball grasped palm up at {:?} mm, held {hold:?}, turned palm down in {} ms frames: at {:?} mm; held 2 s: slip at 0.5 s intervals {} mm, worst {:.2} mm, end {:?} mm; the hand's load on it {:?} N (bones {:?} N, of it their friction {:?} N) from {} nodes",
         grasped * 1e3,
         frame.as_millis(),
         start * 1e3,
@@ -399,6 +512,29 @@ fn a_kinematic_avian_ball_raised_into_the_palm_pad_is_pushed_back() {
     assert!(most.force.y < 0.0, "the palm pushes the ball back down");
 }
 
+/// `body`'s pose (world) at this frame's time: avian's pose moved on by its velocities from
+/// its last step ([`AvianStepTime`]). The hand and its bones are where the frame's time puts
+/// them, and avian's last step can be up to one of its steps (15.6 ms) earlier: read as avian
+/// left it, a body carried at 0.1 m/s seemed 1.6 mm behind the bones holding it.
+fn body_now(app: &App, body: Entity) -> Transform {
+    let world = app.world();
+    let position = world.get::<Position>(body).unwrap().0;
+    let rotation = world.get::<Rotation>(body).unwrap().0;
+    let now = world.resource::<Time<Virtual>>().elapsed();
+    let ahead = world
+        .resource::<AvianStepTime>()
+        .0
+        .map_or(0.0, |at| now.saturating_sub(at).as_secs_f32());
+    let v = world
+        .get::<LinearVelocity>(body)
+        .map_or(Vec3::ZERO, |v| v.0);
+    let w = world
+        .get::<AngularVelocity>(body)
+        .map_or(Vec3::ZERO, |w| w.0);
+    Transform::from_translation(position + v * ahead)
+        .with_rotation((Quat::from_scaled_axis(w * ahead) * rotation).normalize())
+}
+
 /// The hands' load on `body` this step (N, N·m; zero when none touches it).
 fn load_on(app: &App, body: Entity) -> HandObjectLoad {
     app.world()
@@ -414,8 +550,11 @@ fn pose_in_hand_frame(app: &App, hand: Entity, body: Entity) -> Transform {
         .get::<GlobalTransform>(hand)
         .unwrap()
         .compute_transform();
-    let position = app.world().get::<Position>(body).unwrap().0;
-    let rotation = app.world().get::<Rotation>(body).unwrap().0;
+    let Transform {
+        translation: position,
+        rotation,
+        ..
+    } = body_now(app, body);
     let inverse = hand.rotation.inverse();
     Transform::from_translation(inverse * (position - hand.translation))
         .with_rotation(inverse * rotation)
@@ -428,7 +567,7 @@ fn in_bone_frame(
     id: bevy_hand::skeleton::BoneId,
     body: Entity,
 ) -> Vec3 {
-    let centre = app.world().get::<Position>(body).unwrap().0;
+    let centre = body_now(app, body).translation;
     let mut bones = app.world_mut().query::<(&Bone, &GlobalTransform)>();
     let (_, frame) = bones
         .iter(app.world())
@@ -440,95 +579,99 @@ fn in_bone_frame(
 /// Steps (10 ms) of the wrist path the pinching hand is carried along.
 const CARRY_STEPS: u32 = 200;
 
-/// The tip pinch of `assets/scenarios/objects/tip_pinch_cube.ron` carried by the hand. Its
-/// forces do not balance on the cube: on the fixed cube of `tests/pinch.rs` the hand's net
-/// push is 5 N. Measured in the fifteenth session: the thumb and the index both press the
-/// cube's +X face (the thumb's; their pushes, 1.7 and 4.6 N, both point along −X in the
-/// cube's frame), so nothing opposes the index; and the generic thumb cannot make a 20 mm
-/// tip pinch at all (`opposition_at`, gap 20 mm: the pads miss by 2.0 mm and face 27° apart,
-/// with the thumb's CMC abduction and the index's MCP flexion and abduction at their limits),
-/// where a 20 mm key pinch is reached to 0.01 mm and 2.9°. Let go, the cube stays pinched but
-/// slides on the pads as the hand moves: 15 mm while the bones' push was frictionless,
-/// 3.6 mm with its friction (sixteenth session), 3.0 mm with the hand moving through its
-/// frames' steps (seventeenth), and 2.7 mm with the hand still (the control below).
+/// Test 3: the tip pinch of `assets/scenarios/objects/tip_pinch_cube.ron`, closed by its
+/// forces on the kinematic cube, held by position, let go and carried. Open: the generic
+/// thumb cannot make a 20 mm tip pinch (`opposition_at`, gap 20 mm: the pads miss by 2.0 mm
+/// and face 27° apart, the thumb's CMC abduction and the index's MCP flexion and abduction at
+/// their limits), and the scenario's thumb and index both press the cube's +X face (fifteenth
+/// session), so nothing opposes the index. Eighteenth session, held by position: the carried
+/// cube is lost, and it slides 18 mm in a still hand. With pads that face, the same hold
+/// carries it (below, `..._whose_pads_face_...`).
 #[test]
-#[ignore = "open (issue 13): the generic thumb cannot tip-pinch a 20 mm cube (both pads press one face); carried, the cube slides 3.0 mm on the pads (bound 2 mm)"]
+#[ignore = "open (issue 13): the generic thumb cannot tip-pinch a 20 mm cube (both pads press one face); carried, the cube is lost"]
 fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
     let worst = tip_pinch().carried("tip pinch", Carry::Moving);
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }
 
-/// The lateral ("key") pinch of `assets/scenarios/objects/lateral_pinch_cube.ron` carried the
-/// same way: the thumb's pad presses the cube on the radial side of the index's middle
-/// phalanx, the pinch this thumb can make on a 20 mm cube (the pads reach it to 0.01 mm,
-/// 2.9° from facing). Slip is measured on the thumb's distal phalanx and the index's middle.
-/// It slides more than the tip pinch (sixteenth session: 8.9 mm on the pads, 4.5 mm in the
-/// hand frame; the hand's push on the held cube before it is let go is 3.3 N, the thumb's
-/// 4.7 N against the index's 0.4 N), and no less with the thumb's grip cut to a fifth (the
-/// push then 0.2 N, but from one node: 11 mm). So the thumb's reach is not the only thing
-/// that loses the cube; the likely other is that the digits are force sources: only their
-/// joint springs resist the two digits and the cube moving together along the grip.
-/// Seventeenth session: 8.6 mm carried, 9.1 mm with the hand still.
+/// The lateral ("key") pinch of `assets/scenarios/objects/lateral_pinch_cube.ron`, the
+/// pinch the generic thumb can make on a 20 mm cube (the pads reach it to 0.01 mm, 2.9° from
+/// facing): the thumb's pad on the radial side of the index's middle phalanx. Closed by its
+/// forces, held by position, carried along the wrist path; slip measured on the thumb's
+/// distal phalanx and the index's middle. Held by force it slid 8.6 mm (seventeenth
+/// session): the thumb's 4.7 N against the index's 0.4 N left the two digits and the cube to
+/// move together along the grip, with only the joints' springs against them. Held by
+/// position: 0.4 mm (eighteenth session).
 #[test]
-#[ignore = "open (issue 13): the key pinch slides 8.6 mm on the pads when carried (bound 2 mm)"]
 fn a_cube_in_a_lateral_pinch_goes_with_the_moving_hand() {
     let worst = key_pinch(None).carried("lateral pinch", Carry::Moving);
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }
 
-/// The key pinch again, but closed by position: joint targets bring the thumb and index to
-/// the opposition pose (`skeleton::opposition_at`, the scenario's) over 0.4 s, the cube held
-/// kinematic; then the targets go, the forces stay where they left them, and the grip's forces
-/// press it as before. Sixteenth session: worst 1.91 mm on the pads (2.64 in the hand frame),
-/// against 9.4 mm closed by force — and 2.16 / 2.19 / 1.98 mm with the targets moving over
-/// 0.3 / 0.5 / 0.2 s: at the bound, not under it, so not counted as passing. The same for the
-/// tip pinch gives 6.0 mm, worse than closing it by force. Seventeenth session, the hand
-/// moving through its frames' steps: 2.4 mm, growing steadily (0.7 mm with the hand still).
+/// The key pinch closed by position too: joint targets bring the thumb and index to the
+/// opposition pose (`skeleton::opposition_at`, the scenario's) over 0.4 s, the cube held
+/// kinematic; the grip's forces press it, and it is held at the angles they reach. Held by
+/// force it slid 1.9 mm (sixteenth session), 2.4 mm (seventeenth) and 2.3 mm once the hand
+/// met the cube at its own step time (eighteenth, printed by the control below), growing
+/// steadily; held by position, 0.2 mm.
 #[test]
-#[ignore = "open (issue 13): closed by position the key pinch slides 2.4 mm when carried (bound 2 mm)"]
 fn a_cube_in_a_lateral_pinch_closed_by_position_goes_with_the_moving_hand() {
     let worst = key_pinch(Some(lateral_pinch_targets()))
         .carried("lateral pinch closed by position", Carry::Moving);
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }
 
-/// The control for the carried pinches: the same pinches let go in a hand that stays still.
-/// Seventeenth session: the tip pinch slides 2.7 mm still (carried 3.0) and the key pinch
-/// closed by force 9.1 mm (carried 8.6), so what loses those two is the pinch itself, not the
-/// motion; the key pinch closed by position creeps 0.7 mm in the 2.5 s (carried 2.4), and on
-/// for longer (2.3 mm 3.8 s after it is let go, jumping 1.6 mm at about 3 s).
+/// The controls for the carried pinches: each held by position in a hand that stays still
+/// (what the pinch does with nothing moving it), and the key pinches held by force, carried
+/// and still (what the hold adds). Eighteenth session, worst slip on the pads: still and held
+/// by position, the tip pinch (no pinch: above) 18 mm, key 0.1 mm, key closed by position
+/// 0.06 mm; held by force, the key pinch closed by position 2.3 mm carried and 0.6 mm still,
+/// and closed by force 9.0 and 8.0 mm.
 #[test]
-fn pinched_cubes_let_go_in_a_still_hand_show_what_the_carry_adds() {
+fn pinched_cubes_held_by_position_stay_put_in_a_still_hand_and_held_by_force_creep() {
     let tip = tip_pinch().carried("tip pinch", Carry::Still);
-    let key_by_force = key_pinch(None).carried("lateral pinch", Carry::Still);
+    let key = key_pinch(None).carried("lateral pinch", Carry::Still);
     let key_by_position = key_pinch(Some(lateral_pinch_targets()))
         .carried("lateral pinch closed by position", Carry::Still);
-    // The last again, measured from 1.3 s after the release: it has not come to rest.
-    let later = Pinch {
-        settle: 130,
-        ..key_pinch(Some(lateral_pinch_targets()))
-    }
-    .carried("lateral pinch closed by position, from 1.3 s", Carry::Still);
+    let by_force = |carry| {
+        Pinch {
+            hold: Hold::ByForce,
+            ..key_pinch(Some(lateral_pinch_targets()))
+        }
+        .carried("lateral pinch closed by position", carry)
+    };
+    let (carried_by_force, still_by_force) = (by_force(Carry::Moving), by_force(Carry::Still));
+    let key_by_force = |carry| {
+        Pinch {
+            hold: Hold::ByForce,
+            ..key_pinch(None)
+        }
+        .carried("lateral pinch", carry)
+    };
     println!(
-        "still hand, worst slip on the pads: tip pinch {:.2} mm, lateral pinch {:.2} mm, lateral pinch closed by position {:.2} mm ({:.2} mm measured from 1.3 s)",
+        "worst slip on the pads; held by position, the hand still: tip pinch {:.2} mm, lateral pinch {:.2} mm, lateral pinch closed by position {:.2} mm; held by force: lateral pinch closed by position carried {:.2} mm, still {:.2} mm; lateral pinch carried {:.2} mm, still {:.2} mm",
         tip * 1e3,
-        key_by_force * 1e3,
+        key * 1e3,
         key_by_position * 1e3,
-        later * 1e3
+        carried_by_force * 1e3,
+        still_by_force * 1e3,
+        key_by_force(Carry::Moving) * 1e3,
+        key_by_force(Carry::Still) * 1e3,
     );
-    assert!(key_by_position <= 1e-3, "{:.2} mm", key_by_position * 1e3);
+    assert!(key <= 0.5e-3, "{:.2} mm", key * 1e3);
+    assert!(key_by_position <= 0.5e-3, "{:.2} mm", key_by_position * 1e3);
 }
 
-/// An experiment on the tip pinch's geometry: a hand whose thumb and index hinge about
-/// oblique axes ([`DofModel::axis_tilt`](bevy_hand::anatomy::DofModel)) and whose thumb MCP
-/// and IP may hyperextend 30°, the values a random search over tilts (seventeenth session)
-/// found to bring the pads 20 mm apart within 10° of facing (the generic hand: 27°, with the
-/// index at its MCP flexion and abduction limits). Not an anatomy we claim: a check of
-/// whether facing pads are enough. They are not: the cube still slides 4.2 mm carried with a
-/// 2 N grip (4.7 mm at 1 N, 2.2 at 3 N, 2.0 at 4 N, 1.8 at 6 N), and 1.9 mm in a still hand.
+/// The tip pinch in a hand whose pads face: a hand whose thumb and index hinge about oblique
+/// axes ([`DofModel::axis_tilt`](bevy_hand::anatomy::DofModel)) and whose thumb MCP and IP
+/// may hyperextend 30°, the values a random search over tilts (seventeenth session) found to
+/// bring the pads 20 mm apart within 10° of facing (the generic hand: 27°). Not an anatomy we
+/// claim (the index's PIP and DIP axes lean 28°): a check that the carried tip pinch holds
+/// once the pads face. Held by force it did not (seventeenth session: 4.2 mm carried with a
+/// 2 N grip, 1.9 mm still); held by position, eighteenth session: 0.6 mm carried at 2 N, 0.7
+/// / 0.5 / 0.4 / 0.4 mm at 1 / 3 / 4 / 6 N, 0.8 mm still.
 #[test]
-#[ignore = "open (issue 13): an experiment; with pads that face, the carried tip pinch still slides 4.2 mm (bound 2 mm)"]
-fn a_cube_in_a_tip_pinch_by_oblique_thumb_and_index_axes_goes_with_the_moving_hand() {
+fn a_cube_in_a_tip_pinch_by_a_hand_whose_pads_face_goes_with_the_moving_hand() {
     use bevy_hand::anatomy::JointLimits;
     use bevy_hand::skeleton::{OppositionGoal, OppositionSite, SolverOptions, opposition_at};
     let mut model = HandModel::generic();
@@ -594,6 +737,7 @@ fn a_cube_in_a_tip_pinch_by_oblique_thumb_and_index_axes_goes_with_the_moving_ha
         turn: turn.to_array(),
         index_pad: 2,
         by_position: None,
+        hold: Hold::ByPosition(PINCH_DIGITS),
         settle: RELEASE_SETTLE,
     };
     let worst = gripping(2.0).carried("tip pinch by oblique axes", Carry::Moving);
@@ -602,15 +746,17 @@ fn a_cube_in_a_tip_pinch_by_oblique_thumb_and_index_axes_goes_with_the_moving_ha
         "oblique axes, 2 N grip, the hand still: worst slip {:.2} mm",
         still * 1e3
     );
-    // The same gripped harder or softer (N), for the figures.
+    assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
+    assert!(still <= 2e-3, "still: slip {:.2} mm", still * 1e3);
+    // The same gripped harder or softer (N).
     for grip in [1.0, 3.0, 4.0, 6.0] {
         let slip = gripping(grip).carried("tip pinch by oblique axes", Carry::Moving);
         println!(
             "oblique axes, {grip} N grip: worst slip {:.2} mm",
             slip * 1e3
         );
+        assert!(slip <= 2e-3, "{grip} N grip: slip {:.2} mm", slip * 1e3);
     }
-    assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
 }
 
 /// The tip pinch of `assets/scenarios/objects/tip_pinch_cube.ron`, slip measured on the
@@ -625,6 +771,7 @@ fn tip_pinch() -> Pinch {
         turn,
         index_pad: 2,
         by_position: None,
+        hold: Hold::ByPosition(PINCH_DIGITS),
         settle: RELEASE_SETTLE,
     }
 }
@@ -641,6 +788,7 @@ fn key_pinch(by_position: Option<JointTargets>) -> Pinch {
         turn,
         index_pad: 1,
         by_position,
+        hold: Hold::ByPosition(PINCH_DIGITS),
         settle: RELEASE_SETTLE,
     }
 }
@@ -668,9 +816,14 @@ struct Pinch {
     /// The index's phalanx the slip is measured on (the thumb's is its distal one).
     index_pad: usize,
     by_position: Option<JointTargets>,
+    /// How the closed pinch is held once the cube is let go.
+    hold: Hold,
     /// Steps (10 ms) from the release to the start of the measure.
     settle: u32,
 }
+
+/// The digits of a pinch, for a pinch held by position.
+const PINCH_DIGITS: &[Digit] = &[Digit::Thumb, Digit::Index];
 
 /// Steps (10 ms) a let-go pinch settles before its slip is measured.
 const RELEASE_SETTLE: u32 = 30;
@@ -687,6 +840,7 @@ impl Pinch {
             turn,
             index_pad,
             by_position,
+            hold,
             settle,
         } = self;
         let mut app = avian_app(Duration::from_millis(10), 64.0);
@@ -724,7 +878,7 @@ impl Pinch {
         if closing_by_position {
             app.world_mut().entity_mut(hand).remove::<JointTargets>();
         }
-        close_and_let_go(&mut app, (hand, cube), grip, 40, settle);
+        close_and_let_go(&mut app, (hand, cube), (grip, 40), hold, settle);
         let start = pose_in_hand_frame(&app, hand, cube);
         let released = start.translation.distance(Vec3::from(place));
         // Slip is the cube's motion on the two pads: in the frames of the thumb's distal phalanx
@@ -799,7 +953,11 @@ impl Pinch {
             Carry::Still => "the hand still for 2.5 s",
         };
         println!(
-            "20 mm, 10 g cube in a {label}: {:.2} mm from where it was pinched once let go; {path}: slip on the pads at 0.5 s intervals {} mm, worst {:.2} mm (in the hand frame {:.2} mm), end {:?} mm (hand frame); the hand's load on it {:?} N from {} nodes",
+            "20 mm, 10 g cube in a {label}, held {}: {:.2} mm from where it was pinched once let go; {path}: slip on the pads at 0.5 s intervals {} mm, worst {:.2} mm (in the hand frame {:.2} mm), end {:?} mm (hand frame); the hand's load on it {:?} N from {} nodes",
+            match hold {
+                Hold::ByForce => "by force",
+                Hold::ByPosition(_) => "by position",
+            },
             released * 1e3,
             trace.join(" "),
             worst * 1e3,
@@ -894,6 +1052,7 @@ fn a_soft_ball_squeezed_to_half_by_an_avian_plate_springs_back() {
         };
         app.world_mut().get_mut::<LinearVelocity>(plate).unwrap().0 = Vec3::Y * v;
         app.update();
+
         let nodes = soft_ball_nodes(&mut app);
         assert!(nodes.iter().all(|p| p.is_finite()), "no NaN in the ball");
         squeezed = squeezed.min(extent(&nodes));

@@ -16,9 +16,12 @@
 //! In the hands' step, before the objects are read, `bodies_to_global_transforms`: a root
 //! collider's `GlobalTransform` from avian's `Position` and `Rotation`, which avian has just
 //! stepped but Bevy propagates only in `PostUpdate` — without it the hand would touch a
-//! falling ball where it was a frame ago.
+//! falling ball where it was a frame ago — and, for a dynamic body, moved on by its
+//! velocities from avian's last step ([`AvianStepTime`]) to the hands' step time.
 //!
 //! In each avian step (`FixedPostUpdate`, `PhysicsSystems::First`), in order:
+//! - `bodies_back_to_avian_poses`: those `GlobalTransform`s back to avian's poses, which
+//!   avian would otherwise take for the user moving the bodies;
 //! - `track_hand_frames`: each hand's frame now and at the last avian step
 //!   ([`HandAvianFrame`]);
 //! - `drive_bone_colliders`: the capsules follow their bones, the hand's own motion as
@@ -26,7 +29,9 @@
 //! - `apply_hand_loads`: the hands' last [`HandObjectLoad`] on a dynamic body (the tissue's
 //!   contacts and the bones' barriers; the capsules sit inside the barriers), as a force and
 //!   torque, linearly implicit in the load's stiffness and damping
-//!   ([`HandAvianSettings::apply_tissue_loads`]).
+//!   ([`HandAvianSettings::apply_tissue_loads`]);
+//! - and last (`PhysicsSystems::Last`), `note_avian_step`: the step's time
+//!   ([`AvianStepTime`]).
 //!
 //! The hands step on their own clock (`Time<HandClock>`, 10 ms), avian on `Time<Fixed>`; in
 //! each fixed step the hands first step up to the fixed clock's time (`FixedFirst`), then
@@ -40,12 +45,15 @@ use avian3d::prelude::{
     LinearVelocity, Physics, PhysicsTime, Position, ReadRigidBodyForces, RigidBody, Rotation,
     WriteRigidBodyForces,
 };
+use std::time::Duration;
+
 use bevy::prelude::*;
 
 use crate::collision::Friction;
 use crate::simulation::reaction::BONE_CLEARANCE;
 use crate::skeleton::BoneId;
 
+use super::clock::HandClock;
 use super::components::Bone;
 use super::rig::HandRig;
 
@@ -307,12 +315,6 @@ type ColliderToSync = (
 );
 
 /// Root bodies the hands read: avian's pose, and the transform it goes into.
-type RootBody = (
-    &'static Position,
-    &'static Rotation,
-    &'static mut GlobalTransform,
-);
-
 /// Gives each avian `Collider` a [`HandObject`] and keeps it in step with the collider's shape
 /// and friction; removes it when the collider goes. A `HandObject` the user put on the entity
 /// is left alone.
@@ -351,20 +353,106 @@ pub(crate) fn colliders_to_objects(
     }
 }
 
+/// The fixed clock's time at the end of avian's last step (`PhysicsSystems::Last`): when the
+/// bodies' `Position` and `Rotation` are from.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Reflect)]
+#[reflect(Resource)]
+pub struct AvianStepTime(pub Option<Duration>);
+
+/// Notes the time of the avian step that just ran ([`AvianStepTime`]).
+pub(crate) fn note_avian_step(
+    time: Res<Time<Fixed>>,
+    physics: Option<Res<Time<Physics>>>,
+    mut last: ResMut<AvianStepTime>,
+) {
+    if physics.is_none_or(|p| !p.is_paused()) {
+        last.0 = Some(time.elapsed());
+    }
+}
+
+/// What [`bodies_to_global_transforms`] reads of a root body: its pose, its velocities and
+/// centre of mass when it has them, and the transform it writes.
+type RootBody = (
+    &'static Position,
+    &'static Rotation,
+    Option<&'static RigidBody>,
+    Option<&'static LinearVelocity>,
+    Option<&'static AngularVelocity>,
+    Option<&'static ComputedCenterOfMass>,
+    &'static mut GlobalTransform,
+);
+
 /// Sets the `GlobalTransform` of each root collider entity from avian's `Position` and
-/// `Rotation` (its scale kept), so the hands see avian's bodies where its last step left them.
+/// `Rotation` (its scale kept), so the hands see avian's bodies where its last step left them
+/// — a dynamic body moved on by its velocities to the hands' step time. The hands step
+/// between avian's steps (100 Hz against 64 Hz), and a body read as avian left it is up to
+/// one avian step old: a cube carried at 0.1 m/s was met up to 1.6 mm behind where it was,
+/// a jolt at each step against a pinch's 0.2 mm squeeze; held by position, the pinch's
+/// digits fed it back until the cube was thrown (eighteenth session).
+///
+/// Kinematic bodies are read as avian left them: seen at its exact time, the kinematic
+/// plate that squeezes the soft ball of `tests/avian.rs` took the ball's top nodes with it
+/// as it rose (their contact forces read zero, so no release rule let them go; noticed,
+/// not fixed).
 pub(crate) fn bodies_to_global_transforms(
+    time: Res<Time>,
+    clock: Option<Res<Time<HandClock>>>,
+    last_step: Option<Res<AvianStepTime>>,
+    physics: Option<Res<Time<Physics>>>,
     mut bodies: Query<RootBody, (With<FromAvianCollider>, Without<ChildOf>)>,
 ) {
-    for (position, rotation, mut global) in &mut bodies {
+    let now = match clock {
+        Some(clock) => clock.elapsed() + clock.context().dropped(),
+        None => time.elapsed(),
+    };
+    // How long since avian's step, in its time (nothing moves while it is paused).
+    let ahead = match (last_step.and_then(|l| l.0), physics) {
+        (Some(at), Some(physics)) if !physics.is_paused() => {
+            now.saturating_sub(at).as_secs_f32() * physics.relative_speed()
+        }
+        _ => 0.0,
+    };
+    for (position, rotation, kind, linear, angular, centre, mut global) in &mut bodies {
         let (scale, _, _) = global.to_scale_rotation_translation();
+        let (mut translation, mut turned) = (position.0, rotation.0);
+        if ahead > 0.0 && kind.is_some_and(RigidBody::is_dynamic) {
+            let v = linear.map_or(Vec3::ZERO, |v| v.0);
+            let w = angular.map_or(Vec3::ZERO, |w| w.0);
+            // The body turns about its centre of mass, which moves at `v`.
+            let com = translation + turned * centre.map_or(Vec3::ZERO, |c| c.0);
+            let origin_velocity = v + w.cross(translation - com);
+            translation += origin_velocity * ahead;
+            turned = (Quat::from_scaled_axis(w * ahead) * turned).normalize();
+        }
         let fresh = GlobalTransform::from(
+            Transform::from_translation(translation)
+                .with_rotation(turned)
+                .with_scale(scale),
+        );
+        if *global != fresh && fresh.translation().is_finite() {
+            *global = fresh;
+        }
+    }
+}
+
+/// Each avian step, first: every root collider's `GlobalTransform` back where avian's last
+/// step left it. [`bodies_to_global_transforms`] moves it on to the hands' step time, and
+/// avian copies a `GlobalTransform` that differs from its `Position` into it (its
+/// `transform_to_position`, which lets users place bodies by their transforms): left moved
+/// on, every body was pushed ahead by its velocity once more each step (the palm-down ball
+/// held in `tests/avian.rs` slipped 3.6 mm instead of 1.0).
+pub(crate) fn bodies_back_to_avian_poses(
+    mut bodies: Query<RootBody, (With<FromAvianCollider>, Without<ChildOf>)>,
+) {
+    for (position, rotation, _, _, _, _, mut global) in &mut bodies {
+        let (scale, _, _) = global.to_scale_rotation_translation();
+        let exact = GlobalTransform::from(
             Transform::from_translation(position.0)
                 .with_rotation(rotation.0)
                 .with_scale(scale),
         );
-        if *global != fresh {
-            *global = fresh;
+        if *global != exact {
+            *global = exact;
         }
     }
 }
@@ -397,6 +485,7 @@ type LoadedBody = (
     &'static ComputedMass,
     &'static ComputedAngularInertia,
     Option<&'static GravityScale>,
+    &'static Position,
     Forces,
 );
 
@@ -448,7 +537,7 @@ pub(crate) fn apply_hand_loads(
             continue;
         }
         let body = body.map_or(entity, |b| b.body);
-        let Ok((kind, mass, inertia, scale, mut forces)) = bodies.get_mut(body) else {
+        let Ok((kind, mass, inertia, scale, position, mut forces)) = bodies.get_mut(body) else {
             continue;
         };
         let (m, inertia) = (mass.value(), inertia.value().diagonal().min_element());
@@ -462,7 +551,13 @@ pub(crate) fn apply_hand_loads(
         if !usable {
             continue;
         }
-        let at = transform.translation();
+        // A root collider's origin is the body's, where avian's step left it: its
+        // `GlobalTransform` is moved on to the hands' step time (`bodies_to_global_transforms`).
+        let at = if body == entity {
+            position.0
+        } else {
+            transform.translation()
+        };
         let frame = load.hand.and_then(|hand| frames.get(hand).ok());
         let (hand_v, hand_w) = frame.map_or((Vec3::ZERO, Vec3::ZERO), |f| {
             (f.velocity_at(at, h), f.angular_velocity(h))

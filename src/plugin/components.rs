@@ -142,6 +142,25 @@ impl JointTargets {
         self.transition = seconds;
         self
     }
+
+    /// Targets that hold every DOF of `digits` at `angles` (rad; usually the hand's own
+    /// [`JointAngles`] now), at once: a grasp closed by tendon forces, then held by position.
+    ///
+    /// Held by fixed forces, digits that press an object give way together wherever their
+    /// pushes do not balance on it (a pinch's by 0.1–0.2 N), and only the joints' springs
+    /// stop them: the held object creeps. Held at their angles, the drive stage finds each
+    /// step the forces that keep them there against the contact load, as a grip's muscles
+    /// stiffen (issue 13: a pinched cube carried by the hand slid 2.3 mm held by force, 0.2
+    /// mm held this way; `tests/avian.rs`).
+    pub fn holding(angles: &JointAngles, digits: &[Digit]) -> Self {
+        let mut targets = Self::default();
+        for &digit in digits {
+            for dof in DofKind::ALL {
+                targets = targets.with(digit, dof, angles.get(digit, dof));
+            }
+        }
+        targets
+    }
 }
 
 /// The solved joint angles, on the [`Hand`] entity. Written by

@@ -270,7 +270,9 @@ impl Plugin for HandPlugin {
         {
             use avian3d::prelude::PhysicsSystems;
             app.init_resource::<avian::HandAvianSettings>()
+                .init_resource::<avian::AvianStepTime>()
                 .register_type::<avian::HandAvianSettings>()
+                .register_type::<avian::AvianStepTime>()
                 .register_type::<avian::FromAvianCollider>()
                 .register_type::<avian::BoneCollider>()
                 .register_type::<avian::BoneColliders>()
@@ -289,12 +291,17 @@ impl Plugin for HandPlugin {
                 .add_systems(
                     FixedPostUpdate,
                     (
+                        avian::bodies_back_to_avian_poses,
                         motion::place_hands_at_fixed_time,
                         avian::track_hand_frames,
                         (avian::drive_bone_colliders, avian::apply_hand_loads),
                     )
                         .chain()
                         .in_set(PhysicsSystems::First),
+                )
+                .add_systems(
+                    FixedPostUpdate,
+                    avian::note_avian_step.in_set(PhysicsSystems::Last),
                 );
         }
 
