@@ -269,8 +269,8 @@ const ALL_DIGITS: &[Digit] = &Digit::ALL;
 /// 15.6 ms before the hand's pose they were compared with; and the hand met it there too.
 /// With the ball moved on to the hands' step time (`plugin::avian`,
 /// `bodies_to_global_transforms`) and measured at the frame's time (eighteenth session), the
-/// turn moves it 1.5 mm instead of 4.6 mm, but held by force it then creeps 3.6 mm in the 2 s
-/// (printed here): force-driven fingers give way. Held by position: 0.4 mm.
+/// turn moves it 2.2 mm instead of 4.6 mm, but held by force it then creeps 3.0 mm in the 2 s
+/// (printed here): force-driven fingers give way. Held by position: 0.6 mm.
 #[test]
 fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
     let ten = Duration::from_millis(10);
@@ -584,8 +584,8 @@ const CARRY_STEPS: u32 = 200;
 /// thumb cannot make a 20 mm tip pinch (`opposition_at`, gap 20 mm: the pads miss by 2.0 mm
 /// and face 27° apart, the thumb's CMC abduction and the index's MCP flexion and abduction at
 /// their limits), and the scenario's thumb and index both press the cube's +X face (fifteenth
-/// session), so nothing opposes the index. Eighteenth session, held by position: the carried
-/// cube is lost, and it slides 18 mm in a still hand. With pads that face, the same hold
+/// session), so nothing opposes the index. Eighteenth session, held by position: the cube is
+/// lost, carried or in a still hand. With pads that face, the same hold
 /// carries it (below, `..._whose_pads_face_...`).
 #[test]
 #[ignore = "open (issue 13): the generic thumb cannot tip-pinch a 20 mm cube (both pads press one face); carried, the cube is lost"]
@@ -624,7 +624,7 @@ fn a_cube_in_a_lateral_pinch_closed_by_position_goes_with_the_moving_hand() {
 /// The controls for the carried pinches: each held by position in a hand that stays still
 /// (what the pinch does with nothing moving it), and the key pinches held by force, carried
 /// and still (what the hold adds). Eighteenth session, worst slip on the pads: still and held
-/// by position, the tip pinch (no pinch: above) 18 mm, key 0.1 mm, key closed by position
+/// by position, the tip pinch (no pinch: above) lost, key 0.1 mm, key closed by position
 /// 0.06 mm; held by force, the key pinch closed by position 2.3 mm carried and 0.6 mm still,
 /// and closed by force 9.0 and 8.0 mm.
 #[test]
@@ -669,7 +669,7 @@ fn pinched_cubes_held_by_position_stay_put_in_a_still_hand_and_held_by_force_cre
 /// claim (the index's PIP and DIP axes lean 28°): a check that the carried tip pinch holds
 /// once the pads face. Held by force it did not (seventeenth session: 4.2 mm carried with a
 /// 2 N grip, 1.9 mm still); held by position, eighteenth session: 0.6 mm carried at 2 N, 0.7
-/// / 0.5 / 0.4 / 0.4 mm at 1 / 3 / 4 / 6 N, 0.8 mm still.
+/// / 0.5 / 0.4 / 0.4 mm at 1 / 3 / 4 / 6 N, 0.9 mm still.
 #[test]
 fn a_cube_in_a_tip_pinch_by_a_hand_whose_pads_face_goes_with_the_moving_hand() {
     use bevy_hand::anatomy::JointLimits;

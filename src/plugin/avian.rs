@@ -16,8 +16,8 @@
 //! In the hands' step, before the objects are read, `bodies_to_global_transforms`: a root
 //! collider's `GlobalTransform` from avian's `Position` and `Rotation`, which avian has just
 //! stepped but Bevy propagates only in `PostUpdate` — without it the hand would touch a
-//! falling ball where it was a frame ago — and, for a dynamic body, moved on by its
-//! velocities from avian's last step ([`AvianStepTime`]) to the hands' step time.
+//! falling ball where it was a frame ago — moved on by its velocities from avian's last
+//! step ([`AvianStepTime`]) to the hands' step time.
 //!
 //! In each avian step (`FixedPostUpdate`, `PhysicsSystems::First`), in order:
 //! - `bodies_back_to_avian_poses`: those `GlobalTransform`s back to avian's poses, which
@@ -375,7 +375,6 @@ pub(crate) fn note_avian_step(
 type RootBody = (
     &'static Position,
     &'static Rotation,
-    Option<&'static RigidBody>,
     Option<&'static LinearVelocity>,
     Option<&'static AngularVelocity>,
     Option<&'static ComputedCenterOfMass>,
@@ -384,16 +383,12 @@ type RootBody = (
 
 /// Sets the `GlobalTransform` of each root collider entity from avian's `Position` and
 /// `Rotation` (its scale kept), so the hands see avian's bodies where its last step left them
-/// — a dynamic body moved on by its velocities to the hands' step time. The hands step
+/// — moved on by their velocities to the hands' step time. The hands step
 /// between avian's steps (100 Hz against 64 Hz), and a body read as avian left it is up to
 /// one avian step old: a cube carried at 0.1 m/s was met up to 1.6 mm behind where it was,
 /// a jolt at each step against a pinch's 0.2 mm squeeze; held by position, the pinch's
-/// digits fed it back until the cube was thrown (eighteenth session).
-///
-/// Kinematic bodies are read as avian left them: seen at its exact time, the kinematic
-/// plate that squeezes the soft ball of `tests/avian.rs` took the ball's top nodes with it
-/// as it rose (their contact forces read zero, so no release rule let them go; noticed,
-/// not fixed).
+/// digits fed it back until the cube was thrown (eighteenth session). A body moved by its
+/// `Transform` rather than its velocity is seen where avian put it.
 pub(crate) fn bodies_to_global_transforms(
     time: Res<Time>,
     clock: Option<Res<Time<HandClock>>>,
@@ -412,10 +407,10 @@ pub(crate) fn bodies_to_global_transforms(
         }
         _ => 0.0,
     };
-    for (position, rotation, kind, linear, angular, centre, mut global) in &mut bodies {
+    for (position, rotation, linear, angular, centre, mut global) in &mut bodies {
         let (scale, _, _) = global.to_scale_rotation_translation();
         let (mut translation, mut turned) = (position.0, rotation.0);
-        if ahead > 0.0 && kind.is_some_and(RigidBody::is_dynamic) {
+        if ahead > 0.0 {
             let v = linear.map_or(Vec3::ZERO, |v| v.0);
             let w = angular.map_or(Vec3::ZERO, |w| w.0);
             // The body turns about its centre of mass, which moves at `v`.
@@ -444,7 +439,7 @@ pub(crate) fn bodies_to_global_transforms(
 pub(crate) fn bodies_back_to_avian_poses(
     mut bodies: Query<RootBody, (With<FromAvianCollider>, Without<ChildOf>)>,
 ) {
-    for (position, rotation, _, _, _, _, mut global) in &mut bodies {
+    for (position, rotation, _, _, _, mut global) in &mut bodies {
         let (scale, _, _) = global.to_scale_rotation_translation();
         let exact = GlobalTransform::from(
             Transform::from_translation(position.0)

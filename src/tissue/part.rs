@@ -48,6 +48,9 @@ pub struct TissuePart {
     pub(crate) node_stiffness: Vec<f64>,
     /// Each node's damping (N·s/m): the sum of its springs' damping coefficients.
     pub(crate) node_damping: Vec<f64>,
+    /// Per node, whether the active set of its last integration freed its contact (it
+    /// pulled): the solve without it reads its force as zero, which says nothing of it.
+    pub(crate) freed: Vec<bool>,
 }
 
 /// The sum over the springs at each node of `mesh` of `value`.
@@ -78,6 +81,7 @@ impl TissuePart {
             dent: 0.0,
             pushed: 0.0,
             hold_forces: Vec::new(),
+            freed: Vec::new(),
             hold_forces_fresh: false,
             movable: Vec::new(),
             node_stiffness: node_sums(&mesh, |s| s.stiffness),
@@ -170,13 +174,25 @@ impl TissuePart {
     /// solve); their forces stay, so the collision lets them go too. Whether any was freed.
     pub(crate) fn release_pulling_contacts(&mut self) -> bool {
         let mut released = false;
-        for (c, f) in self.constraints.iter_mut().zip(&self.contact_forces) {
+        self.freed.resize(self.constraints.len(), false);
+        for ((c, f), freed) in self
+            .constraints
+            .iter_mut()
+            .zip(&self.contact_forces)
+            .zip(&mut self.freed)
+        {
             if c.pulls(*f) {
                 *c = NodeConstraint::Free;
+                *freed = true;
                 released = true;
             }
         }
         released
+    }
+
+    /// Whether the active set of the last integration freed node `i`'s contact.
+    pub(crate) fn was_freed(&self, i: usize) -> bool {
+        self.freed.get(i).copied().unwrap_or(false)
     }
 
     /// Resets the constraints to the attachment alone: every contact is decided afresh.

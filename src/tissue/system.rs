@@ -112,6 +112,7 @@ fn integrate(
     };
     stats.integration_substeps = stats.integration_substeps.max(steps);
     let hs = h / steps as f64;
+    part.freed.fill(false);
     for _ in 0..steps {
         // Active set: a contact whose force would pull lets go, and the substep is solved
         // again without it. Pinned contacts (no normal) keep the paper's release rule.
