@@ -433,9 +433,11 @@ pub(crate) fn bodies_to_global_transforms(
 /// Each avian step, first: every root collider's `GlobalTransform` back where avian's last
 /// step left it. [`bodies_to_global_transforms`] moves it on to the hands' step time, and
 /// avian copies a `GlobalTransform` that differs from its `Position` into it (its
-/// `transform_to_position`, which lets users place bodies by their transforms): left moved
-/// on, every body was pushed ahead by its velocity once more each step (the palm-down ball
-/// held in `tests/avian.rs` slipped 3.6 mm instead of 1.0).
+/// `transform_to_position`, which lets users place bodies by their transforms) unless its own
+/// propagation has just rewritten it from the body's `Transform`: a body would then be
+/// pushed ahead by its velocity once more. Without this, some of `tests/avian.rs`'s figures
+/// moved (the still tip pinch of the pads-face test 0.64 mm instead of 0.87, the soft ball
+/// 39.8 mm tall after release instead of 39.1) and others, the palm-down hold's, did not.
 pub(crate) fn bodies_back_to_avian_poses(
     mut bodies: Query<RootBody, (With<FromAvianCollider>, Without<ChildOf>)>,
 ) {
