@@ -408,7 +408,6 @@ pub(crate) fn bodies_to_global_transforms(
         _ => 0.0,
     };
     for (position, rotation, linear, angular, centre, mut global) in &mut bodies {
-        let (scale, _, _) = global.to_scale_rotation_translation();
         let (mut translation, mut turned) = (position.0, rotation.0);
         if ahead > 0.0 {
             let v = linear.map_or(Vec3::ZERO, |v| v.0);
@@ -419,16 +418,32 @@ pub(crate) fn bodies_to_global_transforms(
             translation += origin_velocity * ahead;
             turned = (Quat::from_scaled_axis(w * ahead) * turned).normalize();
         }
-        let fresh = GlobalTransform::from(
-            Transform::from_translation(translation)
-                .with_rotation(turned)
-                .with_scale(scale),
-        );
-        if *global != fresh && fresh.translation().is_finite() {
-            *global = fresh;
+        if translation.is_finite() && turned.is_finite() {
+            place(&mut global, translation, turned);
         }
     }
 }
+
+/// Puts `global` at `translation` and `rotation`, its scale kept; unchanged if it is there.
+fn place(global: &mut GlobalTransform, translation: Vec3, rotation: Quat) {
+    let (scale, _, _) = global.to_scale_rotation_translation();
+    let pose = GlobalTransform::from(
+        Transform::from_translation(translation)
+            .with_rotation(rotation)
+            .with_scale(scale),
+    );
+    if *global != pose {
+        *global = pose;
+    }
+}
+
+/// A root body's pose as avian left it, and the transform [`bodies_back_to_avian_poses`]
+/// writes.
+type AvianPose = (
+    &'static Position,
+    &'static Rotation,
+    &'static mut GlobalTransform,
+);
 
 /// Each avian step, first: every root collider's `GlobalTransform` back where avian's last
 /// step left it. [`bodies_to_global_transforms`] moves it on to the hands' step time, and
@@ -439,18 +454,10 @@ pub(crate) fn bodies_to_global_transforms(
 /// moved (the still tip pinch of the pads-face test 0.64 mm instead of 0.87, the soft ball
 /// 39.8 mm tall after release instead of 39.1) and others, the palm-down hold's, did not.
 pub(crate) fn bodies_back_to_avian_poses(
-    mut bodies: Query<RootBody, (With<FromAvianCollider>, Without<ChildOf>)>,
+    mut bodies: Query<AvianPose, (With<FromAvianCollider>, Without<ChildOf>)>,
 ) {
-    for (position, rotation, _, _, _, mut global) in &mut bodies {
-        let (scale, _, _) = global.to_scale_rotation_translation();
-        let exact = GlobalTransform::from(
-            Transform::from_translation(position.0)
-                .with_rotation(rotation.0)
-                .with_scale(scale),
-        );
-        if *global != exact {
-            *global = exact;
-        }
+    for (position, rotation, mut global) in &mut bodies {
+        place(&mut global, position.0, rotation.0);
     }
 }
 
