@@ -73,6 +73,17 @@ struct Times {
     hand: Vec<f64>,
     avian: Vec<f64>,
     coupling: Vec<f64>,
+    /// Per update, the tissue's nodes resting on objects and the nodes it integrated, at
+    /// the update's last hand step: what the hand's step costs follow.
+    object_contacts: Vec<f64>,
+    nodes_integrated: Vec<f64>,
+    /// Per update, the last hand step's collision substeps, CG iterations, and its
+    /// collision, object and deformation time (µs).
+    substeps: Vec<f64>,
+    iterations: Vec<f64>,
+    collision_us: Vec<f64>,
+    objects_us: Vec<f64>,
+    deformation_us: Vec<f64>,
 }
 
 fn run(scene: Scene) -> (Times, u64, usize) {
@@ -167,6 +178,20 @@ fn run(scene: Scene) -> (Times, u64, usize) {
         times.hand.push(split.hand);
         times.avian.push(split.avian);
         times.coupling.push(split.coupling);
+        let stats = app.world().get::<HandStats>(hand).unwrap();
+        times
+            .object_contacts
+            .push(stats.tissue.object_contacts as f64);
+        times
+            .nodes_integrated
+            .push(stats.tissue.nodes_integrated as f64);
+        times.substeps.push(stats.tissue.collision_substeps as f64);
+        times
+            .iterations
+            .push(stats.tissue.solver_iterations_total as f64);
+        times.collision_us.push(stats.tissue.collision_us);
+        times.objects_us.push(stats.tissue.objects_us);
+        times.deformation_us.push(stats.tissue.deformation_us);
     }
     let steps = app.world().get::<HandStats>(hand).unwrap().steps;
     (times, steps, balls)
@@ -210,5 +235,16 @@ fn main() {
                 s.mean, s.median, s.p95, s.max
             );
         }
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+        println!(
+            "    the tissue's last step in each update (means): {:.1} nodes resting on objects, {:.0} nodes integrated, {:.2} collision substeps, {:.0} CG iterations; collision {:.0} µs (of it objects {:.0}), deformation {:.0} µs",
+            mean(&times.object_contacts),
+            mean(&times.nodes_integrated),
+            mean(&times.substeps),
+            mean(&times.iterations),
+            mean(&times.collision_us),
+            mean(&times.objects_us),
+            mean(&times.deformation_us)
+        );
     }
 }
