@@ -171,7 +171,8 @@ impl TissuePart {
     }
 
     /// Frees every contact whose last force pulled (the active set of the constrained
-    /// solve); their forces stay, so the collision lets them go too. Whether any was freed.
+    /// solve) and marks it in [`freed`](Self::freed): the solve without it writes its force
+    /// as zero, so the objects' contacts read the mark to let it go. Whether any was freed.
     pub(crate) fn release_pulling_contacts(&mut self) -> bool {
         let mut released = false;
         self.freed.resize(self.constraints.len(), false);
