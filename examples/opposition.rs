@@ -3,7 +3,8 @@
 //! library lines (degrees); then the tip and lateral pinches of a 20 mm cube: the pose with
 //! the pads on the cube's faces, where the cube's centre and orientation go (hand frame: m,
 //! and a rotation vector in rad), and the tendon forces (N) that hold the pose pressing the
-//! cube with 2 N: the pose library's and the pinch scenarios' numbers.
+//! cube with 2 N: the pinch scenarios' numbers; and each pinch squeezed by 2 mm, the pose
+//! library's. The tip pinch's contacts may roll over the pulps (`PINCH_ROLL`).
 //!
 //! ```sh
 //! cargo run --example opposition
@@ -12,7 +13,8 @@
 use bevy_hand::anatomy::DofKind;
 use bevy_hand::anatomy::{Digit, HandModel};
 use bevy_hand::skeleton::{
-    AngleTable, Opposition, OppositionGoal, OppositionSite, SolverOptions, opposition_at,
+    AngleTable, Opposition, OppositionGoal, OppositionSite, PINCH_ROLL, SolverOptions,
+    opposition_at,
 };
 
 /// The cube's shift along the thumb's distal phalanx (m), clear of its IP (`tests/pinch.rs`).
@@ -35,6 +37,13 @@ fn print(model: &HandModel, label: &str, finger: Digit, found: &Opposition, gap:
         turn.x,
         turn.y,
         turn.z,
+    );
+    println!(
+        "    contacts rolled over the pulps (towards the tip, to the side): thumb {:.0}° / {:.0}°, {finger:?} {:.0}° / {:.0}°",
+        found.thumb_roll[0].to_degrees(),
+        found.thumb_roll[1].to_degrees(),
+        found.finger_roll[0].to_degrees(),
+        found.finger_roll[1].to_degrees(),
     );
     for digit in [Digit::Thumb, finger] {
         let row = &found.angles[digit.index()];
@@ -66,16 +75,18 @@ fn main() {
     };
     let cube = 0.02;
     let grip = 2.0;
-    for (label, site, prefer) in [
+    for (label, site, prefer, roll) in [
         (
             "tip pinch of a 20 mm cube",
             OppositionSite::Pad,
             index(60.0, 75.0, 35.0),
+            PINCH_ROLL,
         ),
         (
             "lateral pinch of a 20 mm cube",
             OppositionSite::RadialSide,
             index(60.0, 70.0, 30.0),
+            0.0,
         ),
     ] {
         let goal = OppositionGoal {
@@ -83,6 +94,7 @@ fn main() {
             site,
             gap: cube,
             prefer: Some(prefer),
+            roll,
         };
         if let Some(found) = opposition_at(&model, &goal) {
             print(&model, label, Digit::Index, &found, cube);
@@ -102,6 +114,20 @@ fn main() {
                     println!("        {digit:?}: {{{}}},", named.join(", "));
                 }
             }
+        }
+        // The pose library's pinch: the same cube squeezed by 2 mm.
+        let squeezed = OppositionGoal {
+            gap: cube - 2e-3,
+            ..goal
+        };
+        if let Some(found) = opposition_at(&model, &squeezed) {
+            print(
+                &model,
+                &format!("{label}, squeezed by 2 mm (the pose library's)"),
+                Digit::Index,
+                &found,
+                squeezed.gap,
+            );
         }
     }
 }

@@ -580,15 +580,14 @@ fn in_bone_frame(
 const CARRY_STEPS: u32 = 200;
 
 /// Test 3: the tip pinch of `assets/scenarios/objects/tip_pinch_cube.ron`, closed by its
-/// forces on the kinematic cube, held by position, let go and carried. Open: the generic
-/// thumb cannot make a 20 mm tip pinch (`opposition_at`, gap 20 mm: the pads miss by 2.0 mm
-/// and face 27° apart, the thumb's CMC abduction and the index's MCP flexion and abduction at
-/// their limits), and the scenario's thumb and index both press the cube's +X face (fifteenth
-/// session), so nothing opposes the index. Eighteenth session, held by position: the cube is
-/// lost, carried or in a still hand. With pads that face, the same hold
-/// carries it (below, `..._whose_pads_face_...`).
+/// forces on the kinematic cube, held by position, let go and carried. The generic thumb's
+/// pad cannot face the index's at a 20 mm gap (27° apart at best), so the pinch is planned
+/// with its contacts rolled over the pulps (`OppositionGoal::roll`, `PINCH_ROLL`), where a
+/// flat face touches a round pulp: the thumb's near its pad's centre, the index's 43° round
+/// on its radial side, facing within 1.1°. Until the nineteenth session the pads' centres were
+/// asked to face, the planner left them 27° apart, both pressed the cube's same face, and the
+/// cube was lost. Nineteenth session: 0.7 mm carried, 0.2 mm still (the control below).
 #[test]
-#[ignore = "open (issue 13): the generic thumb cannot tip-pinch a 20 mm cube (both pads press one face); carried, the cube is lost"]
 fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
     let worst = tip_pinch().carried("tip pinch", Carry::Moving);
     assert!(worst <= 2e-3, "slip {:.2} mm", worst * 1e3);
@@ -658,6 +657,7 @@ fn pinched_cubes_held_by_position_stay_put_in_a_still_hand_and_held_by_force_cre
         key_by_force(Carry::Moving) * 1e3,
         key_by_force(Carry::Still) * 1e3,
     );
+    assert!(tip <= 0.5e-3, "{:.2} mm", tip * 1e3);
     assert!(key <= 0.5e-3, "{:.2} mm", key * 1e3);
     assert!(key_by_position <= 0.5e-3, "{:.2} mm", key_by_position * 1e3);
 }
@@ -669,11 +669,12 @@ fn pinched_cubes_held_by_position_stay_put_in_a_still_hand_and_held_by_force_cre
 /// claim (the index's PIP and DIP axes lean 28°): a check that the carried tip pinch holds
 /// once the pads face. Held by force it did not (seventeenth session: 4.2 mm carried with a
 /// 2 N grip, 1.9 mm still); held by position, eighteenth session: 0.6 mm carried at 2 N, 0.7
-/// / 0.5 / 0.4 / 0.4 mm at 1 / 3 / 4 / 6 N, 0.9 mm still.
+/// / 0.5 / 0.4 / 0.4 mm at 1 / 3 / 4 / 6 N, 0.9 mm still; nineteenth (objects' turns read
+/// the short way): 0.55, 0.66 / 0.39 / 0.39 / 0.43, 0.72 mm. The generic hand's own tip
+/// pinch (test 3, above) now rolls its contacts over the pulps instead.
 #[test]
 fn a_cube_in_a_tip_pinch_by_a_hand_whose_pads_face_goes_with_the_moving_hand() {
     use bevy_hand::anatomy::JointLimits;
-    use bevy_hand::skeleton::{OppositionGoal, OppositionSite, SolverOptions, opposition_at};
     let mut model = HandModel::generic();
     let tilt = |model: &mut HandModel, digit: Digit, kind: DofKind, degrees: f32| {
         let dofs = &mut model.digits[digit.index()].dofs;
@@ -703,43 +704,7 @@ fn a_cube_in_a_tip_pinch_by_a_hand_whose_pads_face_goes_with_the_moving_hand() {
             };
         }
     }
-    let prefer = index_bent([45.0, 55.0, 20.0]);
-    let goal = OppositionGoal {
-        finger: Digit::Index,
-        site: OppositionSite::Pad,
-        gap: 0.02,
-        prefer: Some(prefer),
-    };
-    let found = opposition_at(&model, &goal).expect("the hand has a thumb");
-    println!(
-        "oblique axes: the pads 20 mm apart missed by {:.2} mm, {:.1}° from facing",
-        found.miss * 1e3,
-        found.facing.to_degrees()
-    );
-    assert!(found.facing < 10f64.to_radians());
-    // The cube between the pads, shifted clear of the thumb's IP as in the scenario.
-    let frame = found.between(&model);
-    let centre = (frame.translation + frame.rotation * bevy::math::DVec3::Y * 6e-3).as_vec3();
-    let turn = frame.rotation.to_scaled_axis().as_vec3();
-    let forces = |grip: f64, transition: f64| TendonForces {
-        target: found
-            .grip_forces(&model, grip, &SolverOptions::default())
-            .expect("grip forces")
-            .forces,
-        transition,
-        ..Default::default()
-    };
-    let gripping = |grip: f64| Pinch {
-        close: forces(0.0, 0.4),
-        grip: forces(grip, 0.3),
-        model: model.clone(),
-        place: centre.to_array(),
-        turn: turn.to_array(),
-        index_pad: 2,
-        by_position: None,
-        hold: Hold::ByPosition(PINCH_DIGITS),
-        settle: RELEASE_SETTLE,
-    };
+    let gripping = planned_tip_pinch(&model, index_bent([45.0, 55.0, 20.0]), 0.0);
     let worst = gripping(2.0).carried("tip pinch by oblique axes", Carry::Moving);
     let still = gripping(2.0).carried("tip pinch by oblique axes", Carry::Still);
     println!(
@@ -773,6 +738,78 @@ fn tip_pinch() -> Pinch {
         by_position: None,
         hold: Hold::ByPosition(PINCH_DIGITS),
         settle: RELEASE_SETTLE,
+    }
+}
+
+/// A tip pinch of a 20 mm cube planned for `model`: the thumb and index angles and the
+/// contacts on their pulps from `opposition_at` (the index near `prefer`, the contacts
+/// rolling up to `roll` rad over the pulps), the cube between the contacts and shifted 6 mm
+/// along the thumb's distal phalanx as in the scenario, and, for a grip (N), the pinch closed
+/// with no grip and then gripping, from `Opposition::grip_forces`. Prints where the pinch is.
+fn planned_tip_pinch(
+    model: &HandModel,
+    prefer: bevy_hand::skeleton::AngleTable,
+    roll: f64,
+) -> impl Fn(f64) -> Pinch + use<> {
+    use bevy_hand::skeleton::{OppositionGoal, OppositionSite, SolverOptions, opposition_at};
+    let goal = OppositionGoal {
+        finger: Digit::Index,
+        site: OppositionSite::Pad,
+        gap: 0.02,
+        prefer: Some(prefer),
+        roll,
+    };
+    let found = opposition_at(model, &goal).expect("the hand has a thumb");
+    let degrees = |digit: Digit| -> Vec<String> {
+        model
+            .digit(digit)
+            .dofs
+            .iter()
+            .map(|d| {
+                format!(
+                    "{:.0}",
+                    found.angles[digit.index()][d.kind.index()].to_degrees()
+                )
+            })
+            .collect()
+    };
+    println!(
+        "tip pinch planned: the contacts 20 mm apart missed by {:.2} mm, {:.1}° from facing, rolled over the pulps by thumb {:.0}° / {:.0}°, index {:.0}° / {:.0}°; thumb [{}]°, index [{}]°",
+        found.miss * 1e3,
+        found.facing.to_degrees(),
+        found.thumb_roll[0].to_degrees(),
+        found.thumb_roll[1].to_degrees(),
+        found.finger_roll[0].to_degrees(),
+        found.finger_roll[1].to_degrees(),
+        degrees(Digit::Thumb).join(", "),
+        degrees(Digit::Index).join(", "),
+    );
+    assert!(found.miss < 0.5e-3, "missed by {} m", found.miss);
+    assert!(found.facing < 10f64.to_radians());
+    let frame = found.between(model);
+    let centre = (frame.translation + frame.rotation * bevy::math::DVec3::Y * 6e-3).as_vec3();
+    let turn = frame.rotation.to_scaled_axis().as_vec3();
+    let model = model.clone();
+    move |grip: f64| {
+        let forces = |grip: f64, transition: f64| TendonForces {
+            target: found
+                .grip_forces(&model, grip, &SolverOptions::default())
+                .expect("grip forces")
+                .forces,
+            transition,
+            ..Default::default()
+        };
+        Pinch {
+            close: forces(0.0, 0.4),
+            grip: forces(grip, 0.3),
+            model: model.clone(),
+            place: centre.to_array(),
+            turn: turn.to_array(),
+            index_pad: 2,
+            by_position: None,
+            hold: Hold::ByPosition(PINCH_DIGITS),
+            settle: RELEASE_SETTLE,
+        }
     }
 }
 

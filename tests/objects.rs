@@ -248,3 +248,41 @@ fn a_ball_pushed_into_the_open_palm_at_half_a_metre_per_second_does_not_tunnel()
     assert!(most >= 1, "the ball reached the pad");
     assert!(deepest <= 0.05e-3, "penetration {deepest} m");
 }
+
+#[test]
+fn an_object_turned_by_a_quaternion_of_either_sign_is_stepped_alike() {
+    // A unit quaternion and its negation are one rotation, and engines hand either over
+    // (avian's body rotations do). Read as it came, a turn of 0.001 rad with the sign flipped
+    // counted as one of 2π − 0.001: the plate's far corner seemed to travel 10 cm, and the
+    // step took every collision substep it may.
+    let run = |sign: f64| {
+        let (mut sim, lowest) = index_finger();
+        let half = [0.008f32, 0.0025, 0.012];
+        let centre = DVec3::new(lowest.x, lowest.y - half[1] as f64 - 0.2e-3, lowest.z);
+        let shape = SharedShape::cuboid(half[0], half[1], half[2]);
+        let tissue = sim.tissue.as_mut().unwrap();
+        let k = tissue.add_object(ContactObject::new(shape, at(centre)).unwrap());
+        sim.step(0.01, &TissueStepOptions::default());
+        let turned = BonePose {
+            rotation: DQuat::from_rotation_x(1e-3) * sign,
+            translation: centre,
+        };
+        sim.tissue.as_mut().unwrap().move_object(k, turned).unwrap();
+        let (_, stats) = sim.step(0.01, &TissueStepOptions::default());
+        let t = sim.tissue.unwrap();
+        let positions: Vec<DVec3> = t
+            .parts
+            .iter()
+            .flat_map(|p| p.mesh.positions.clone())
+            .collect();
+        (stats.collision_substeps, positions)
+    };
+    let (plus, minus) = (run(1.0), run(-1.0));
+    println!(
+        "a 0.001 rad turn of the plate: {} collision substeps as q, {} as -q",
+        plus.0, minus.0
+    );
+    assert_eq!(plus.0, minus.0, "collision substeps");
+    assert!(plus.0 <= 2, "a 0.001 rad turn takes {} substeps", plus.0);
+    assert_eq!(plus.1, minus.1, "the tissue ends alike");
+}

@@ -8,7 +8,8 @@ use bevy_hand::anatomy::{Digit, HandModel};
 use bevy_hand::collision::ContactObject;
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{
-    AngleTable, BonePose, Opposition, OppositionGoal, OppositionSite, SolverOptions, opposition_at,
+    AngleTable, BonePose, Opposition, OppositionGoal, OppositionSite, PINCH_ROLL, SolverOptions,
+    opposition_at,
 };
 use bevy_hand::tissue::{TissueConfig, TissueStepOptions};
 use glam::DVec3;
@@ -27,7 +28,7 @@ const GRIP: f64 = 2.0;
 
 /// The pinch pose, and where the cube goes: centred between the finger's site and the
 /// thumb's pad, a face on the site (the example `opposition` prints the same numbers).
-fn posed(site: OppositionSite, prefer: [f64; 3]) -> (Opposition, BonePose) {
+fn posed(site: OppositionSite, prefer: [f64; 3], roll: f64) -> (Opposition, BonePose) {
     let mut table = AngleTable::default();
     let row = &mut table[Digit::Index.index()];
     use bevy_hand::anatomy::DofKind::*;
@@ -39,6 +40,7 @@ fn posed(site: OppositionSite, prefer: [f64; 3]) -> (Opposition, BonePose) {
         site,
         gap: POSED_GAP,
         prefer: Some(table),
+        roll,
     };
     let found = opposition_at(&HandModel::generic(), &goal).unwrap();
     let mut cube = found.between(&HandModel::generic());
@@ -152,7 +154,7 @@ fn check(label: &str, p: &Pinch) {
 fn a_tip_pinch_of_a_20_mm_cube_presses_it_between_the_pads() {
     check(
         "tip pinch",
-        &pinch(posed(OppositionSite::Pad, [60.0, 75.0, 35.0])),
+        &pinch(posed(OppositionSite::Pad, [60.0, 75.0, 35.0], PINCH_ROLL)),
     );
 }
 
@@ -160,6 +162,6 @@ fn a_tip_pinch_of_a_20_mm_cube_presses_it_between_the_pads() {
 fn a_lateral_pinch_of_a_20_mm_cube_presses_it_on_the_side_of_the_index() {
     check(
         "lateral pinch",
-        &pinch(posed(OppositionSite::RadialSide, [60.0, 70.0, 30.0])),
+        &pinch(posed(OppositionSite::RadialSide, [60.0, 70.0, 30.0], 0.0)),
     );
 }

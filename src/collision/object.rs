@@ -283,10 +283,7 @@ impl ContactObject {
 
     /// How far (m) any point of it within `reach` (m) of its origin moves over the step.
     pub(crate) fn travel(&self, reach: f64) -> f64 {
-        let angle = (self.previous.rotation.inverse() * self.pose.rotation)
-            .to_axis_angle()
-            .1
-            .abs();
+        let angle = self.previous.turn_to(&self.pose);
         let extent = self
             .local_box
             .0

@@ -44,6 +44,15 @@ impl Default for BonePose {
 }
 
 impl BonePose {
+    /// The angle (rad, in [0, π]) of the shortest turn from this pose's rotation to
+    /// `other`'s. A unit quaternion and its negation are the same rotation, and the two
+    /// poses' may come with opposite signs (an engine's body rotation does): read off the
+    /// quaternion as it is, a turn of 0.001 rad became one of 2π − 0.001.
+    pub fn turn_to(&self, other: &BonePose) -> f64 {
+        let q = self.rotation.inverse() * other.rotation;
+        2.0 * q.xyz().length().atan2(q.w.abs())
+    }
+
     /// A point given in the bone's frame (m), in the hand frame (m).
     pub fn transform_point(&self, p: DVec3) -> DVec3 {
         self.translation + self.rotation * p

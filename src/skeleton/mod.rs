@@ -26,7 +26,8 @@ pub use kinematics::{
     pose_hand, pose_hand_at, pose_of,
 };
 pub use opposition::{
-    Opposition, OppositionGoal, OppositionSite, opposition, opposition_at, pad, site, site_segment,
+    Opposition, OppositionGoal, OppositionSite, PINCH_ROLL, opposition, opposition_at, pad,
+    pulp_point, site, site_segment,
 };
 pub use poses::{NamedPose, PoseError, PoseLibrary};
 pub use presets::Preset;

@@ -3,9 +3,11 @@
 //! thumb can oppose.
 //!
 //! A small bounded Levenberg–Marquardt over the thumb's and the finger's DOFs, on numeric
-//! derivatives of the forward kinematics: six residuals (the pads' gap, and their normals
-//! facing), at most eight unknowns. Hand-written because the problem is this small and
-//! bounded; no crate we use solves box-constrained least squares.
+//! derivatives of the forward kinematics: six residuals (the contacts' gap, and their normals
+//! facing), at most eight angles, and four more unknowns when the contacts may roll over the
+//! pulps ([`OppositionGoal::roll`]: a flat face pressed on a round pulp touches it where the
+//! pulp's normal is the face's, not at the pad's centre). Hand-written because the problem is
+//! this small and bounded; no crate we use solves box-constrained least squares.
 
 use glam::{DMat3, DQuat, DVec3};
 use nalgebra::{SMatrix, SVector};
@@ -26,6 +28,10 @@ const PAD_ALONG: f64 = 0.52;
 const PAD_DEPTH: f64 = 2.1;
 /// How far to the side of the bone's axis a finger pulp's flank is, in bone radii.
 const SIDE_DEPTH: f64 = 1.35;
+/// How far palmar of the bone's axis the distal pulp's centre is, in bone radii.
+const PULP_CENTRE: f64 = 0.9;
+/// The distal pulp's half-length, in phalanx lengths.
+const PULP_HALF_LENGTH: f64 = 0.55;
 /// Weight of the pads' facing (m per unit of |n_thumb + n_finger|): a 1 rad turn away
 /// costs as much as a 5 mm gap.
 const FACING_WEIGHT: f64 = 5e-3;
@@ -45,6 +51,35 @@ pub enum OppositionSite {
 /// right-hand frame: its surface point (m) and its outward normal (unit, palmar).
 pub fn pad(model: &DigitModel, angles: &[f64; MAX_DOFS]) -> (DVec3, DVec3) {
     site(model, angles, OppositionSite::Pad)
+}
+
+/// The point of a digit's distal pulp (m, right-hand frame) whose outward normal leans from
+/// the pad's by `roll` (rad): `roll[0]` towards the fingertip (negative towards the DIP),
+/// `roll[1]` towards the bone's +Z side (ulnar on a right finger); and that normal (unit). The
+/// pulp is the tissue's ellipsoid (`tissue` shapes): centre 0.52 of the phalanx's length out
+/// and 0.9 radii palmar, half-axes 0.55 lengths, 1.2 and 1.35 radii. A flat face pressed on a
+/// round pulp touches it where the pulp's normal is the face's: this is that point. With
+/// `roll` zero it is [`pad`].
+pub fn pulp_point(model: &DigitModel, angles: &[f64; MAX_DOFS], roll: [f64; 2]) -> (DVec3, DVec3) {
+    let k = digit_kinematics(model, angles);
+    let s = site_segment(model, OppositionSite::Pad);
+    let (bone, seg) = (k.bones[1 + s], &model.phalanges[s]);
+    let (local, normal) = pulp_local(seg.length, seg.radius, roll);
+    (bone.transform_point(local), bone.rotation * normal)
+}
+
+/// [`pulp_point`] in the phalanx's frame.
+fn pulp_local(length: f64, radius: f64, roll: [f64; 2]) -> (DVec3, DVec3) {
+    let centre = DVec3::new(PAD_ALONG * length, -PULP_CENTRE * radius, 0.0);
+    let radii = DVec3::new(
+        PULP_HALF_LENGTH * length,
+        (PAD_DEPTH - PULP_CENTRE) * radius,
+        SIDE_DEPTH * radius,
+    );
+    let normal = DVec3::new(roll[0].tan(), -1.0, roll[1].tan()).normalize();
+    // On an ellipsoid of half-axes D the point with outward normal n is D²n / |Dn|.
+    let point = centre + radii * radii * normal / (radii * normal).length();
+    (point, normal)
 }
 
 /// The phalanx (index into [`DigitModel::phalanges`]) a site lies on: the distal one for the
@@ -91,24 +126,34 @@ pub struct Opposition {
     /// How far the thumb's pad point is from where it was asked to be: the gap asked for
     /// along the site's normal (m).
     pub miss: f64,
-    /// The thumb's pad point (m, right-hand frame).
+    /// The thumb's contact point on its pulp (m, right-hand frame): the pad's centre unless
+    /// the contacts roll.
     pub thumb_point: DVec3,
-    /// The finger's site point (m, right-hand frame).
+    /// The finger's site point (m, right-hand frame), rolled over its pulp as the thumb's.
     pub finger_point: DVec3,
-    /// The finger site's outward normal (unit, right-hand frame).
+    /// The finger site's outward normal there (unit, right-hand frame).
     pub finger_normal: DVec3,
-    /// The thumb pad's outward normal (unit, right-hand frame).
+    /// The thumb pulp's outward normal at its contact (unit, right-hand frame).
     pub thumb_normal: DVec3,
     /// The finger opposed.
     pub finger: Digit,
     /// Where on it.
     pub site: OppositionSite,
-    /// Angle between the thumb pad's normal and the reverse of the finger pad's (rad): 0 when
-    /// the pads face squarely.
+    /// Angle between the thumb contact's normal and the reverse of the finger's (rad): 0 when
+    /// they face squarely.
     pub facing: f64,
+    /// Where on its pulp the thumb's contact is: [`pulp_point`]'s roll (rad), zero at the
+    /// pad's centre.
+    pub thumb_roll: [f64; 2],
+    /// The same for the finger's contact (zero for a site other than the pad).
+    pub finger_roll: [f64; 2],
 }
 
-const N: usize = 2 * MAX_DOFS;
+/// The unknowns: the thumb's angles, the finger's, then the thumb's and the finger's rolls
+/// over their pulps ([`pulp_point`]).
+const N: usize = 2 * MAX_DOFS + 4;
+/// Where the thumb's two roll angles start among the unknowns; the finger's follow.
+const ROLLS: usize = 2 * MAX_DOFS;
 type Vars = SVector<f64, N>;
 type Residual = SVector<f64, { 6 + N }>;
 
@@ -133,6 +178,12 @@ pub struct OppositionGoal {
     /// unknowns for six conditions, and this picks, say, a pinch with the index half bent
     /// rather than curled into the palm. `None` keeps no preference.
     pub prefer: Option<AngleTable>,
+    /// How far (rad) the contacts may roll over the distal pulps from the pads' centres,
+    /// towards the tip or the DIP and to either side, each of the two angles of
+    /// [`pulp_point`] within ±this: a pinched face touches a round pulp where the pulp's
+    /// normal is its own, which need not be the pad's centre. 0 keeps both contacts on the
+    /// pads' centres. Only a [`OppositionSite::Pad`] site rolls; the thumb's pad always may.
+    pub roll: f64,
 }
 
 impl OppositionGoal {
@@ -143,9 +194,17 @@ impl OppositionGoal {
             site: OppositionSite::Pad,
             gap: 0.0,
             prefer: None,
+            roll: 0.0,
         }
     }
 }
+
+/// How far a pinch's contacts may roll over the distal pulps (rad, 50°), for
+/// [`OppositionGoal::roll`]: over the pulp's palmar half, short of its flanks and its end,
+/// where the pulp is thin over the bone. The generic hand's tip pinch of a 20 mm cube needs
+/// it: its pads' centres cannot face at that gap (27° apart at best), while the index's pulp
+/// 43° round on its radial side and the thumb's near its centre do.
+pub const PINCH_ROLL: f64 = 0.87;
 
 /// Weight of the preferred pose (m per rad).
 const PREFER_WEIGHT: f64 = 1e-3;
@@ -159,10 +218,13 @@ pub fn opposition_at(model: &HandModel, goal: &OppositionGoal) -> Option<Opposit
         site: at,
         gap,
         prefer,
+        roll,
     } = *goal;
-    if !(gap.is_finite() && gap >= 0.0) {
+    if !(gap.is_finite() && gap >= 0.0 && roll.is_finite() && roll >= 0.0) {
         return None;
     }
+    // Within a right angle: the contact stays on the pulp's palmar half.
+    let roll = roll.min(1.4);
     let thumb = model.digits.iter().find(|d| d.digit == Digit::Thumb)?;
     let other = model.digits.iter().find(|d| d.digit == finger)?;
     if finger == Digit::Thumb {
@@ -180,6 +242,13 @@ pub fn opposition_at(model: &HandModel, goal: &OppositionGoal) -> Option<Opposit
     for (j, d) in other.dofs.iter().take(nf).enumerate() {
         (lo[MAX_DOFS + j], hi[MAX_DOFS + j]) = (d.limits.min, d.limits.max);
     }
+    let finger_rolls = if at == OppositionSite::Pad { roll } else { 0.0 };
+    for (j, r) in [roll, roll, finger_rolls, finger_rolls]
+        .into_iter()
+        .enumerate()
+    {
+        (lo[ROLLS + j], hi[ROLLS + j]) = (-r, r);
+    }
     let mut preferred = Vars::zeros();
     let weight = if prefer.is_some() { PREFER_WEIGHT } else { 0.0 };
     if let Some(table) = &prefer {
@@ -190,10 +259,19 @@ pub fn opposition_at(model: &HandModel, goal: &OppositionGoal) -> Option<Opposit
             preferred[MAX_DOFS + j] = table[finger.index()][d.kind.index()];
         }
     }
-    let residual = |x: &Vars| -> Residual {
+    // The two contacts at the unknowns `x`: each digit's point and normal.
+    let contacts = |x: &Vars| {
         let split = |offset: usize| std::array::from_fn(|j| x[offset + j]);
-        let (pt, n_t) = pad(thumb, &split(0));
-        let (pf, n_f) = site(other, &split(MAX_DOFS), at);
+        let thumb_contact = pulp_point(thumb, &split(0), [x[ROLLS], x[ROLLS + 1]]);
+        let finger_contact = if at == OppositionSite::Pad {
+            pulp_point(other, &split(MAX_DOFS), [x[ROLLS + 2], x[ROLLS + 3]])
+        } else {
+            site(other, &split(MAX_DOFS), at)
+        };
+        (thumb_contact, finger_contact)
+    };
+    let residual = |x: &Vars| -> Residual {
+        let ((pt, n_t), (pf, n_f)) = contacts(x);
         let off = pt - (pf + n_f * gap);
         let face = (n_t + n_f) * FACING_WEIGHT;
         let mut r = Residual::zeros();
@@ -208,7 +286,14 @@ pub fn opposition_at(model: &HandModel, goal: &OppositionGoal) -> Option<Opposit
     let mut best: Option<(f64, Vars)> = None;
     // Starts: the flat hand, the middle of every range, and the thumb and finger each
     // three-quarters flexed; the best end wins.
-    let mut starts = [0.0, 0.5, 0.75].map(|s| lo + (hi - lo) * s).to_vec();
+    let mut starts = [0.0, 0.5, 0.75]
+        .map(|s| {
+            let mut x = lo + (hi - lo) * s;
+            // Every start has the contacts on the pads' centres.
+            x.fixed_rows_mut::<4>(ROLLS).fill(0.0);
+            x
+        })
+        .to_vec();
     if prefer.is_some() {
         starts.push(preferred);
     }
@@ -227,10 +312,10 @@ pub fn opposition_at(model: &HandModel, goal: &OppositionGoal) -> Option<Opposit
     for (j, d) in other.dofs.iter().take(nf).enumerate() {
         angles[finger.index()][d.kind.index()] = x[MAX_DOFS + j];
     }
-    let split = |offset: usize| std::array::from_fn(|j| x[offset + j]);
-    let (pt, n_t) = pad(thumb, &split(0));
-    let (pf, n_f) = site(other, &split(MAX_DOFS), at);
+    let ((pt, n_t), (pf, n_f)) = contacts(&x);
     Some(Opposition {
+        thumb_roll: [x[ROLLS], x[ROLLS + 1]],
+        finger_roll: [x[ROLLS + 2], x[ROLLS + 3]],
         angles,
         gap: pt.distance(pf),
         miss: pt.distance(pf + n_f * gap),

@@ -504,7 +504,7 @@ impl TissueSystem {
             let (a, b) = (pose_of(previous, part.bone), pose_of(poses, part.bone));
             let layer = &surface.layer;
             let reach = layer.bounds.0.length().max(layer.bounds.1.length());
-            let angle = (a.rotation.inverse() * b.rotation).to_axis_angle().1.abs();
+            let angle = a.turn_to(&b);
             let rigid = (b.translation - a.translation).length() + angle * reach;
             let deform = if part.sleeping {
                 0.0

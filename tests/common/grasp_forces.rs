@@ -41,21 +41,29 @@ fn thumb_and_index(thumb: [f64; 4], [inl, fdp, fds]: [f64; 3], transition: f64) 
 }
 
 /// The tip pinch of `assets/scenarios/objects/tip_pinch_cube.ron` (`cargo run --example
-/// opposition`'s): the forces that close the thumb and index pads onto a 20 mm cube with no
-/// grip, over 0.4 s.
+/// opposition`'s, its contacts rolled over the pulps by up to `PINCH_ROLL`): the forces that
+/// close the thumb and index pulps onto a 20 mm cube with no grip, over 0.4 s.
 pub fn tip_pinch_close() -> TendonForces {
-    thumb_and_index([28.090, 29.462, 11.070, 10.554], [2.793, 5.585, 0.620], 0.4)
+    thumb_and_index_all(
+        [7.081, 10.901, 0.0, 5.033],
+        [7.941, 0.0, 2.793, 6.332, 1.218],
+        0.4,
+    )
 }
 
 /// The same pinch pressing the cube with 2 N per digit, over 0.3 s.
 pub fn tip_pinch_grip() -> TendonForces {
-    thumb_and_index([52.237, 53.878, 13.832, 24.778], [2.793, 8.116, 0.550], 0.3)
+    thumb_and_index_all(
+        [30.113, 34.596, 0.0, 22.232],
+        [1.753, 0.0, 0.0, 4.158, 4.647],
+        0.3,
+    )
 }
 
 /// Where the tip pinch holds its cube in the hand frame: centre (m) and rotation (the
 /// scenario's rotation vector, rad).
 pub const TIP_PINCH_CUBE: ([f32; 3], [f32; 3]) =
-    ([0.0957, -0.0310, -0.0162], [1.8509, 0.4495, -0.3731]);
+    ([0.1196, -0.0511, -0.0347], [1.3498, 1.6016, -1.8763]);
 
 /// Thumb (FPL, EPL, EPB, OP) and index (EXT, INL, INR, FDP, FDS) forces (N), over
 /// `transition` (s).
@@ -123,6 +131,7 @@ pub fn lateral_pinch_targets() -> JointTargets {
         site: OppositionSite::RadialSide,
         gap: 0.02,
         prefer: Some(prefer),
+        roll: 0.0,
     };
     let found = opposition_at(&model, &goal).expect("the generic hand has a thumb");
     let mut angles = TargetAngles::default();
