@@ -23,8 +23,8 @@
 //! turn the palm down and back up over 2 s, `X` clear. The pinches and `--hold` close by
 //! force and, as the cube or ball is let go, hold the digits at the angles reached
 //! (`JointTargets::holding`), as `tests/avian.rs` does: held by force alone, a grasp creeps.
-//! The tip pinch is no pinch in the generic hand (its pads press one face of the cube) and
-//! loses the cube; the key pinch holds it.
+//! The tip pinch's contacts roll over the pulps (`skeleton::PINCH_ROLL`): the generic thumb's
+//! pad cannot face the index's at 20 mm, the index pulp's radial flank can.
 //! The panel's tendon sliders and presets work as in the `hand` viewer. Every avian collider
 //! is an object for the hand's tissue with no component of ours; the bones are kinematic
 //! capsules for avian (`bevy_hand::plugin::avian`).

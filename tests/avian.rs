@@ -623,9 +623,10 @@ fn a_cube_in_a_lateral_pinch_closed_by_position_goes_with_the_moving_hand() {
 /// The controls for the carried pinches: each held by position in a hand that stays still
 /// (what the pinch does with nothing moving it), and the key pinches held by force, carried
 /// and still (what the hold adds). Eighteenth session, worst slip on the pads: still and held
-/// by position, the tip pinch (no pinch: above) lost, key 0.1 mm, key closed by position
+/// by position, the tip pinch (no pinch then: above) lost, key 0.1 mm, key closed by position
 /// 0.06 mm; held by force, the key pinch closed by position 2.3 mm carried and 0.6 mm still,
-/// and closed by force 9.0 and 8.0 mm.
+/// and closed by force 9.0 and 8.0 mm. Nineteenth, the tip pinch's contacts rolled: tip
+/// 0.02 mm still; the key pinch closed by position and held by force 2.85 and 0.70 mm.
 #[test]
 fn pinched_cubes_held_by_position_stay_put_in_a_still_hand_and_held_by_force_creep() {
     let tip = tip_pinch().carried("tip pinch", Carry::Still);

@@ -14,6 +14,17 @@ use super::bone_obstacles::BONE_OBJECT;
 use super::constraint::NodeConstraint;
 use super::system::TissueSystem;
 
+/// A scene object as one substep of `touch_objects` sees it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ObjectAt {
+    /// Its pose at the substep (hand frame).
+    at: BonePose,
+    /// Its pose where the next integration ends (hand frame).
+    ahead: BonePose,
+    /// Its box over the whole step (m, hand frame).
+    swept: (DVec3, DVec3),
+}
+
 /// Marks a node resting on no object.
 const NO_OBJECT: u32 = u32::MAX;
 
@@ -143,26 +154,40 @@ impl TissueSystem {
             bones,
             ..
         } = &mut self.collision;
+        // The objects' poses once per substep: a slerp per node and object cost more than
+        // the nodes' own tests.
+        let seen = &mut self.object_poses;
+        seen.clear();
+        seen.extend(objects.iter().map(|o| {
+            let at = o.pose_at(t);
+            ObjectAt {
+                at,
+                ahead: hold.map_or(at, |(t_end, _)| o.pose_at(t_end)),
+                swept: o.swept_box(),
+            }
+        }));
         for (surface, part) in surfaces.iter_mut().zip(&mut self.parts) {
             if objects.is_empty() && !part.free {
                 // Only free bodies meet the bones.
                 continue;
             }
             let pose = surface.pose(poses);
+            // The box of this part's surface nodes, grown by the contact margin: what an
+            // object or a bone must meet for any of them to touch it.
+            let grow = DVec3::splat(CONTACT_MARGIN);
+            let surface_nodes = part.mesh.surface_count.min(part.mesh.positions.len());
+            let (lo, hi) = part.mesh.positions[..surface_nodes]
+                .iter()
+                .map(|&p| pose.translation + pose.rotation * p)
+                .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), w| {
+                    (lo.min(w), hi.max(w))
+                });
+            let own_box = (lo - grow, hi + grow);
             // Free bodies also rest on the bones (`bone_obstacles`): those whose swept box
             // meets the body's, found once per part (a bit each; past 64 bones, all).
             let near_bones: u64 = if part.free && !bones.is_empty() {
-                let grow = DVec3::splat(CONTACT_MARGIN);
-                let surface_nodes = part.mesh.surface_count.min(part.mesh.positions.len());
-                let (lo, hi) = part.mesh.positions[..surface_nodes]
-                    .iter()
-                    .map(|&p| pose.translation + pose.rotation * p)
-                    .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), w| {
-                        (lo.min(w), hi.max(w))
-                    });
-                let body = (lo - grow, hi + grow);
                 bones.iter().enumerate().fold(0, |mask, (j, (_, o))| {
-                    if j >= 64 || overlap(o.swept_box(), body) {
+                    if j >= 64 || overlap(o.swept_box(), own_box) {
                         mask | 1u64.checked_shl(j as u32).unwrap_or(u64::MAX)
                     } else {
                         mask
@@ -197,9 +222,15 @@ impl TissueSystem {
                         continue;
                     }
                     let resting = on as usize == k;
-                    let at = object.pose_at(t);
+                    let (at, ahead) = match seen.get(k) {
+                        Some(o) if !resting && !overlap(o.swept, own_box) => continue,
+                        Some(o) => (o.at, o.ahead),
+                        None => {
+                            let at = object.pose_at(t);
+                            (at, hold.map_or(at, |(t_end, _)| object.pose_at(t_end)))
+                        }
+                    };
                     let back = at.rotation.inverse();
-                    let ahead = hold.map_or(at, |(t_end, _)| object.pose_at(t_end));
                     // Where a point of the object (object frame) will be, in the bone frame.
                     let ahead_local = |q: DVec3| {
                         inverse * (ahead.translation + ahead.rotation * q - pose.translation)

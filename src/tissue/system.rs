@@ -16,6 +16,7 @@ use super::config::{
 use super::constraint::NodeConstraint;
 use super::integrate::{Integrator, IntegratorWorkspace, substep};
 use super::mesh::TissueMesh;
+use super::objects::ObjectAt;
 use super::part::TissuePart;
 use super::shapes::tissue_shapes;
 use super::springs::{spring_forces, stiffest_mode};
@@ -58,6 +59,9 @@ pub struct TissueSystem {
     scratch: DeformScratch,
     /// Bone poses of the current collision substep, reused.
     interpolated: Vec<BonePose>,
+    /// Each scene object's pose at the substep and at the hold's end, and its swept box:
+    /// taken once per substep, not once per node (`touch_objects`).
+    pub(crate) object_poses: Vec<ObjectAt>,
     /// Bone poses at the sweep's sample times, reused.
     sweep_samples: Vec<Vec<BonePose>>,
     /// Per part, how far its nodes may deform this step (m), for the sweep.
@@ -182,6 +186,7 @@ impl TissueSystem {
             parents: layout.iter().map(|id| parent_index(layout, *id)).collect(),
             scratch: DeformScratch::default(),
             interpolated: Vec::new(),
+            object_poses: Vec::new(),
             sweep_samples: Vec::new(),
             margins: Vec::new(),
             last_penetration: 0.0,
