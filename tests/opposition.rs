@@ -96,6 +96,13 @@ fn a_bad_gap_or_grip_is_refused_naming_it() {
         };
         assert!(opposition_at(&model, &goal).is_none(), "gap {gap}");
     }
+    for roll in [-0.1, f64::NAN, f64::INFINITY] {
+        let goal = OppositionGoal {
+            roll,
+            ..OppositionGoal::pad(Digit::Index)
+        };
+        assert!(opposition_at(&model, &goal).is_none(), "roll {roll}");
+    }
     assert!(
         opposition(&model, Digit::Thumb).is_none(),
         "the thumb opposes no thumb"
@@ -228,4 +235,64 @@ fn a_lateral_grip_asks_nothing_of_the_flexions_beyond_the_push() {
     // the middle phalanx lies nearly along the abduction axis (dorsal–palmar), and the rest of
     // the push twists the finger about its own length, which no DOF has.
     assert!((abd2 - abd0).abs() > 1e-3, "the MCP abduction carries some");
+}
+
+#[test]
+fn a_20_mm_tip_pinch_faces_once_its_contacts_roll_over_the_pulps() {
+    // The generic pads' centres cannot face 20 mm apart; contacts free to roll over the round
+    // pulps can, each on its pulp's surface with the pulp's own normal there.
+    use bevy_hand::skeleton::{OppositionGoal, PINCH_ROLL, digit_kinematics, opposition_at};
+    let model = HandModel::generic();
+    let goal = |roll| OppositionGoal {
+        gap: 0.02,
+        roll,
+        ..OppositionGoal::pad(Digit::Index)
+    };
+    let centred = opposition_at(&model, &goal(0.0)).unwrap();
+    let rolled = opposition_at(&model, &goal(PINCH_ROLL)).unwrap();
+    println!(
+        "20 mm tip pinch: pads' centres {:.1}° from facing, missed by {:.2} mm; rolled {:.1}°, {:.2} mm (thumb {:.0}° / {:.0}°, index {:.0}° / {:.0}°)",
+        centred.facing.to_degrees(),
+        centred.miss * 1e3,
+        rolled.facing.to_degrees(),
+        rolled.miss * 1e3,
+        rolled.thumb_roll[0].to_degrees(),
+        rolled.thumb_roll[1].to_degrees(),
+        rolled.finger_roll[0].to_degrees(),
+        rolled.finger_roll[1].to_degrees(),
+    );
+    assert!(
+        centred.facing > 15f64.to_radians(),
+        "the control: the centres do not face"
+    );
+    assert!(rolled.facing < 3f64.to_radians());
+    assert!(rolled.miss < 0.1e-3);
+    for r in rolled.thumb_roll.iter().chain(&rolled.finger_roll) {
+        assert!(r.abs() <= PINCH_ROLL + 1e-9, "roll {r} past its bound");
+    }
+    // Each contact is on its distal pulp's ellipsoid (the tissue's shape: centre 0.52 of the
+    // phalanx out and 0.9 radii palmar, half-axes 0.55 lengths, 1.2 and 1.35 radii), with the
+    // ellipsoid's own normal there.
+    for (digit, point, normal) in [
+        (Digit::Thumb, rolled.thumb_point, rolled.thumb_normal),
+        (Digit::Index, rolled.finger_point, rolled.finger_normal),
+    ] {
+        let d = model.digit(digit);
+        let k = digit_kinematics(d, &digit_angles(d, &rolled.angles));
+        let s = d.phalanges.len() - 1;
+        let (bone, seg) = (k.bones[1 + s], &d.phalanges[s]);
+        let inverse = bone.rotation.inverse();
+        let q = inverse * (point - bone.translation)
+            - glam::DVec3::new(0.52 * seg.length, -0.9 * seg.radius, 0.0);
+        let radii = glam::DVec3::new(0.55 * seg.length, 1.2 * seg.radius, 1.35 * seg.radius);
+        let on = (q / radii).length();
+        let gradient = (q / (radii * radii)).normalize();
+        println!(
+            "{digit:?}: on the pulp's ellipsoid to {:.1e}, normal {:.2}° off its own",
+            on - 1.0,
+            gradient.angle_between(inverse * normal).to_degrees()
+        );
+        assert!((on - 1.0).abs() < 1e-9);
+        assert!(gradient.angle_between(inverse * normal) < 1e-6);
+    }
 }

@@ -182,7 +182,8 @@ pub struct OppositionGoal {
     /// towards the tip or the DIP and to either side, each of the two angles of
     /// [`pulp_point`] within ±this: a pinched face touches a round pulp where the pulp's
     /// normal is its own, which need not be the pad's centre. 0 keeps both contacts on the
-    /// pads' centres. Only a [`OppositionSite::Pad`] site rolls; the thumb's pad always may.
+    /// pads' centres; more than 1.4 rad (80°) counts as 1.4. Only a [`OppositionSite::Pad`]
+    /// site rolls; the thumb's pad always may. A negative or non-finite roll finds nothing.
     pub roll: f64,
 }
 
