@@ -154,11 +154,11 @@ impl TissueSystem {
             bones,
             ..
         } = &mut self.collision;
-        // The objects' poses once per substep: a slerp per node and object cost more than
-        // the nodes' own tests.
+        // The objects' poses once per substep, the scene's then the bones' obstacles: a
+        // slerp per node and object cost more than the nodes' own tests.
         let seen = &mut self.object_poses;
         seen.clear();
-        seen.extend(objects.iter().map(|o| {
+        seen.extend(objects.iter().chain(bones.iter().map(|(_, o)| o)).map(|o| {
             let at = o.pose_at(t);
             ObjectAt {
                 at,
@@ -222,14 +222,14 @@ impl TissueSystem {
                         continue;
                     }
                     let resting = on as usize == k;
-                    let (at, ahead) = match seen.get(k) {
-                        Some(o) if !resting && !overlap(o.swept, own_box) => continue,
-                        Some(o) => (o.at, o.ahead),
-                        None => {
-                            let at = object.pose_at(t);
-                            (at, hold.map_or(at, |(t_end, _)| object.pose_at(t_end)))
-                        }
+                    let slot = match k.checked_sub(BONE_OBJECT as usize) {
+                        Some(j) => objects.len() + j,
+                        None => k,
                     };
+                    let ObjectAt { at, ahead, swept } = seen[slot];
+                    if !resting && !overlap(swept, own_box) {
+                        continue;
+                    }
                     let back = at.rotation.inverse();
                     // Where a point of the object (object frame) will be, in the bone frame.
                     let ahead_local = |q: DVec3| {
