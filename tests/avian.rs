@@ -671,8 +671,10 @@ fn pinched_cubes_held_by_position_stay_put_in_a_still_hand_and_held_by_force_cre
 /// once the pads face. Held by force it did not (seventeenth session: 4.2 mm carried with a
 /// 2 N grip, 1.9 mm still); held by position, eighteenth session: 0.6 mm carried at 2 N, 0.7
 /// / 0.5 / 0.4 / 0.4 mm at 1 / 3 / 4 / 6 N, 0.9 mm still; nineteenth (objects' turns read
-/// the short way): 0.55, 0.66 / 0.39 / 0.39 / 0.43, 0.72 mm. The generic hand's own tip
-/// pinch (test 3, above) now rolls its contacts over the pulps instead.
+/// the short way): 0.55, 0.66 / 0.39 / 0.39 / 0.43, 0.72 mm, and after a one-ulp change of
+/// the planner's pulp height 0.47, 0.64 / 0.37 / 0.71 / 0.34, 0.71 mm: these slips move by
+/// up to 0.3 mm with the last bit of the pose. The generic hand's own tip pinch (test 3,
+/// above) now rolls its contacts over the pulps instead.
 #[test]
 fn a_cube_in_a_tip_pinch_by_a_hand_whose_pads_face_goes_with_the_moving_hand() {
     use bevy_hand::anatomy::JointLimits;

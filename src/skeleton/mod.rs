@@ -29,6 +29,9 @@ pub use opposition::{
     Opposition, OppositionGoal, OppositionSite, PINCH_ROLL, opposition, opposition_at, pad,
     pulp_point, site, site_segment,
 };
+pub(crate) use opposition::{
+    PAD_ALONG, PULP_CENTRE, PULP_HALF_HEIGHT, PULP_HALF_LENGTH, SIDE_DEPTH,
+};
 pub use poses::{NamedPose, PoseError, PoseLibrary};
 pub use presets::Preset;
 pub use tables::{AngleTable, ForceError, ForceTable, lerp_forces, validate_forces};

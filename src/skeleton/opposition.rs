@@ -20,18 +20,22 @@ use super::inverse::{TargetAngles, TargetError, TargetForces, forces_for_targets
 use super::kinematics::{BonePose, MAX_DOFS, digit_angles, digit_kinematics};
 use super::tables::AngleTable;
 
-/// Where the pad sits on the distal phalanx, as a fraction of its length from its base: the
-/// distal pulp's centre (`tissue` shapes).
-const PAD_ALONG: f64 = 0.52;
-/// How far below the bone's axis the pad's surface is, in bone radii: the distal pulp's
-/// palmar surface (its centre 0.9 radii down, its half-height 1.2 radii).
-const PAD_DEPTH: f64 = 2.1;
-/// How far to the side of the bone's axis a finger pulp's flank is, in bone radii.
-const SIDE_DEPTH: f64 = 1.35;
-/// How far palmar of the bone's axis the distal pulp's centre is, in bone radii.
-const PULP_CENTRE: f64 = 0.9;
+// The pulps' ellipsoids, in their phalanx's length and radius: the tissue's shapes
+// (`tissue::shapes`) are built from these, so a pad here is where the tissue's is.
+/// Where the distal pulp's centre, and so the pad, sits along its phalanx, as a fraction of
+/// its length from its base.
+pub(crate) const PAD_ALONG: f64 = 0.52;
+/// How far palmar of the bone's axis a pulp's centre is, in bone radii.
+pub(crate) const PULP_CENTRE: f64 = 0.9;
+/// A pulp's palmar half-height, in bone radii.
+pub(crate) const PULP_HALF_HEIGHT: f64 = 1.2;
+/// A pulp's half-width: how far to the side of the bone's axis its flank is, in bone radii.
+pub(crate) const SIDE_DEPTH: f64 = 1.35;
 /// The distal pulp's half-length, in phalanx lengths.
-const PULP_HALF_LENGTH: f64 = 0.55;
+pub(crate) const PULP_HALF_LENGTH: f64 = 0.55;
+/// How far below the bone's axis the pad's surface is, in bone radii: the distal pulp's
+/// palmar pole.
+const PAD_DEPTH: f64 = PULP_CENTRE + PULP_HALF_HEIGHT;
 /// Weight of the pads' facing (m per unit of |n_thumb + n_finger|): a 1 rad turn away
 /// costs as much as a 5 mm gap.
 const FACING_WEIGHT: f64 = 5e-3;
@@ -73,7 +77,7 @@ fn pulp_local(length: f64, radius: f64, roll: [f64; 2]) -> (DVec3, DVec3) {
     let centre = DVec3::new(PAD_ALONG * length, -PULP_CENTRE * radius, 0.0);
     let radii = DVec3::new(
         PULP_HALF_LENGTH * length,
-        (PAD_DEPTH - PULP_CENTRE) * radius,
+        PULP_HALF_HEIGHT * radius,
         SIDE_DEPTH * radius,
     );
     let normal = DVec3::new(roll[0].tan(), -1.0, roll[1].tan()).normalize();
@@ -107,7 +111,7 @@ pub fn site(model: &DigitModel, angles: &[f64; MAX_DOFS], site: OppositionSite) 
         OppositionSite::RadialSide => (
             DVec3::new(
                 0.5 * seg.length,
-                -0.9 * seg.radius,
+                -PULP_CENTRE * seg.radius,
                 -SIDE_DEPTH * seg.radius,
             ),
             DVec3::NEG_Z,

@@ -6,13 +6,17 @@ use glam::DVec3;
 use super::TissueConfig;
 use super::mesh::EllipsoidSpec;
 use crate::anatomy::HandModel;
-use crate::skeleton::BoneId;
+use crate::skeleton::{
+    BoneId, PAD_ALONG, PULP_CENTRE, PULP_HALF_HEIGHT, PULP_HALF_LENGTH, SIDE_DEPTH,
+};
 
 fn pulp_spec(length: f64, radius: f64, distal: bool, level: usize) -> EllipsoidSpec {
-    let half = if distal { 0.55 } else { 0.48 } * length;
+    // The distal pulp is the one the pinch planner's pads are on (`skeleton::opposition`).
+    let half = if distal { PULP_HALF_LENGTH } else { 0.48 } * length;
+    let along = if distal { PAD_ALONG } else { 0.5 };
     EllipsoidSpec {
-        centre: DVec3::new(if distal { 0.52 } else { 0.5 } * length, -0.9 * radius, 0.0),
-        radii: DVec3::new(half, 1.2 * radius, 1.35 * radius),
+        centre: DVec3::new(along * length, -PULP_CENTRE * radius, 0.0),
+        radii: DVec3::new(half, PULP_HALF_HEIGHT * radius, SIDE_DEPTH * radius),
         rings: 3 * level,
         segments: 6 * level,
         attach_above_y: -0.5 * radius,
