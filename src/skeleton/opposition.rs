@@ -33,9 +33,6 @@ pub(crate) const PULP_HALF_HEIGHT: f64 = 1.2;
 pub(crate) const SIDE_DEPTH: f64 = 1.35;
 /// The distal pulp's half-length, in phalanx lengths.
 pub(crate) const PULP_HALF_LENGTH: f64 = 0.55;
-/// How far below the bone's axis the pad's surface is, in bone radii: the distal pulp's
-/// palmar pole.
-const PAD_DEPTH: f64 = PULP_CENTRE + PULP_HALF_HEIGHT;
 /// Weight of the pads' facing (m per unit of |n_thumb + n_finger|): a 1 rad turn away
 /// costs as much as a 5 mm gap.
 const FACING_WEIGHT: f64 = 5e-3;
@@ -103,10 +100,8 @@ pub fn site(model: &DigitModel, angles: &[f64; MAX_DOFS], site: OppositionSite) 
     let s = site_segment(model, site);
     let (bone, seg) = (k.bones[1 + s], &model.phalanges[s]);
     let (local, normal) = match site {
-        OppositionSite::Pad => (
-            DVec3::new(PAD_ALONG * seg.length, -PAD_DEPTH * seg.radius, 0.0),
-            DVec3::NEG_Y,
-        ),
+        // The distal pulp's palmar pole.
+        OppositionSite::Pad => pulp_local(seg.length, seg.radius, [0.0; 2]),
         // The middle pulp's radial flank: its centre 0.9 radii palmar, 1.35 radii wide.
         OppositionSite::RadialSide => (
             DVec3::new(
