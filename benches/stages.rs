@@ -54,7 +54,7 @@ fn stages(c: &mut Criterion) {
     let mut sim = held_fist(Some(&TissueConfig::default()), Some(2000));
     // The held poses, taken before the equilibrium bench overwrites them with its unloaded
     // solve (whose thumb, without the tissue's push, stands 0.35° off the held one: the
-    // tissue then timed a step with a moving bone, 126 µs, eleventh session).
+    // tissue would then time a step with a moving bone).
     let (poses, previous) = (sim.poses.clone(), sim.previous.clone());
     let forces = Preset::Fist.forces();
     group.bench_function("equilibrium + FK", |b| {

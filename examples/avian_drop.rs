@@ -2,8 +2,8 @@
 //! App, (1) without avian, (2) with avian and no bodies, (3) with avian and a 40 mm ball
 //! dropped onto the palm every 0.5 s at a seeded random place (they roll off onto a floor and
 //! stay there), (4) the same balls dropped 1 m away from the hand; and first (0) the hand
-//! alone with its `HandStep` schedule on Bevy's multi-threaded executor, as it was before the
-//! plugin made it single-threaded. Prints the wall time per App
+//! alone with its `HandStep` schedule on Bevy's multi-threaded executor (the plugin runs it
+//! single-threaded). Prints the wall time per App
 //! update (one 10 ms hand step each; avian at 64 Hz): mean, median, p95, worst, and the
 //! real-time factor; and, per update, how much of it the hand's step took (`HandStep`), how
 //! much avian's own step (`PhysicsSystems::Prepare` to `Writeback`) and how much the coupling
@@ -57,8 +57,8 @@ fn stop(part: fn(&mut Split) -> &mut f64) -> impl FnMut(ResMut<Split>) {
 
 #[derive(Clone, Copy, PartialEq)]
 enum Scene {
-    /// The hand alone with `HandStep` on Bevy's multi-threaded executor, as before the plugin
-    /// set it single-threaded: the executor's own cost, in the same run.
+    /// The hand alone with `HandStep` on Bevy's multi-threaded executor (the plugin runs it
+    /// single-threaded): the executor's own cost, in the same run.
     HandOnlyMultiThreaded,
     HandOnly,
     AvianNoBodies,

@@ -27,7 +27,7 @@
 //! pad cannot face the index's at 20 mm, the index pulp's radial flank can.
 //! The panel's tendon sliders and presets work as in the `hand` viewer. Every avian collider
 //! is an object for the hand's tissue with no component of ours; the bones are kinematic
-//! capsules for avian (`bevy_hand::plugin::avian`).
+//! capsules for avian (`bevy_hand::plugin::avian`). `--no-panel` hides the panel.
 
 use std::f32::consts::PI;
 
@@ -63,6 +63,8 @@ struct Options {
     at: f32,
     /// No gravity for the hands' free soft bodies (avian's bodies keep theirs).
     weightless: bool,
+    /// Hide the egui panel (`--no-panel`).
+    no_panel: bool,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -140,6 +142,7 @@ fn options() -> Options {
             "--key-pinch" => o.key_pinch = true,
             "--hold" => o.hold = true,
             "--weightless" => o.weightless = true,
+            "--no-panel" => o.no_panel = true,
             "--screenshot" => o.screenshot = args.next(),
             "--at" => o.at = args.next().and_then(|s| s.parse().ok()).unwrap_or(2.0),
             other => {
@@ -156,6 +159,7 @@ fn main() {
     let weightless = options.weightless;
     let mut app = App::new();
     app.insert_resource(ClearColor(Color::srgb(0.13, 0.14, 0.17)))
+        .insert_resource(bevy_hand::ui::PanelShown(!options.no_panel))
         .insert_resource(options)
         .add_plugins(DefaultPlugins.set(WindowPlugin {
             primary_window: Some(Window {

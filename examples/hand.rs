@@ -13,14 +13,18 @@
 //! `--triangles N` (skin budget, default 2000), `--skin-opacity A` (0–1), `--no-skin`,
 //! `--no-tissue`, `--no-bones`, `--object ball|cube|cylinder|plate` with `--object-at X,Y,Z`
 //! (mm, hand frame: X along the fingers, −Y palmar) and `--object-scale S`, `--no-reaction` (the
-//! contacts no longer push the joints and objects no longer stop the bones: the paper's step), `--transition S` (seconds to reach the
+//! contacts do not push the joints and objects do not stop the bones: the paper's step), `--transition S` (seconds to reach the
 //! preset's forces; 0 by default), `--septum N` (N/m per kg tying each tissue node to its bone;
 //! 1e6 by default here, 0 is the paper's tissue), `--scenario FILE` (plays a scenario file of the
 //! runner `simulate`: its keyframes at their times and its objects on their paths, with the
 //! runner's tissue (no septa), e.g. `assets/scenarios/objects/tip_pinch_cube.ron`), `--wrist
 //! F,U` (wrist flexion and ulnar deviation to hold, degrees: with `--pose` its targets, else
 //! the wrist's least-effort forces beside the preset's), `--distance M` (camera distance,
-//! 0.34 m by default).
+//! 0.34 m by default), `--no-panel` (the scene alone, the hand centred; `H` toggles the panel),
+//! `--record DIR` with `--record-frames N` (60) and `--record-every K` (2): starts at rest, and
+//! once the skin is up and `--frames` have passed, moves to the preset or pose asked for and
+//! saves every K-th of the next N×K frames as `DIR/frame_000.png`…, virtual time advancing
+//! 1/30 s a frame whatever the renderer's speed (for an animation of a grasp).
 
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
@@ -87,6 +91,13 @@ struct Options {
     wrist: Option<[f64; 2]>,
     /// Camera distance from its focus (m).
     distance: f32,
+    /// Draw the egui panel.
+    panel: bool,
+    /// A folder to save a frame sequence in.
+    record: Option<String>,
+    /// How many frames the sequence has, and every how many rendered frames one is saved.
+    record_frames: u32,
+    record_every: u32,
 }
 
 fn options() -> Options {
@@ -103,6 +114,9 @@ fn options() -> Options {
         septum: VIEWER_SEPTUM_STIFFNESS,
         reaction: true,
         distance: 0.34,
+        panel: true,
+        record_frames: 60,
+        record_every: 2,
         ..default()
     };
     let mut args = std::env::args().skip(1);
@@ -180,6 +194,14 @@ fn options() -> Options {
                 o.transition = args.next().and_then(|s| s.parse().ok()).unwrap_or(0.0)
             }
             "--scenario" => o.scenario = args.next(),
+            "--no-panel" => o.panel = false,
+            "--record" => o.record = args.next(),
+            "--record-frames" => {
+                o.record_frames = args.next().and_then(|s| s.parse().ok()).unwrap_or(60)
+            }
+            "--record-every" => {
+                o.record_every = args.next().and_then(|s| s.parse().ok()).unwrap_or(2).max(1)
+            }
             "--distance" => {
                 o.distance = args
                     .next()
@@ -233,7 +255,14 @@ fn main() {
             .add_systems(PostStartup, start_scenario)
             .add_systems(HandStep, play_scenario.before(HandSystems::Drive));
     }
+    if options.record.is_some() {
+        // A frame sequence in steady time: 1/30 s of the hands' time per rendered frame.
+        app.insert_resource(bevy::time::TimeUpdateStrategy::ManualDuration(
+            std::time::Duration::from_secs_f64(1.0 / 30.0),
+        ));
+    }
     app.insert_resource(ClearColor(Color::srgb(0.13, 0.14, 0.17)))
+        .insert_resource(bevy_hand::ui::PanelShown(options.panel))
         .insert_resource(options)
         .add_plugins(DefaultPlugins.set(WindowPlugin {
             primary_window: Some(Window {
@@ -250,7 +279,7 @@ fn main() {
             HandDebugPlugin,
         ))
         .add_systems(Startup, setup)
-        .add_systems(Update, (orbit_camera, screenshot))
+        .add_systems(Update, (orbit_camera, toggle_panel, screenshot, record))
         .run();
 }
 
@@ -298,7 +327,10 @@ fn setup(
     // world −Z. For a right hand the thumb is then on the viewer's right.
     let rotation = Quat::from_mat3(&Mat3::from_cols(Vec3::Y, Vec3::NEG_Z, Vec3::NEG_X));
     let mut forces = TendonForces::default();
-    if let Some(p) = options.preset {
+    if options.record.is_some() {
+        // The sequence starts at rest; `record` moves to the preset or pose when it starts.
+        forces.target = Preset::Rest.forces();
+    } else if let Some(p) = options.preset {
         forces.target = p.forces();
         forces.transition = options.transition.max(0.0);
     } else if options.scenario.is_none() {
@@ -348,14 +380,16 @@ fn setup(
             Transform::from_rotation(rotation),
         ))
         .id();
-    if let Some((name, targets)) = pose {
+    if let Some((name, targets)) = pose
+        && options.record.is_none()
+    {
         commands.entity(hand).insert(targets);
         poses.selected = Some(name);
     }
 
     let orbit = Orbit {
-        // Left of the hand's centre, so the hand sits right of the panel.
-        focus: Vec3::new(0.035, 0.09, 0.0),
+        // Left of the hand's centre, so the hand sits right of the panel; centred without it.
+        focus: Vec3::new(if options.panel { 0.035 } else { 0.0 }, 0.09, 0.0),
         distance: options.distance,
         yaw: options.yaw,
         pitch: options.pitch,
@@ -427,6 +461,58 @@ fn screenshot(
             .observe(save_to_disk(path.clone()));
     }
     if *frame == options.frames + 20 {
+        exit.write(AppExit::Success);
+    }
+}
+
+/// `H` shows or hides the panel.
+fn toggle_panel(keys: Res<ButtonInput<KeyCode>>, mut shown: ResMut<bevy_hand::ui::PanelShown>) {
+    if keys.just_pressed(KeyCode::KeyH) {
+        shown.0 = !shown.0;
+    }
+}
+
+/// `--record DIR`: once the skin is up and `--frames` have passed, moves the hand to the
+/// preset or pose asked for (over `--transition`) and saves every `--record-every`-th of the
+/// next frames, `--record-frames` in all; then exits.
+fn record(
+    mut commands: Commands,
+    options: Res<Options>,
+    skins: Query<(), With<Skin>>,
+    mut hands: Query<(Entity, &mut TendonForces), With<Hand>>,
+    mut frame: Local<u32>,
+    mut exit: MessageWriter<AppExit>,
+) {
+    let Some(dir) = &options.record else {
+        return;
+    };
+    if options.skin && skins.is_empty() {
+        return;
+    }
+    *frame += 1;
+    if *frame == options.frames {
+        let _ = std::fs::create_dir_all(dir);
+        for (hand, mut forces) in &mut hands {
+            if let Some((_, targets)) = &options.pose {
+                let mut targets = targets.clone();
+                targets.transition = options.transition.max(0.0);
+                commands.entity(hand).insert(targets);
+            } else if let Some(p) = options.preset {
+                *forces = TendonForces::preset(p).with_transition(options.transition.max(0.0));
+            }
+        }
+    }
+    let every = options.record_every;
+    let Some(since) = frame.checked_sub(options.frames) else {
+        return;
+    };
+    if since % every == 0 && since / every < options.record_frames {
+        let path = format!("{dir}/frame_{:03}.png", since / every);
+        commands
+            .spawn(Screenshot::primary_window())
+            .observe(save_to_disk(path));
+    }
+    if since == options.record_frames * every + 20 {
         exit.write(AppExit::Success);
     }
 }

@@ -4,7 +4,7 @@
 //! ```sh
 //! cargo run --release --example simulate -- assets/scenarios/*.ron | grep '^{' > now.jsonl
 //! cargo run --release --example suite_plot -- docs/images/suite_means.png \
-//!     "session start=docs/perf/suite_session_start.jsonl" "now=now.jsonl"
+//!     "reaction off=docs/perf/suite_reaction_off.txt" "default=now.jsonl"
 //! ```
 //!
 //! Each run is a file of the scenario runner's JSON lines, one per scenario.

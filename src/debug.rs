@@ -1,4 +1,17 @@
-//! Gizmo drawing of joints, limits and tendon torques (feature `debug`).
+//! Gizmo drawing of joints, limits and tendon torques, and of the tissue's wireframe, springs,
+//! prisms and contacts (feature `debug`): what the simulation does inside the skin.
+//!
+//! ```no_run
+//! use bevy::prelude::*;
+//! use bevy_hand::debug::{HandDebugPlugin, HandGizmos};
+//! use bevy_hand::prelude::*;
+//!
+//! App::new()
+//!     .add_plugins((DefaultPlugins, HandPlugin::default(), HandDebugPlugin))
+//!     // The tissue's edges too, besides the joints and contact forces drawn by default.
+//!     .insert_resource(HandGizmos { tissue_wireframe: true, ..default() })
+//!     .run();
+//! ```
 
 use bevy::prelude::*;
 

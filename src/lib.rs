@@ -1,20 +1,34 @@
 //! A Bevy plugin that simulates the human hand, after Sibille, Teschner, Srivastava and
 //! Latombe, *Interactive simulation of the human hand* (2002): 29 bones posed by tendon forces
-//! through a quasi-static equilibrium with exact joint limits, damped mass-spring soft tissue
-//! that deforms where it collides, and one closed skin over both. SI units throughout (m, kg,
-//! s, N, N·m, rad).
+//! or joint-angle targets through a quasi-static equilibrium with exact joint limits, damped
+//! mass-spring soft tissue that deforms where it touches, and one closed skin over both. The
+//! hand grasps rigid and soft objects and reports its forces on them. SI units throughout (m,
+//! kg, s, N, N·m, rad).
 //!
-//! ```no_run
+//! ```
 //! use bevy::prelude::*;
 //! use bevy_hand::prelude::*;
 //!
-//! App::new()
-//!     .add_plugins((MinimalPlugins, HandPlugin::default()))
-//!     .add_systems(Startup, |mut commands: Commands| {
-//!         commands.spawn((Hand::default(), HandTissue::default(), HandSkin::default()));
-//!     })
-//!     .run();
+//! let mut app = App::new();
+//! app.add_plugins((MinimalPlugins, HandPlugin::default()))
+//!     // One 10 ms hand step per update, however fast the machine.
+//!     .insert_resource(bevy::time::TimeUpdateStrategy::ManualDuration(
+//!         std::time::Duration::from_millis(10),
+//!     ));
+//! // A hand with soft tissue, holding the library's tip pinch.
+//! let pinch = JointTargets::from_pose(PoseLibrary::builtin(), "tip pinch").unwrap();
+//! let hand = app.world_mut().spawn((Hand::default(), HandTissue::default(), pinch)).id();
+//! for _ in 0..20 {
+//!     app.update();
+//! }
+//! let stats = app.world().get::<HandStats>(hand).unwrap();
+//! assert!(stats.target_residual < 0.05, "within 3° of the pose: {} rad", stats.target_residual);
 //! ```
+//!
+//! In a game, `DefaultPlugins` and the `render` feature give the hand meshes; the `viewer`
+//! feature adds gizmos and an egui panel; `avian` puts it in avian3d's scenes. The README is the
+//! user's guide; `docs/model.md` describes the model, `docs/performance.md` and
+//! `docs/accuracy.md` give the measured figures with their commands.
 //!
 //! # Map
 //!
@@ -42,6 +56,7 @@
 //! | `debug` | `HandDebugPlugin`: gizmos for joints, torques, tissue, prisms and contacts |
 //! | `egui` | `HandPanelPlugin`: tendon sliders, presets, joint angles, stage timings |
 //! | `viewer` | all of the above plus a window, keyboard and mouse (the `hand` example) |
+//! | `wayland` | a native Wayland window besides X11 |
 //! | `avian` | avian3d 0.7 in the same App: colliders are objects for the hands, bones are kinematic capsules for avian (`plugin::avian`) |
 //!
 //! # Plugins and phases
@@ -62,7 +77,7 @@
 //!
 //! Hands step in parallel on Bevy's compute pool; rest skins build on the async compute pool.
 //! `HandDebugPlugin` (feature `debug`) and `HandPanelPlugin` (feature `egui`) add the gizmos
-//! and the panel. The README has the measured speed and accuracy figures.
+//! and the panel; with the feature `avian`, `plugin::avian` couples the hands to avian3d.
 #![warn(missing_docs)]
 
 pub mod anatomy;
@@ -78,6 +93,7 @@ pub mod tissue;
 pub mod prelude {
     pub use crate::anatomy::{Digit, DofKind, HandModel, Side, TendonKind, WristDof, WristTendon};
     pub use crate::collision::Friction;
+    pub use crate::plugin::PoseLibraryAsset;
     pub use crate::plugin::{
         Bone, Hand, HandClock, HandDrive, HandInputError, HandModelAsset, HandModelHandle,
         HandObject, HandObjectLoad, HandPlugin, HandSettings, HandSkin, HandStats, HandStep,
@@ -85,7 +101,7 @@ pub mod prelude {
         ObjectContactStarted, Palm, Phalanx, Skin, SoftBall, SoftTissue, TendonForces,
         TissueContactEnded, TissueContactStarted,
     };
-    pub use crate::skeleton::Preset;
+    pub use crate::skeleton::{PoseError, PoseLibrary, Preset};
     pub use crate::skin::SkinConfig;
     pub use crate::tissue::{ContactModel, Integrator, TissueConfig};
 }
@@ -94,7 +110,9 @@ pub mod debug;
 #[cfg(feature = "egui")]
 pub mod ui;
 
-/// The README's examples, compiled and run as doctests so they stay true.
+/// The README's examples, compiled and run as doctests so they stay true. Its avian scene
+/// needs the `avian` feature, so the README is tested with it: `cargo test --features avian
+/// --doc`.
 #[doc = include_str!("../README.md")]
-#[cfg(doctest)]
+#[cfg(all(doctest, feature = "avian"))]
 pub struct ReadmeDoctests;

@@ -52,9 +52,9 @@ struct SeenAtHandSteps(Vec<(Duration, Vec3)>);
 struct Coasting;
 
 /// The hands step at 100 Hz and avian at 64 Hz, so most hand steps fall between two avian
-/// steps. A body coasting at 1 m/s, seen by the hands where avian's last step left it, was up
-/// to 15.6 mm behind where it was at their step (`plugin::avian`'s
-/// `bodies_to_global_transforms` now moves it on by its velocity): the hand would meet a
+/// steps. A body coasting at 1 m/s, seen by the hands where avian's last step left it, would be
+/// up to 15.6 mm behind where it is at their step (`plugin::avian`'s
+/// `bodies_to_global_transforms` moves it on by its velocity): the hand would meet a
 /// carried cube up to 1.6 mm off at 0.1 m/s. Each hand step must see it on its straight line
 /// at the step's time, to f32 rounding.
 #[test]
@@ -263,14 +263,10 @@ const ALL_DIGITS: &[Digit] = &Digit::ALL;
 /// through the squeezed pulp, carry most of the grip (the barriers' push), and their friction
 /// on the ball (`collision::bone_friction`) keeps it from sliding along them.
 ///
-/// History: 5.7 mm in 2 s with frictionless bones (sixteenth session); 1.31 mm with their
-/// friction; 1.02 mm with the hand moving through each frame's steps (seventeenth). Those
-/// were held by force, and measured with the ball where avian's last step left it, up to
-/// 15.6 ms before the hand's pose they were compared with; and the hand met it there too.
-/// With the ball moved on to the hands' step time (`plugin::avian`,
-/// `bodies_to_global_transforms`) and measured at the frame's time (eighteenth session), the
-/// turn moves it 2.2 mm instead of 4.6 mm, but held by force it then creeps 3.0 mm in the 2 s
-/// (printed here): force-driven fingers give way. Held by position: 0.6 mm.
+/// The ball is measured at the frame's time, met by the hand at the hands' step time
+/// (`plugin::avian`, `bodies_to_global_transforms`). Held by force the fingers give way and
+/// the ball creeps (the figure printed beside the asserted one); held by position it stays
+/// within 2 mm.
 #[test]
 fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
     let ten = Duration::from_millis(10);
@@ -286,9 +282,8 @@ fn a_dynamic_ball_held_palm_down_in_a_power_grasp_slips_under_2_mm() {
 
 /// The palm-down hold again with the hand's transform set once every 20, 33, 50 and 100 ms
 /// frame (the viewer's software-rendered frames are that slow): a frame of several hand and
-/// avian steps moves the hand through them in step with time (`plugin::motion`). Before,
-/// the hand jumped the frame's turn at its first step: slip 6.3, 3.6, 7.9 and 4.5 mm
-/// (seventeenth session, held by force), against 1.3 at 10 ms frames.
+/// avian steps moves the hand through them in step with time (`plugin::motion`); a hand that
+/// jumped a frame's turn at its first step would shake the ball loose.
 #[test]
 fn the_palm_down_hold_holds_at_slow_frame_rates_too() {
     for ms in [20, 33, 50, 100] {
@@ -297,7 +292,7 @@ fn the_palm_down_hold_holds_at_slow_frame_rates_too() {
     }
 }
 
-/// The 60 mm, 100 g ball of test 1 grasped palm up (10 ms frames) and held as `hold` says,
+/// The 60 mm, 100 g ball of the palm-down hold grasped palm up (10 ms frames) and held as `hold` says,
 /// then turned palm down over 2 s, settled 0.5 s and held 2 s in frames of `frame` each (the
 /// hand's transform set once a frame); the worst slip (m) over the hold, in the hand frame.
 fn hold_a_ball_palm_down(frame: Duration, hold: Hold) -> f32 {
@@ -579,14 +574,13 @@ fn in_bone_frame(
 /// Steps (10 ms) of the wrist path the pinching hand is carried along.
 const CARRY_STEPS: u32 = 200;
 
-/// Test 3: the tip pinch of `assets/scenarios/objects/tip_pinch_cube.ron`, closed by its
+/// The tip pinch of `assets/scenarios/objects/tip_pinch_cube.ron`, closed by its
 /// forces on the kinematic cube, held by position, let go and carried. The generic thumb's
 /// pad cannot face the index's at a 20 mm gap (27° apart at best), so the pinch is planned
 /// with its contacts rolled over the pulps (`OppositionGoal::roll`, `PINCH_ROLL`), where a
 /// flat face touches a round pulp: the thumb's near its pad's centre, the index's 43° round
-/// on its radial side, facing within 1.1°. Until the nineteenth session the pads' centres were
-/// asked to face, the planner left them 27° apart, both pressed the cube's same face, and the
-/// cube was lost. Nineteenth session: 0.7 mm carried, 0.2 mm still (the control below).
+/// on its radial side, facing within 1.1°. (Asked to face with the pads' centres, the two
+/// contacts stay 27° apart, both press the cube's same face, and the cube is lost.)
 #[test]
 fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
     let worst = tip_pinch().carried("tip pinch", Carry::Moving);
@@ -597,10 +591,10 @@ fn a_cube_in_a_tip_pinch_goes_with_the_moving_hand() {
 /// pinch the generic thumb can make on a 20 mm cube (the pads reach it to 0.01 mm, 2.9° from
 /// facing): the thumb's pad on the radial side of the index's middle phalanx. Closed by its
 /// forces, held by position, carried along the wrist path; slip measured on the thumb's
-/// distal phalanx and the index's middle. Held by force it slid 8.6 mm (seventeenth
-/// session): the thumb's 4.7 N against the index's 0.4 N left the two digits and the cube to
-/// move together along the grip, with only the joints' springs against them. Held by
-/// position: 0.4 mm (eighteenth session).
+/// distal phalanx and the index's middle. Held by force the thumb's 4.7 N against the
+/// index's 0.4 N leaves the two digits and the cube to move together along the grip, with
+/// only the joints' springs against them (the control below prints it); held by position it
+/// stays within 2 mm.
 #[test]
 fn a_cube_in_a_lateral_pinch_goes_with_the_moving_hand() {
     let worst = key_pinch(None).carried("lateral pinch", Carry::Moving);
@@ -610,9 +604,8 @@ fn a_cube_in_a_lateral_pinch_goes_with_the_moving_hand() {
 /// The key pinch closed by position too: joint targets bring the thumb and index to the
 /// opposition pose (`skeleton::opposition_at`, the scenario's) over 0.4 s, the cube held
 /// kinematic; the grip's forces press it, and it is held at the angles they reach. Held by
-/// force it slid 1.9 mm (sixteenth session), 2.4 mm (seventeenth) and 2.3 mm once the hand
-/// met the cube at its own step time (eighteenth, printed by the control below), growing
-/// steadily; held by position, 0.2 mm.
+/// force it slides steadily (printed by the control below); held by position it stays within
+/// 2 mm.
 #[test]
 fn a_cube_in_a_lateral_pinch_closed_by_position_goes_with_the_moving_hand() {
     let worst = key_pinch(Some(lateral_pinch_targets()))
@@ -622,11 +615,8 @@ fn a_cube_in_a_lateral_pinch_closed_by_position_goes_with_the_moving_hand() {
 
 /// The controls for the carried pinches: each held by position in a hand that stays still
 /// (what the pinch does with nothing moving it), and the key pinches held by force, carried
-/// and still (what the hold adds). Eighteenth session, worst slip on the pads: still and held
-/// by position, the tip pinch (no pinch then: above) lost, key 0.1 mm, key closed by position
-/// 0.06 mm; held by force, the key pinch closed by position 2.3 mm carried and 0.6 mm still,
-/// and closed by force 9.0 and 8.0 mm. Nineteenth, the tip pinch's contacts rolled: tip
-/// 0.02 mm still; the key pinch closed by position and held by force 2.85 and 0.70 mm.
+/// and still (what the hold adds). Still and held by position, every pinch stays within
+/// 0.5 mm; the by-force figures are printed, not asserted (they are what the hold is for).
 #[test]
 fn pinched_cubes_held_by_position_stay_put_in_a_still_hand_and_held_by_force_creep() {
     let tip = tip_pinch().carried("tip pinch", Carry::Still);
@@ -665,16 +655,12 @@ fn pinched_cubes_held_by_position_stay_put_in_a_still_hand_and_held_by_force_cre
 
 /// The tip pinch in a hand whose pads face: a hand whose thumb and index hinge about oblique
 /// axes ([`DofModel::axis_tilt`](bevy_hand::anatomy::DofModel)) and whose thumb MCP and IP
-/// may hyperextend 30°, the values a random search over tilts (seventeenth session) found to
-/// bring the pads 20 mm apart within 10° of facing (the generic hand: 27°). Not an anatomy we
-/// claim (the index's PIP and DIP axes lean 28°): a check that the carried tip pinch holds
-/// once the pads face. Held by force it did not (seventeenth session: 4.2 mm carried with a
-/// 2 N grip, 1.9 mm still); held by position, eighteenth session: 0.6 mm carried at 2 N, 0.7
-/// / 0.5 / 0.4 / 0.4 mm at 1 / 3 / 4 / 6 N, 0.9 mm still; nineteenth (objects' turns read
-/// the short way): 0.55, 0.66 / 0.39 / 0.39 / 0.43, 0.72 mm, and after a one-ulp change of
-/// the planner's pulp height 0.47, 0.64 / 0.37 / 0.71 / 0.34, 0.71 mm: these slips move by
-/// up to 0.3 mm with the last bit of the pose. The generic hand's own tip pinch (test 3,
-/// above) now rolls its contacts over the pulps instead.
+/// may hyperextend 30°, the values a random search over tilts found to bring the pads 20 mm
+/// apart within 10° of facing (the generic hand: 27°). Not an anatomy the crate claims (the
+/// index's PIP and DIP axes lean 28°): a check that the carried tip pinch holds once the pads
+/// face, held by position, at grips of 1–6 N. These slips move by up to 0.3 mm with the last
+/// bit of the pose. The generic hand's own tip pinch (above) rolls its contacts over the
+/// pulps instead.
 #[test]
 fn a_cube_in_a_tip_pinch_by_a_hand_whose_pads_face_goes_with_the_moving_hand() {
     use bevy_hand::anatomy::JointLimits;
@@ -1136,9 +1122,7 @@ fn a_soft_ball_squeezed_to_half_by_an_avian_plate_springs_back() {
 /// Free soft bodies live in their hand's frame (the core's tissue system is the hand's):
 /// when the hand moves, `hold_soft_balls_in_the_world` moves a ball's nodes back by the
 /// frame's motion (without it this ball was thrown 1.5 m). A static plate 1 mm over it, which
-/// sweeps through the ball's frame as the hand moves, does not push it either. (The last
-/// session saw the walk move the ball 68 mm with the squeezing plate left 1 mm over it after
-/// the squeeze; not reproduced with this plate.)
+/// sweeps through the ball's frame as the hand moves, does not push it either.
 #[test]
 fn a_soft_ball_resting_on_a_floor_stays_put_while_the_hand_moves() {
     let (mut app, hand, ball) = soft_ball_on_a_floor();

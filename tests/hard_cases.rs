@@ -1,4 +1,4 @@
-//! The hard-case suite (issue 5): stiff tissue, large and small steps, saturated tendons, a
+//! The hard-case suite: stiff tissue, large and small steps, saturated tendons, a
 //! violent alternation, a start deep in contact, extreme masses, degenerate meshes and bad
 //! input. Each case asserts no NaN, stated bounds on penetration, volume and energy, and that
 //! bad input is rejected with the state kept. The slow ones are `#[ignore]`d and run in release
@@ -216,9 +216,7 @@ fn an_instant_switch_between_full_flexion_and_extension_every_step_for_1000_step
         },
     );
     // Every step swings each joint through its whole range: collision substeps hit their cap
-    // and the tissue is dragged hard. Held to looser bounds than the others while the layer
-    // counted prisms that face away from a node and the volume was restored along normals
-    // (measured 0.31 mm and 6.2e-3 then); now to the same (0.000 mm, 1.0e-4).
+    // and the tissue is dragged hard. Held to the same bounds as the others.
     assert_bounded(&w, &sim, "instant switch");
 }
 
@@ -253,8 +251,8 @@ fn a_start_deep_in_contact_is_pushed_out() {
     );
     // Nodes deeper than the layer are not seen at all (the paper's layer: a node facing the
     // other surface is found only within L of it); those within it are resolved at once and
-    // the following steps stay within the bounds. Before the prisms were filtered by the way
-    // they face, nodes were also found in the far side's prisms, deeper than L.
+    // the following steps stay within the bounds. Only the prisms that face a node count, so
+    // no node is found in the far side's prisms, deeper than L.
     assert!(first.contacts > 0, "the case must start in contact");
     assert!(first.max_penetration_after <= 5e-5);
     let w = run(&mut sim, 30, 0.01, &options, |_, _| {});

@@ -6,7 +6,7 @@ use bevy_hand::skeleton::{
     SolverOptions, TargetAngles, digit_angles, forces_for_targets, opposition, pad, solve_hand,
 };
 
-/// Kapandji's opposition test asks the thumb pad onto each fingertip pad; 5 mm is the issue's
+/// Kapandji's opposition test asks the thumb pad onto each fingertip pad; 5 mm is the
 /// bound on the gap between the two pad points (each on its pulp's surface).
 const KAPANDJI_GAP: f64 = 5e-3;
 /// Pad to pad, not pad to side: the two pad normals within this of facing (degrees).

@@ -104,3 +104,17 @@ fn a_library_saved_and_read_again_is_the_same() {
     let library = PoseLibrary::from_ron(LIBRARY).unwrap();
     assert_eq!(PoseLibrary::from_ron(&library.to_ron()).unwrap(), library);
 }
+
+/// The compiled-in library is the shipped file, whole, and a pose is found by its name: an
+/// empty or stale builtin would pose nothing without a word.
+#[test]
+fn the_builtin_library_is_the_shipped_file_and_finds_poses_by_name() {
+    let builtin = PoseLibrary::builtin();
+    assert_eq!(builtin, &PoseLibrary::from_ron(LIBRARY).unwrap());
+    let pinch = builtin.targets("tip pinch").unwrap();
+    assert!(pinch.get(Digit::Index, DofKind::Pip).is_some());
+    assert_eq!(
+        builtin.targets("no such pose"),
+        Err(PoseError::Unknown("no such pose".into()))
+    );
+}

@@ -1,4 +1,4 @@
-//! A free soft ball (issue 13's flexible objects, without avian): squeezed between two
+//! A free soft ball (flexible objects without avian): squeezed between two
 //! kinematic plates to half its diameter and released, it keeps its volume, is not
 //! penetrated, pushes the plates with equal and opposite forces, and springs back.
 

@@ -298,7 +298,6 @@ fn a_held_fist_comes_to_rest_and_its_meshes_sleep() {
          {asleep} of {} meshes asleep, at most {held} new contacts a step over the last 0.2 s",
         t.parts.len()
     );
-    // Before, the fastest node moved at 0.27–0.7 m/s through the whole hold.
     assert!(fastest < 0.01, "still moving at {fastest} m/s");
     assert!(pressed > 10, "the fist still presses: {pressed} nodes");
     assert!(asleep >= t.parts.len() / 2, "{asleep} meshes asleep");

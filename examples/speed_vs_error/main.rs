@@ -47,7 +47,7 @@ enum Scenario {
     /// target every 0.1 s reached over 0.1 s.
     Random10N,
     /// The suite's saturated motion, 0.5 s of it: every tendon uniform in [0, 120] N, a new
-    /// target every 1/30 s with no transition (issue 11's case for the default's choice).
+    /// target every 1/30 s with no transition (the hardest case for the default integrator).
     Random120N,
 }
 

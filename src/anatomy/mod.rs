@@ -1,6 +1,18 @@
 //! What a hand is: digits, bones, joints, degrees of freedom, tendons, limits, moment arms and
 //! stiffness. Plain data, no ECS.
 //!
+//! ```
+//! use bevy_hand::anatomy::{Digit, HandModel, Side};
+//!
+//! // The generic adult right hand, fitted to a hand 17 cm long and 8 cm broad (m), and its
+//! // mirror image.
+//! let right = HandModel::generic().scaled(0.17, 0.08).unwrap();
+//! let left = right.mirrored();
+//! assert_eq!(left.side, Side::Left);
+//! assert!(right.validate().is_ok());
+//! # let _ = Digit::Index;
+//! ```
+//!
 //! | item | what |
 //! |---|---|
 //! | [`HandModel`] | a whole hand; [`HandModel::generic`], [`HandModel::scaled`], [`HandModel::from_ron`] |

@@ -3,7 +3,7 @@
 //! A bone's barrier ([`crate::skeleton::Barrier`]) stands for the pulp squeezed as far as it
 //! goes between the bone and the object: it carries most of a firm grasp's normal force, so
 //! it must carry that force's friction too. Without it an object held against the bones
-//! slides along them, resisted only by the engine's damping: issue 13's palm-down ball crept
+//! slides along them, resisted only by the engine's damping: a ball held palm down creeps
 //! 3.7 mm in 2 s with every finger frozen.
 //!
 //! Each pushing barrier sticks to the object at an anchor, the object's material point that

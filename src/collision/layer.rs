@@ -104,7 +104,7 @@ impl CollisionLayer {
         let leaves = self.prisms.len();
         self.compute_prisms(positions, triangles, normals);
         if self.prisms.len() != leaves {
-            // A different mesh: the tree's leaves no longer match the prisms.
+            // A different mesh: the tree's leaves do not match the prisms.
             self.rebuild();
             return;
         }

@@ -4,6 +4,17 @@
 //! how they hold (the paper's pins, or Coulomb [`Friction`]), and [`ContactObject`]s (parry
 //! shapes, kinematic).
 //!
+//! ```
+//! use bevy_hand::collision::ContactObject;
+//! use bevy_hand::skeleton::BonePose;
+//! use parry3d::shape::SharedShape;
+//!
+//! // A 30 mm ball posed in the hand frame; a ball of no size is refused, naming the field.
+//! let ball = ContactObject::new(SharedShape::ball(0.015), BonePose::default());
+//! assert!(ball.is_ok());
+//! assert!(ContactObject::new(SharedShape::ball(0.0), BonePose::default()).is_err());
+//! ```
+//!
 //! It knows surfaces (nodes, triangles, the bone each rides on), not tissue: the tissue step
 //! calls it in named stages — [`ContactSurface::sync`] the nodes, [`Collision::hold_pinned`]
 //! or [`Collision::hold_frictional`] the resting contacts, [`Collision::detect`],

@@ -1,4 +1,13 @@
 //! Procedural meshes and mesh helpers, engine-neutral.
+//!
+//! ```
+//! use bevy_hand::anatomy::HandModel;
+//! use bevy_hand::geometry::bone_meshes;
+//!
+//! // One closed mesh per bone of the generic hand (29), in each bone's frame (m).
+//! let meshes = bone_meshes(&HandModel::generic());
+//! assert_eq!(meshes.len(), 29);
+//! ```
 
 mod bone_mesh;
 mod drag;

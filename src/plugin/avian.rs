@@ -2,6 +2,30 @@
 //! hands, the hands' bones are kinematic bodies for avian, and the tissue's contact force acts
 //! on dynamic bodies.
 //!
+//! ```no_run
+//! use avian3d::prelude::*;
+//! use bevy::prelude::*;
+//! use bevy_hand::prelude::*;
+//!
+//! App::new()
+//!     .add_plugins((DefaultPlugins, PhysicsPlugins::default(), HandPlugin::default()))
+//!     .add_systems(Startup, |mut commands: Commands| {
+//!         // Palm up (the hand frame's −Y to the sky), and a 40 mm ball dropped onto the palm:
+//!         // the bones and the tissue stop it, and the hand's force acts on it.
+//!         let palm_up = Quat::from_rotation_x(std::f32::consts::PI);
+//!         commands.spawn((Hand::default(), HandTissue::default(), Transform::from_rotation(palm_up)));
+//!         commands.spawn((
+//!             RigidBody::Dynamic,
+//!             Collider::sphere(0.02),
+//!             Transform::from_xyz(0.05, 0.06, 0.0),
+//!         ));
+//!     })
+//!     .run();
+//! ```
+//!
+//! The README's avian example is the same scene run headless, with a check that the ball
+//! stays in the palm.
+//!
 //! No component to add. In `PreUpdate`:
 //! - `colliders_to_objects`: each `Collider` gets a [`HandObject`] of its scaled shape and
 //!   its avian `Friction` (or the `DefaultFriction`), kept in step when either changes and
@@ -387,7 +411,7 @@ type RootBody = (
 /// between avian's steps (100 Hz against 64 Hz), and a body read as avian left it is up to
 /// one avian step old: a cube carried at 0.1 m/s was met up to 1.6 mm behind where it was,
 /// a jolt at each step against a pinch's 0.2 mm squeeze; held by position, the pinch's
-/// digits fed it back until the cube was thrown (eighteenth session). A body moved by its
+/// digits would feed it back until the cube was thrown. A body moved by its
 /// `Transform` rather than its velocity is seen where avian put it.
 pub(crate) fn bodies_to_global_transforms(
     time: Res<Time>,
@@ -515,8 +539,8 @@ type LoadedBody = (
 /// (kg·m²). `k` is an upper bound (the node springs' sum), so the damping is conservative
 /// (a 50 g ball dropped on the palm is not thrown: `tests/avian.rs`), but a body the hand
 /// pushes on unbalanced yields at `|F + G| / k h`, where free it would be squeezed out (the
-/// palm-down hold of `tests/avian.rs` crept about 3 mm/s before the bones' push carried
-/// friction and this step took the damping's share of the weight out too; 0.5 mm/s after).
+/// palm-down hold of `tests/avian.rs` creeps about 0.5 mm/s with the bones' push carrying
+/// friction and this step taking the damping's share of the weight out too).
 pub(crate) fn apply_hand_loads(
     time: Res<Time>,
     physics: Option<Res<Time<Physics>>>,
@@ -610,9 +634,9 @@ mod tests {
 
     #[test]
     fn a_body_the_hand_holds_against_its_weight_feels_no_net_force() {
-        // The damping's share of the weight was once left out: a held body then crept along
-        // its weight at β G / (k h + c), for a 10 g cube with 4 N·s/m of tissue damping as if
-        // it weighed 7× more.
+        // With the damping's share of the weight left out, a held body would creep along its
+        // weight at β G / (k h + c), for a 10 g cube with 4 N·s/m of tissue damping as if it
+        // weighed 7× more.
         let weight = Vec3::new(0.0, -9.81 * M, 0.0);
         for (k, c) in [(0.0, 0.0), (3e4, 0.0), (0.0, 4.0), (3e4, 4.0)] {
             let f = implicit_hand_force(&load(-weight, k, c), M, H, Vec3::ZERO, weight);

@@ -17,6 +17,20 @@ use super::stats::{HandStats, HandTimings};
 /// hand). Replacing or
 /// mutating `model` rebuilds them; an invalid model is rejected with a
 /// [`HandInputError`](super::HandInputError) and the last good model is kept.
+///
+/// ```
+/// use bevy::prelude::*;
+/// use bevy_hand::prelude::*;
+///
+/// let mut app = App::new();
+/// app.add_plugins((MinimalPlugins, HandPlugin::default()));
+/// // A left hand 17 cm long and 8 cm broad, its forearm 1 m above the origin.
+/// let model = HandModel::generic().mirrored().scaled(0.17, 0.08).unwrap();
+/// app.world_mut().spawn((Hand::new(model), Transform::from_xyz(0.0, 1.0, 0.0)));
+/// app.update();
+/// let bones = app.world_mut().query::<&Bone>().iter(app.world()).count();
+/// assert_eq!(bones, 29);
+/// ```
 #[derive(Component, Clone, Debug, Default, Reflect)]
 #[reflect(Component)]
 #[require(
@@ -95,6 +109,22 @@ impl TendonForces {
         self.transition = seconds;
         self
     }
+
+    /// The forces of a named [`Preset`](crate::skeleton::Preset), reached over the default
+    /// 0.5 s transition.
+    ///
+    /// ```
+    /// use bevy_hand::prelude::*;
+    ///
+    /// let fist = TendonForces::preset(Preset::Fist).with_transition(0.3);
+    /// assert!(fist.get(Digit::Index, TendonKind::Fdp) > 0.0);
+    /// ```
+    pub fn preset(preset: crate::skeleton::Preset) -> Self {
+        Self {
+            target: preset.forces(),
+            ..default()
+        }
+    }
 }
 
 /// Joint angles for the hand to reach (rad, any subset of DOFs), on the [`Hand`] entity:
@@ -104,6 +134,21 @@ impl TendonForces {
 /// where the targets left them. A non-finite target is rejected with a
 /// [`HandInputError`](super::HandInputError) and the targets before are kept.
 /// [`HandStats::target_residual`](super::HandStats) is how far the hand stands from them.
+///
+/// ```
+/// use bevy::prelude::*;
+/// use bevy_hand::prelude::*;
+///
+/// // Point: the index straight, the other fingers curled, reached over 0.3 s.
+/// let mut point = JointTargets::default().with_transition(0.3);
+/// for finger in [Digit::Middle, Digit::Ring, Digit::Little] {
+///     for (dof, degrees) in [(DofKind::McpFlexion, 80.0), (DofKind::Pip, 95.0), (DofKind::Dip, 60.0)] {
+///         point = point.with_degrees(finger, dof, degrees);
+///     }
+/// }
+/// let mut world = World::new();
+/// world.spawn((Hand::default(), point));
+/// ```
 #[derive(Component, Clone, Debug, Default, PartialEq, Reflect)]
 #[reflect(Component)]
 pub struct JointTargets {
@@ -143,6 +188,28 @@ impl JointTargets {
         self
     }
 
+    /// The targets of the pose called `name` in `library` (for the crate's own library,
+    /// [`PoseLibrary::builtin`](crate::skeleton::PoseLibrary::builtin)), reached at once; an
+    /// unknown name or a non-finite angle is an error naming it.
+    ///
+    /// ```
+    /// use bevy_hand::prelude::*;
+    ///
+    /// let pinch = JointTargets::from_pose(PoseLibrary::builtin(), "tip pinch")
+    ///     .unwrap()
+    ///     .with_transition(0.4);
+    /// assert!(pinch.angles.get(Digit::Thumb, DofKind::CmcAbduction).is_some());
+    /// ```
+    pub fn from_pose(
+        library: &crate::skeleton::PoseLibrary,
+        name: &str,
+    ) -> Result<Self, crate::skeleton::PoseError> {
+        Ok(Self {
+            angles: library.targets(name)?,
+            transition: 0.0,
+        })
+    }
+
     /// Targets that hold every DOF of `digits` at `angles` (rad; usually the hand's own
     /// [`JointAngles`] now), at once: a grasp closed by tendon forces, then held by position.
     ///
@@ -150,8 +217,8 @@ impl JointTargets {
     /// pushes do not balance on it (a pinch's by 0.1–0.2 N), and only the joints' springs
     /// stop them: the held object creeps. Held at their angles, the drive stage finds each
     /// step the forces that keep them there against the contact load, as a grip's muscles
-    /// stiffen (issue 13: a pinched cube carried by the hand slid 2.3 mm held by force, 0.2
-    /// mm held this way; `tests/avian.rs`).
+    /// stiffen (a pinched cube carried by the hand slides 2.3 mm held by force, 0.2 mm held
+    /// this way; `tests/avian.rs`).
     pub fn holding(angles: &JointAngles, digits: &[Digit]) -> Self {
         let mut targets = Self::default();
         for &digit in digits {

@@ -10,6 +10,19 @@ use super::tissue::TissueBuild;
 
 /// Two tissue meshes of a hand started touching this step: a node of one rests on the other.
 /// Read with `MessageReader<TissueContactStarted>`.
+///
+/// ```
+/// use bevy::prelude::*;
+/// use bevy_hand::prelude::*;
+///
+/// // Which phalanxes meet as the hand closes (the palm pad has no bone).
+/// fn meetings(mut started: MessageReader<TissueContactStarted>) {
+///     for contact in started.read() {
+///         info!("hand {}: {:?} meets {:?}", contact.hand, contact.bones[0], contact.bones[1]);
+///     }
+/// }
+/// App::new().add_plugins((MinimalPlugins, HandPlugin::default())).add_systems(Update, meetings);
+/// ```
 #[derive(Message, Clone, Copy, Debug, PartialEq, Eq)]
 pub struct TissueContactStarted {
     /// The hand.

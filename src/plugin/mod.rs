@@ -1,6 +1,32 @@
 //! The Bevy layer: thin glue over the numerical core.
 //!
 //! [`HandPlugin`] runs one simulation step per fixed tick as ordered [`HandSystems`] phases.
+//!
+//! | component / message | on | what |
+//! |---|---|---|
+//! | [`Hand`] | the hand's root entity (the forearm) | the model; spawning it builds the palm and bones |
+//! | [`TendonForces`], [`JointTargets`] | the hand | what drives it: forces (N) or angles to reach (rad) |
+//! | [`JointAngles`], [`HandStats`], [`HandTimings`] | the hand | what it did: angles and limit torques, residuals, µs per stage |
+//! | [`HandTissue`], [`HandSkin`] | the hand | soft tissue and skin, each a child entity per mesh ([`SoftTissue`], [`Skin`]) |
+//! | [`HandObject`], [`HandObjectLoad`] | any entity with a transform | a rigid object the hands touch, and their force on it |
+//! | [`ObjectContactStarted`] / [`ObjectContactEnded`], [`TissueContactStarted`] / [`TissueContactEnded`] | messages | contact begins and ends |
+//! | [`HandInputError`] | message | bad input, naming the field and value |
+//!
+//! ```
+//! use bevy::prelude::*;
+//! use bevy_hand::prelude::*;
+//!
+//! // A headless App: the hand closes into a fist, and its joints stay within their limits.
+//! let mut app = App::new();
+//! app.add_plugins((MinimalPlugins, HandPlugin::default()));
+//! let fist = TendonForces::preset(Preset::Fist).with_transition(0.2);
+//! let hand = app.world_mut().spawn((Hand::default(), fist)).id();
+//! for _ in 0..30 {
+//!     app.update();
+//! }
+//! let pip = app.world().get::<JointAngles>(hand).unwrap().degrees(Digit::Index, DofKind::Pip);
+//! assert!((0.0..=100.0).contains(&pip), "the PIP's range is 0–100°: {pip}");
+//! ```
 
 mod asset;
 #[cfg(feature = "avian")]

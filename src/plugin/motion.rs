@@ -3,10 +3,10 @@
 //! The user (an animation, a script, a test) sets a hand's `Transform` once a frame, and a
 //! frame holds as many hand and avian steps as its length asks: one at 10 ms frames, five at
 //! 50 ms. Read as it is, the hand would jump the whole frame's motion at its first step and
-//! stand still for the rest — a jolt that grows with the frame's length: the palm-down hold
-//! of `tests/avian.rs`, turned over 2 s, slipped 1.3 mm at 10 ms frames and 4–8 mm at 20 to
-//! 100 ms frames (seventeenth session), so the viewer, whose software-rendered frames are
-//! slow, dropped what the tests held. Instead each hand moves, over a frame's steps, from the
+//! stand still for the rest — a jolt that grows with the frame's length: read that way, the
+//! palm-down hold of `tests/avian.rs`, turned over 2 s, slips 1.3 mm at 10 ms frames and 4–8
+//! mm at 20 to 100 ms frames, so a viewer with slow software-rendered frames would drop what
+//! the tests hold. Instead each hand moves, over a frame's steps, from the
 //! pose it had reached to the pose its transforms give now, in step with time:
 //!
 //! - `PreUpdate`: [`take_hand_motion`] reads the pose the hand's `Transform`s give now (not

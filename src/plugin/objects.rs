@@ -31,6 +31,22 @@ impl std::fmt::Debug for ObjectShape {
 
 /// Put this on any entity with a `GlobalTransform` to make it an object the hands' tissue
 /// cannot enter. A degenerate shape is reported once as a warning and the object is left out.
+///
+/// Kinematic: it goes where its transform puts it, and after each step its
+/// [`HandObjectLoad`] holds the hands' force on it. With the `avian` feature every avian
+/// `Collider` gets one by itself.
+///
+/// ```
+/// use bevy::prelude::*;
+/// use bevy_hand::prelude::*;
+///
+/// let mut world = World::new();
+/// // A 30 mm × 80 mm cylinder across the palm, its axis along the hand frame's Z.
+/// world.spawn((
+///     HandObject::cylinder(0.015, 0.04),
+///     Transform::from_xyz(0.105, -0.045, 0.01).with_rotation(Quat::from_rotation_x(1.5708)),
+/// ));
+/// ```
 #[derive(Component, Clone, Debug, Default, Reflect)]
 #[reflect(Component)]
 pub struct HandObject {
@@ -48,6 +64,43 @@ impl HandObject {
             shape: ObjectShape(shape),
             friction: Friction::default(),
         }
+    }
+
+    /// A ball of `radius` (m) about the entity's origin.
+    ///
+    /// ```
+    /// use bevy::prelude::*;
+    /// use bevy_hand::prelude::*;
+    ///
+    /// // A 60 mm ball 5 cm along the fingers and 4 cm palmar of a hand at the origin.
+    /// let mut world = World::new();
+    /// world.spawn((HandObject::sphere(0.03), Transform::from_xyz(0.05, -0.04, 0.0)));
+    /// ```
+    pub fn sphere(radius: f32) -> Self {
+        Self::new(SharedShape::ball(radius))
+    }
+
+    /// A box of `half_size` (m, half its edge along each axis of the entity's frame).
+    pub fn cuboid(half_size: Vec3) -> Self {
+        Self::new(SharedShape::cuboid(half_size.x, half_size.y, half_size.z))
+    }
+
+    /// A cylinder of `radius` (m) along the entity's Y axis, `half_height` (m) either side
+    /// of its origin, as Bevy's `Cylinder`.
+    pub fn cylinder(radius: f32, half_height: f32) -> Self {
+        Self::new(SharedShape::cylinder(half_height, radius))
+    }
+
+    /// A capsule of `radius` (m) along the entity's Y axis, its segment `half_length` (m)
+    /// either side of its origin, as Bevy's `Capsule3d`.
+    pub fn capsule(radius: f32, half_length: f32) -> Self {
+        Self::new(SharedShape::capsule_y(half_length, radius))
+    }
+
+    /// Builder: its friction against skin.
+    pub fn with_friction(mut self, friction: Friction) -> Self {
+        self.friction = friction;
+        self
     }
 }
 
@@ -99,6 +152,20 @@ impl HandObjectLoad {
 }
 
 /// A hand's tissue started touching an object this step: a node came to rest on it.
+///
+/// ```
+/// use bevy::prelude::*;
+/// use bevy_hand::prelude::*;
+///
+/// // Logs each touch, and the force the hands then put on the object.
+/// fn touches(mut started: MessageReader<ObjectContactStarted>, loads: Query<&HandObjectLoad>) {
+///     for touch in started.read() {
+///         let force = loads.get(touch.object).map_or(0.0, |l| l.force.length());
+///         info!("hand {} touched {} ({force:.2} N)", touch.hand, touch.object);
+///     }
+/// }
+/// App::new().add_plugins((MinimalPlugins, HandPlugin::default())).add_systems(Update, touches);
+/// ```
 #[derive(Message, Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ObjectContactStarted {
     /// The hand.

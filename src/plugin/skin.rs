@@ -109,9 +109,9 @@ pub(crate) fn build_skin(world: &mut World) {
         if built.is_none_or(|b| b.config != skin.config || b.generation != rig.generation) {
             todo.push((hand, rig.model().clone(), skin.config, rig.generation));
         }
-        // A new model has new bones: the old skin no longer fits it, so it goes now rather
-        // than stand frozen until the new one is built. (A new setting keeps the old skin
-        // stepping until then.)
+        // A new model has new bones: the skin built for the replaced model does not fit it, so
+        // it goes at once rather than stand frozen until the new one is built. (A new setting
+        // keeps the current skin stepping until then.)
         if let Some(b) = built
             && b.generation != rig.generation
             && let Some((entity, _)) = &b.entity

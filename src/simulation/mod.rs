@@ -11,6 +11,22 @@
 //!    of the soft tissue, substepped together (§3), then the contacts' reaction on the joints
 //!    gathered for the next equilibrium ([`reaction`]);
 //! 4. [`skin`](HandSimulation::skin): place the skin over the bones and the deformed tissue (§4).
+//!
+//! ```
+//! use bevy_hand::anatomy::{Digit, DofKind, HandModel};
+//! use bevy_hand::simulation::HandSimulation;
+//! use bevy_hand::skeleton::Preset;
+//! use bevy_hand::tissue::{TissueConfig, TissueStepOptions};
+//!
+//! // A hand with soft tissue closing into a fist over 0.3 s, stepped at δ = 10 ms.
+//! let mut sim = HandSimulation::new(HandModel::generic(), Some(&TissueConfig::default()));
+//! sim.drive.retarget(&Preset::Fist.forces(), 0.3).unwrap();
+//! for _ in 0..40 {
+//!     let (solution, stats) = sim.step(0.01, &TissueStepOptions::default());
+//!     assert!(solution.converged && stats.max_penetration_after <= 5e-5);
+//! }
+//! assert!(sim.angles[Digit::Index.index()][DofKind::Pip.index()] > 1.0);
+//! ```
 
 pub mod reaction;
 mod relaxation;

@@ -3,8 +3,8 @@
 //! within [`REST_BOX`] of one place for [`REST_STEPS`] steps is held there until a solve lands
 //! farther than [`WAKE_ANGLE`] from it. The second rule is for a pulp whose contact set gains
 //! and loses a node: its digit then cycles by about 1e-4 rad a step (10 µm at a fingertip)
-//! and never turns less than `STILL_ANGLE`, so the tissue never rests (eleventh session: the
-//! held power grasp, 0 of 50 steps free). A resting digit lags its equilibrium by at most
+//! and never turns less than `STILL_ANGLE`, so without this rule the tissue never rests (the
+//! held power grasp: 0 of 50 steps free). A resting digit lags its equilibrium by at most
 //! `WAKE_ANGLE`.
 
 use crate::anatomy::DofKind;

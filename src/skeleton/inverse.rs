@@ -1,7 +1,7 @@
 //! Joint angles in, tendon forces out: the least-effort tendon forces, each between zero and
 //! its muscle's maximum, whose
-//! equilibrium stands at target joint angles (issue 14's inverse; animation, motion capture
-//! and hand tracking give angles, not forces).
+//! equilibrium stands at target joint angles (animation, motion capture and hand tracking
+//! give angles, not forces).
 //!
 //! At a target `a*` inside the limits the digit is in equilibrium when its tendons supply the
 //! torque its joint springs, gravity and contact load ask for there (`required_drive`):
@@ -22,8 +22,7 @@
 //! that do; where it is not, they come as near as the tendons can and the residual says how
 //! far off. No tendon is asked more than its `max_force` (a tendon without one has no cap):
 //! a target inside an object, whose contact stiffness the load carries, would otherwise be
-//! paid for with any force at all (361 N of FPL for a pinch posed 1 mm into a cube, eleventh
-//! session). Untargeted DOFs are left to the equilibrium. Each digit is a problem of at most
+//! paid for with any force at all (361 N of FPL for a pinch posed 1 mm into a cube). Untargeted DOFs are left to the equilibrium. Each digit is a problem of at most
 //! ten unknowns, solved by a primal active-set method with both bounds on stack-allocated
 //! matrices: exact in finitely many steps, no allocation.
 

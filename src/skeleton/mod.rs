@@ -2,6 +2,18 @@
 //! equilibrium solver and force transitions (paper §2); the inverse (joint angles in, tendon
 //! forces out), the wrist, named poses, and thumb opposition (the pad-to-pad pose of a pinch and the
 //! forces of its grip). Plain Rust, no ECS.
+//!
+//! ```
+//! use bevy_hand::anatomy::{Digit, DofKind, HandModel};
+//! use bevy_hand::skeleton::{AngleTable, Preset, SolverOptions, solve_hand};
+//!
+//! // The joint angles (rad) a fist's tendon forces (N) hold, each within its limits.
+//! let model = HandModel::generic();
+//! let fist = solve_hand(&model, &Preset::Fist.forces(), &AngleTable::default(), &SolverOptions::default());
+//! assert!(fist.converged);
+//! let pip = fist.angles[Digit::Index.index()][DofKind::Pip.index()];
+//! assert!(pip > 1.0, "the index PIP flexes: {pip} rad");
+//! ```
 
 mod contact_load;
 mod equilibrium;

@@ -68,6 +68,9 @@ pub enum PoseError {
     /// Two poses share a name.
     #[error("pose library: the name {0:?} is used twice")]
     Duplicate(String),
+    /// No pose of the library has this name.
+    #[error("pose library: no pose is called {0:?}")]
+    Unknown(String),
 }
 
 impl NamedPose {
@@ -117,6 +120,34 @@ impl PoseLibrary {
     /// The pose called `name`, if there is one.
     pub fn get(&self, name: &str) -> Option<&NamedPose> {
         self.poses.iter().find(|p| p.name == name)
+    }
+
+    /// The target angles (rad) of the pose called `name`; an unknown name is
+    /// [`PoseError::Unknown`].
+    ///
+    /// ```
+    /// use bevy_hand::skeleton::PoseLibrary;
+    ///
+    /// let pinch = PoseLibrary::builtin().targets("tip pinch").unwrap();
+    /// assert!(PoseLibrary::builtin().targets("no such pose").is_err());
+    /// # let _ = pinch;
+    /// ```
+    pub fn targets(&self, name: &str) -> Result<TargetAngles, PoseError> {
+        self.get(name)
+            .ok_or_else(|| PoseError::Unknown(name.to_owned()))?
+            .targets()
+    }
+
+    /// The library the crate ships (`assets/poses/library.poses.ron`, compiled in): 15 poses
+    /// after Feix et al. 2016's grasp taxonomy and everyday gestures, authored for the
+    /// generic hand. Parsed once.
+    pub fn builtin() -> &'static PoseLibrary {
+        static BUILTIN: std::sync::OnceLock<PoseLibrary> = std::sync::OnceLock::new();
+        BUILTIN.get_or_init(|| {
+            // The file is the crate's own and checked by its tests; a broken copy gives an
+            // empty library rather than a panic.
+            Self::from_ron(include_str!("../../assets/poses/library.poses.ron")).unwrap_or_default()
+        })
     }
 
     /// The library as RON text, for saving.

@@ -1,6 +1,15 @@
 //! The skin (paper §4, and its call for a better skin model): one closed surface over bones
 //! and soft tissue. Plain Rust, no ECS.
 //!
+//! ```no_run
+//! use bevy_hand::anatomy::HandModel;
+//! use bevy_hand::skin::{SkinConfig, SkinTemplate};
+//!
+//! // A 2000-triangle skin for the generic hand (about two seconds to build in release).
+//! let skin = SkinTemplate::build(&HandModel::generic(), &SkinConfig::default()).unwrap();
+//! # let _ = skin;
+//! ```
+//!
 //! How it is built, once per model and setting ([`SkinTemplate::build`]):
 //! 1. an implicit surface at rest (`SkinField`): a smooth union of tapered capsules round
 //!    the bones and the soft-tissue ellipsoids grown by the skin offset, so fingers join the

@@ -1,9 +1,9 @@
 //! The bones as rigid obstacles for free soft bodies.
 //!
 //! The hand's own tissue cannot be pushed through its bones: its inner nodes are attached to
-//! them. A free soft body has nothing of the kind, and the tissue–tissue contact alone let a
+//! them. A free soft body has nothing of the kind, and the tissue–tissue contact alone lets a
 //! 40 mm ball resting on the palm pad under its weight sink through the pad and fall through
-//! the hand (issue 13's note). So each bone — metacarpals, phalanges, carpals, radius and ulna —
+//! the hand. So each bone — metacarpals, phalanges, carpals, radius and ulna —
 //! is also a capsule, its radius plus the clearance the bones keep from rigid objects, that a
 //! free body's nodes rest on as on a scene object (with friction), moving with the bone
 //! through the step; only the capsules whose swept box meets the body's are tested. The hand's

@@ -1,6 +1,16 @@
 //! Soft tissue: damped mass-spring meshes attached to the bones (paper §3), their
 //! integrators and incompressibility. Plain Rust, no ECS.
 //!
+//! ```
+//! use bevy_hand::tissue::TissueConfig;
+//!
+//! // The default tissue (the paper's resolution, implicit Euler, the pressure on), and a finer
+//! // one: resolution n multiplies the nodes by about n².
+//! let fine = TissueConfig { resolution: 2, ..Default::default() };
+//! assert!(fine.validate().is_ok());
+//! assert!(TissueConfig { resolution: 0, ..Default::default() }.validate().is_err());
+//! ```
+//!
 //! The same machinery builds free soft bodies ([`SoftBodySpec`], attached to no bone), which
 //! the scene's rigid objects, the hand's pulps and the bones themselves stop: every bone is
 //! also a capsule that only free bodies' nodes rest on (`bone_obstacles`), since a free body

@@ -286,11 +286,11 @@ impl TissueSystem {
                         // presses.
                         // Let go when its contact pulled, or, on a scene object, when the
                         // last integration's active set freed it for pulling (its force then
-                        // reads zero): kept, a node on a plate lifted off a soft ball was moved
-                        // up with it each step and the ball's top stuck to the plate
-                        // (eighteenth session). Not on the bones' obstacles: let go from them
-                        // so, the soft ball the fingers close on in the palm sank 2.6 mm into
-                        // the palm's tissue (`tests/soft_body.rs`).
+                        // reads zero): kept, a node on a plate lifted off a soft ball would
+                        // move up with it each step and the ball's top stick to the plate.
+                        // Not on the bones' obstacles: let go from them so, the soft ball the
+                        // fingers close on in the palm sinks 2.6 mm into the palm's tissue
+                        // (`tests/soft_body.rs`).
                         let force = part.contact_forces.get(i).copied().unwrap_or_default();
                         let freed = part.was_freed(i) && k < BONE_OBJECT as usize;
                         if force.dot(n_own) < 0.0 || freed {

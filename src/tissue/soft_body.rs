@@ -1,7 +1,7 @@
 //! Free soft bodies: a mass-spring ball attached to no bone, built and stepped with the
 //! tissue's own machinery (springs, pressure, volume projection, the implicit solve, the
 //! collision layers), so the scene's rigid objects and the hand's pulps can squeeze it and it
-//! springs back when released (issue 13's flexible objects, without avian). It lives in the
+//! springs back when released (flexible objects without avian). It lives in the
 //! hand frame and falls under the simulation's gravity when that is on
 //! ([`set_soft_body_gravity`](TissueSystem::set_soft_body_gravity)).
 

@@ -1,5 +1,18 @@
 //! The egui control panel (feature `egui`): tendon sliders, presets, a scene object to press
 //! the tissue with, the joint-angle readout and stage timings.
+//!
+//! ```no_run
+//! use bevy::prelude::*;
+//! use bevy_egui::EguiPlugin;
+//! use bevy_hand::prelude::*;
+//! use bevy_hand::ui::{HandPanelPlugin, PanelShown};
+//!
+//! App::new()
+//!     .add_plugins((DefaultPlugins, EguiPlugin::default(), HandPlugin::default(), HandPanelPlugin))
+//!     // Start with the panel hidden; set it to `true` to show it.
+//!     .insert_resource(PanelShown(false))
+//!     .run();
+//! ```
 
 mod objects;
 mod poses;
@@ -24,13 +37,30 @@ pub const SLIDER_MAX_NEWTONS: f64 = 50.0;
 /// Adds the panel. Needs `bevy_egui::EguiPlugin`.
 pub struct HandPanelPlugin;
 
+/// Whether the panel is drawn (a resource; `true` by default). The scene object it places
+/// stays either way: hide the panel for a clean picture of the scene.
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Eq, Reflect)]
+#[reflect(Resource)]
+pub struct PanelShown(pub bool);
+
+impl Default for PanelShown {
+    fn default() -> Self {
+        Self(true)
+    }
+}
+
 impl Plugin for HandPanelPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<PanelObject>()
             .init_resource::<PanelPoses>()
+            .init_resource::<PanelShown>()
             .register_type::<PanelObject>()
+            .register_type::<PanelShown>()
             .add_systems(Startup, poses::load_library)
-            .add_systems(EguiPrimaryContextPass, panel)
+            .add_systems(
+                EguiPrimaryContextPass,
+                panel.run_if(|shown: Res<PanelShown>| shown.0),
+            )
             .add_systems(
                 Update,
                 (
