@@ -201,7 +201,7 @@ fn main() {
     for (scene, name) in [
         (
             Scene::HandOnlyMultiThreaded,
-            "hand alone, HandStep on the multi-threaded executor (before)",
+            "hand alone, HandStep on the multi-threaded executor",
         ),
         (Scene::HandOnly, "hand alone (no avian)"),
         (Scene::AvianNoBodies, "hand + avian, a floor, no bodies"),
