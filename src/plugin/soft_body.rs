@@ -1,6 +1,6 @@
 //! Free soft balls in the scene ([`SoftBall`]): a mass-spring ball simulated in one hand's
 //! tissue (the core's free soft body), so the hand's pulps, its bones and every scene object
-//! (avian's colliders too) squeeze it, and it falls under [`HandSettings::gravity`].
+//! (avian's colliders too) squeeze it, and it falls under [`HandSettings::gravity`](super::HandSettings::gravity).
 //!
 //! Its nodes live in the hand frame, so when the hand moves they are moved back by the
 //! hand's motion (`hold_soft_balls_in_the_world`): a ball the hand does not touch stays

@@ -17,7 +17,7 @@ pub enum TissueError {
         /// What it must be.
         rule: &'static str,
     },
-    /// A [`TissueConfig`](super::TissueConfig) setting out of range.
+    /// A [`TissueConfig`] setting out of range.
     #[error("tissue.{field} = {value}: must be {rule}")]
     Config {
         /// The field.
