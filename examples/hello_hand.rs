@@ -29,7 +29,7 @@ fn setup(mut commands: Commands) {
     ));
     commands.spawn((
         Camera3d::default(),
-        Transform::from_xyz(0.0, 0.1, 0.35).looking_at(Vec3::new(0.0, 0.1, 0.0), Vec3::Y),
+        Transform::from_xyz(0.0, 0.1, 0.26).looking_at(Vec3::new(0.0, 0.1, 0.0), Vec3::Y),
     ));
     commands.spawn((
         DirectionalLight {
