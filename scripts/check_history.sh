@@ -5,10 +5,11 @@
 #   bash scripts/check_history.sh            # the repository's product files
 #   bash scripts/check_history.sh DIR...     # other files or folders (the self-test uses this)
 #
-# Caught: rounds of work by number or as this/last/previous ("the ninth session", "this
-# round"), issue numbers, commit hashes and "the commit before", "was ... before", "the
-# previous README", "used to", "no longer", first-person guesses. A line that must keep
-# such a word for a domain reason goes into .ci/history-allow (one extended regex a line).
+# Caught (the patterns below): rounds of work named by ordinal or as this/last/previous,
+# numbered issues, commit hashes and commits named as before or after, a "was ... before" pair, an
+# earlier README, version or figure, "used to be", "no longer", first-person guesses. A line
+# that must keep such a word for a domain reason goes into .ci/history-allow (one extended
+# regex a line).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
