@@ -112,7 +112,7 @@ pub mod ui;
 
 /// The README's examples, compiled and run as doctests so they stay true. Its avian scene
 /// needs the `avian` feature, so the README is tested with it: `cargo test --features avian
-/// --doc`.
+/// --doc` (`.ci/run` adds `viewer`).
 #[doc = include_str!("../README.md")]
 #[cfg(all(doctest, feature = "avian"))]
 pub struct ReadmeDoctests;
