@@ -450,11 +450,9 @@ fn screenshot(
     let Some(path) = &options.screenshot else {
         return;
     };
-    // The skin builds in the background: count frames once it is there.
-    if options.skin && skins.is_empty() {
+    if !count_frame_with_skin(&options, &skins, &mut frame) {
         return;
     }
-    *frame += 1;
     if *frame == options.frames {
         commands
             .spawn(Screenshot::primary_window())
@@ -463,6 +461,20 @@ fn screenshot(
     if *frame == options.frames + 20 {
         exit.write(AppExit::Success);
     }
+}
+
+/// Counts this frame in `frame` once the skin (built in the background) is there, or at once
+/// without a skin; `false` while it is still being built.
+fn count_frame_with_skin(
+    options: &Options,
+    skins: &Query<(), With<Skin>>,
+    frame: &mut u32,
+) -> bool {
+    if options.skin && skins.is_empty() {
+        return false;
+    }
+    *frame += 1;
+    true
 }
 
 /// `H` shows or hides the panel.
@@ -486,12 +498,15 @@ fn record(
     let Some(dir) = &options.record else {
         return;
     };
-    if options.skin && skins.is_empty() {
+    if !count_frame_with_skin(&options, &skins, &mut frame) {
         return;
     }
-    *frame += 1;
     if *frame == options.frames {
-        let _ = std::fs::create_dir_all(dir);
+        if let Err(e) = std::fs::create_dir_all(dir) {
+            eprintln!("--record {dir}: {e}");
+            exit.write(AppExit::error());
+            return;
+        }
         for (hand, mut forces) in &mut hands {
             if let Some((_, targets)) = &options.pose {
                 let mut targets = targets.clone();
