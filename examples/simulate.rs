@@ -251,10 +251,17 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         ));
     }
     let mut model = HandModel::generic();
-    if let (Some(l), Some(b)) = (scenario.model.hand_length, scenario.model.hand_breadth) {
-        model = model
-            .scaled(l, b)
-            .unwrap_or_else(|e| fail(format!("{path}: model: {e}")));
+    match (scenario.model.hand_length, scenario.model.hand_breadth) {
+        (Some(l), Some(b)) => {
+            model = model
+                .scaled(l, b)
+                .unwrap_or_else(|e| fail(format!("{path}: model: {e}")));
+        }
+        (None, None) => {}
+        (l, b) => fail(format!(
+            "{path}: model: hand_length = {l:?} and hand_breadth = {b:?}: give both to scale \
+             the hand, or neither"
+        )),
     }
     if let Some(side) = scenario.model.side {
         model.side = side;

@@ -432,3 +432,39 @@ fn a_tilt_past_square_or_not_finite_is_rejected_naming_the_dof() {
         assert!((a - glam::DVec3::new(b.x, b.y, -b.z)).length() < 1e-12);
     }
 }
+
+/// Hand sizes that drive memory (the skin's grid and the tissue are built at resolutions set in
+/// metres) are checked against a documented range, naming the field: a 5 m hand is an error,
+/// not a 28 GB allocation, and a zero-length hand is an error, not a degenerate simulation.
+#[test]
+fn hand_sizes_outside_the_documented_range_are_named_errors() {
+    use bevy_hand::anatomy::{HAND_BREADTH_RANGE, HAND_LENGTH_RANGE};
+    let g = HandModel::generic();
+    assert!(HAND_LENGTH_RANGE.contains(&g.hand_length()));
+    assert!(HAND_BREADTH_RANGE.contains(&g.hand_breadth()));
+    match g.scaled(5.0, 2.0) {
+        Err(ModelError::SizeOutOfRange { field, value, .. }) => {
+            assert_eq!((field.as_str(), value), ("hand length", 5.0));
+        }
+        other => panic!("a 5 m hand: {other:?}"),
+    }
+    match g.scaled(0.18, 2.0) {
+        Err(ModelError::SizeOutOfRange { field, value, .. }) => {
+            assert_eq!((field.as_str(), value), ("hand breadth", 2.0));
+        }
+        other => panic!("a 2 m breadth: {other:?}"),
+    }
+    assert!(matches!(
+        g.scaled(0.0, 0.08),
+        Err(ModelError::NonPositiveLength { .. })
+    ));
+    assert!(matches!(
+        g.scaled(0.01, 0.08),
+        Err(ModelError::SizeOutOfRange { .. })
+    ));
+    // A custom model whose middle finger is 3 m long fails validation by its hand length.
+    let mut long = g.clone();
+    long.digits[Digit::Middle.index()].phalanges[0].length = 3.0;
+    let message = long.validate().unwrap_err().to_string();
+    assert!(message.contains("hand_length"), "{message}");
+}

@@ -327,3 +327,26 @@ fn a_scaled_hand_gets_a_palm_pad_and_a_skin_of_its_size() {
         worst * 1e3
     );
 }
+
+/// The skin's polygonisation grid is bounded: a model thirty times a hand's size, handed to the
+/// skin builder directly (the model's own size check would reject it first), is a named error,
+/// not an allocation of gigabytes.
+#[test]
+fn a_model_too_large_for_the_skin_grid_is_an_error() {
+    let mut model = HandModel::generic();
+    for digit in &mut model.digits {
+        digit.metacarpal.base = digit.metacarpal.base.map(|c| 30.0 * c);
+        digit.metacarpal.length *= 30.0;
+        digit.metacarpal.radius *= 30.0;
+        for p in &mut digit.phalanges {
+            p.length *= 30.0;
+            p.radius *= 30.0;
+        }
+    }
+    assert!(model.validate().is_err());
+    let e = bevy_hand::skin::SkinTemplate::build(&model, &SkinConfig::default())
+        .err()
+        .unwrap();
+    assert!(matches!(e, SkinError::GridTooLarge { .. }), "{e}");
+    assert!(e.to_string().contains("skin.triangles"), "{e}");
+}

@@ -37,5 +37,5 @@ pub use model::{
 };
 pub use names::{Digit, DofAxis, DofKind, JointKind, Side, TendonKind, WristDof, WristTendon};
 pub use ron_io::HandModelReadError;
-pub use validate::ModelError;
+pub use validate::{HAND_BREADTH_RANGE, HAND_LENGTH_RANGE, ModelError};
 pub use wrist::{WristDofModel, WristModel, WristTendonModel};

@@ -7,7 +7,7 @@ use glam::DVec3;
 
 use super::model::{FixedBoneShape, HandModel};
 use super::names::Digit;
-use super::validate::ModelError;
+use super::validate::{HAND_BREADTH_RANGE, HAND_LENGTH_RANGE, ModelError, hand_size};
 
 impl HandModel {
     /// Hand length (m): from the wrist (the hand-frame origin) to the tip of the extended
@@ -45,7 +45,8 @@ impl HandModel {
     }
 
     /// This hand scaled to a person's hand `length` and `breadth` (both m; see
-    /// [`HandModel::hand_length`] and [`HandModel::hand_breadth`] for what they measure).
+    /// [`HandModel::hand_length`] and [`HandModel::hand_breadth`] for what they measure, and
+    /// [`HAND_LENGTH_RANGE`] and [`HAND_BREADTH_RANGE`] for the sizes allowed).
     ///
     /// X and Y coordinates and bone lengths scale with length; Z coordinates, radii and moment
     /// arms with breadth; masses with length × breadth². Stiffness and limits are unchanged.
@@ -64,6 +65,8 @@ impl HandModel {
                 });
             }
         }
+        hand_size("hand length", length, HAND_LENGTH_RANGE)?;
+        hand_size("hand breadth", breadth, HAND_BREADTH_RANGE)?;
         self.validate()?;
         let sl = length / self.hand_length();
         let sb = breadth / self.hand_breadth();

@@ -17,6 +17,19 @@ pub enum ModelError {
         /// The value.
         value: f64,
     },
+    /// A hand measurement outside the sizes the crate simulates (m): see [`HAND_LENGTH_RANGE`]
+    /// and [`HAND_BREADTH_RANGE`].
+    #[error("{field} = {value} m: must be between {min} and {max} m")]
+    SizeOutOfRange {
+        /// Path of the field.
+        field: String,
+        /// The value (m).
+        value: f64,
+        /// Smallest size allowed (m).
+        min: f64,
+        /// Largest size allowed (m).
+        max: f64,
+    },
     /// A length or radius is zero or negative (m).
     #[error("{field}: must be a positive length in m, got {value}")]
     NonPositiveLength {
@@ -362,6 +375,40 @@ impl HandModel {
         if let Some(wrist) = &self.wrist {
             wrist.validate()?;
         }
+        hand_size("hand_length", self.hand_length(), HAND_LENGTH_RANGE)?;
+        hand_size("hand_breadth", self.hand_breadth(), HAND_BREADTH_RANGE)
+    }
+}
+
+/// Hand lengths the crate simulates (m, [`HandModel::hand_length`]): from a toddler's (about
+/// 0.09 m) to well past the largest adult's (about 0.23 m). Outside it a hand's tissue and skin,
+/// built at resolutions set in metres, would be degenerate or would not fit in memory.
+pub const HAND_LENGTH_RANGE: std::ops::RangeInclusive<f64> = 0.05..=0.40;
+
+/// Hand breadths the crate simulates (m, [`HandModel::hand_breadth`]), for the same reason as
+/// [`HAND_LENGTH_RANGE`].
+pub const HAND_BREADTH_RANGE: std::ops::RangeInclusive<f64> = 0.02..=0.20;
+
+/// `value` (m) within `range`, or an error naming `field`.
+pub(crate) fn hand_size(
+    field: &str,
+    value: f64,
+    range: std::ops::RangeInclusive<f64>,
+) -> Result<(), ModelError> {
+    if !value.is_finite() {
+        return Err(ModelError::NonFinite {
+            field: field.into(),
+            value,
+        });
+    }
+    if range.contains(&value) {
         Ok(())
+    } else {
+        Err(ModelError::SizeOutOfRange {
+            field: field.into(),
+            value,
+            min: *range.start(),
+            max: *range.end(),
+        })
     }
 }

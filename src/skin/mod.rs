@@ -82,6 +82,15 @@ pub enum SkinError {
     /// `offset` negative, NaN or more than 5 mm.
     #[error("skin.offset = {0} m: must be finite, at least 0 and at most 0.005")]
     Offset(f64),
+    /// The model is too large for the skin's polygonisation grid at this budget: `cells`
+    /// grid cells, more than [`MAX_SKIN_GRID_CELLS`] (bounded so that memory is).
+    #[error(
+        "skin grid of {cells} cells for this model and skin.triangles: must be at most {MAX_SKIN_GRID_CELLS} (a smaller model or budget)"
+    )]
+    GridTooLarge {
+        /// Cells the grid would have.
+        cells: f64,
+    },
     /// The polygonised surface is not a closed manifold (a model too thin for the grid).
     #[error("skin surface of the model is not closed and manifold: {0:?}")]
     NotManifold(Topology),
@@ -99,6 +108,12 @@ impl SkinConfig {
         Ok(())
     }
 }
+
+/// Most cells the polygonisation grid may have: each holds one `f64` while the surface is
+/// extracted, so this bounds that grid to 1.2 GB. The generic hand at the largest budget
+/// ([`MAX_SKIN_TRIANGLES`]) needs a third of it; what needs more is a model far larger than a
+/// hand.
+pub const MAX_SKIN_GRID_CELLS: f64 = 1.5e8;
 
 /// Grid step (m) of the polygonisation: fine enough for the gaps between fingers, and fine
 /// enough that simplification has at least twice the budget to choose from.
@@ -216,6 +231,11 @@ impl SkinTemplate {
         let field = SkinField::at_rest(model, config.offset);
         let h = grid_step(config.triangles);
         let (lo, hi) = field.bounds(2.0 * h);
+        let extent = (hi - lo) / h;
+        let cells = (extent.x.max(1.0) * extent.y.max(1.0) * extent.z.max(1.0)).max(0.0);
+        if cells.is_nan() || cells > MAX_SKIN_GRID_CELLS {
+            return Err(SkinError::GridTooLarge { cells });
+        }
         let mut mesh = marching_tetrahedra(|p| field.value(p), lo, hi, h);
         mesh.keep_largest_component();
         mesh.relax(3, |p| field.project(p));
