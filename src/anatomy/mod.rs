@@ -22,7 +22,9 @@
 //! | [`WristModel`] | the wrist: 2 DOFs, its five muscles, the hand's mass beyond it |
 //! | [`ModelError`] | a validation failure naming the field and value |
 
+mod checks;
 mod generic;
+mod joint;
 mod model;
 mod names;
 mod ron_io;
@@ -30,6 +32,7 @@ mod scale;
 mod validate;
 mod wrist;
 
+pub use checks::{HAND_BREADTH_RANGE, HAND_LENGTH_RANGE, ModelError};
 pub use generic::TISSUE_DENSITY;
 pub use model::{
     DigitModel, DofModel, FixedBoneModel, FixedBoneShape, HandModel, JointLimits, MetacarpalModel,
@@ -37,5 +40,4 @@ pub use model::{
 };
 pub use names::{Digit, DofAxis, DofKind, JointKind, Side, TendonKind, WristDof, WristTendon};
 pub use ron_io::HandModelReadError;
-pub use validate::{HAND_BREADTH_RANGE, HAND_LENGTH_RANGE, ModelError};
 pub use wrist::{WristDofModel, WristModel, WristTendonModel};

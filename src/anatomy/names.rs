@@ -22,6 +22,16 @@ impl Side {
             Side::Left => -1.0,
         }
     }
+
+    /// A vector of this hand's frame in the right-hand frame the models are written in, and
+    /// back (the map is its own inverse): Z mirrored for a left hand, unchanged for a right.
+    /// Every left-hand mirror of a direction, point or force in the crate is this one.
+    pub fn mirror(self, v: glam::DVec3) -> glam::DVec3 {
+        match self {
+            Side::Right => v,
+            Side::Left => glam::DVec3::new(v.x, v.y, -v.z),
+        }
+    }
 }
 
 /// One of the five digits, in the fixed order used by every per-digit array of the crate.

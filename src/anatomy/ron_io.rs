@@ -2,8 +2,8 @@
 
 use thiserror::Error;
 
+use super::checks::ModelError;
 use super::model::HandModel;
-use super::validate::ModelError;
 
 /// Why a RON hand model could not be read.
 #[derive(Debug, Error)]

@@ -5,9 +5,9 @@
 
 use glam::DVec3;
 
+use super::checks::{HAND_BREADTH_RANGE, HAND_LENGTH_RANGE, ModelError, hand_size};
 use super::model::{FixedBoneShape, HandModel};
 use super::names::Digit;
-use super::validate::{HAND_BREADTH_RANGE, HAND_LENGTH_RANGE, ModelError, hand_size};
 
 impl HandModel {
     /// Hand length (m): from the wrist (the hand-frame origin) to the tip of the extended

@@ -4,9 +4,9 @@
 use bevy_reflect::Reflect;
 use serde::{Deserialize, Serialize};
 
-use super::model::{JointLimits, MomentArm};
+use super::checks::{ModelError, finite, joint_spring, vector};
+use super::joint::{JointLimits, MomentArm};
 use super::names::{WristDof, WristTendon};
-use super::validate::{ModelError, finite, joint_spring, vector};
 
 /// One wrist DOF and its passive spring.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Reflect)]
@@ -104,18 +104,5 @@ impl WristModel {
             }
         }
         Ok(())
-    }
-}
-
-/// Checks a fixed bone's forearm share: a number in [0, 1].
-pub(super) fn forearm_share(field: impl Fn() -> String, share: f64) -> Result<(), ModelError> {
-    finite(&field, share)?;
-    if (0.0..=1.0).contains(&share) {
-        Ok(())
-    } else {
-        Err(ModelError::BadStructure {
-            field: field(),
-            problem: format!("a share of the wrist's turn must lie in [0, 1], got {share}"),
-        })
     }
 }

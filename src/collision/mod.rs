@@ -21,6 +21,7 @@
 //! [`Collision::resolve`] — and applies the [`Projection`]s and [`Hold`] verdicts to its own
 //! meshes as node constraints.
 
+mod bone_capsules;
 mod bone_friction;
 mod contact;
 mod friction;
@@ -34,6 +35,7 @@ mod sweep;
 
 use glam::DVec3;
 
+pub(crate) use bone_capsules::{BONE_OBJECT, bone_capsules};
 pub(crate) use bone_friction::BoneAnchor;
 pub use bone_friction::{BONE_STICK_STIFFNESS, BoneSite};
 pub(crate) use contact::NO_CONTACT;
@@ -41,6 +43,7 @@ pub use contact::{CONTACT_MARGIN, CONTACT_SLIP, Contact, Hold};
 pub use friction::Friction;
 pub use layer::CollisionLayer;
 pub use narrow_phase::Detection;
+pub(crate) use object::ObjectAt;
 pub use object::{BONE_CLEARANCE, ContactObject, ObjectError, Touch, validate_pose};
 pub use prism::Prism;
 pub use resolve::Projection;

@@ -365,3 +365,14 @@ impl ContactObject {
         })
     }
 }
+
+/// A scene object as one collision substep of the tissue sees it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ObjectAt {
+    /// Its pose at the substep (hand frame).
+    pub(crate) at: BonePose,
+    /// Its pose where the next integration ends (hand frame).
+    pub(crate) ahead: BonePose,
+    /// Its box over the whole step (m, hand frame).
+    pub(crate) swept: (DVec3, DVec3),
+}

@@ -10,11 +10,13 @@
 //! ```
 
 mod bone_mesh;
+mod closest;
 mod drag;
 mod mesh_data;
 mod surface;
 
 pub use bone_mesh::{BONE_RINGS, BONE_SEGMENTS, BONE_TRIANGLES, BoneProfile, bone_meshes};
+pub use closest::closest_on_triangle;
 pub use drag::{Drag, ray_sphere_entry};
 pub use mesh_data::MeshData;
 pub(crate) use surface::{mirror_points_z, reverse_winding, vertex_normals};

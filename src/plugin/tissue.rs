@@ -184,6 +184,7 @@ pub(crate) fn step_tissue(
                 return;
             }
             stats.tissue = rig.sim.tissue(dt, &options);
+            rig.sim.contact_reaction();
             stats.reaction_residual = rig.sim.reaction_residual;
             timings.collision_us = rig.sim.timings.collision_us;
             timings.deformation_us = rig.sim.timings.deformation_us;

@@ -8,9 +8,10 @@
 //! 2. [`equilibrium`](HandSimulation::equilibrium): solve the joint angles within their limits,
 //!    then place the bones by forward kinematics (§2.2);
 //! 3. [`tissue`](HandSimulation::tissue): follow, collision, deformation and incompressibility
-//!    of the soft tissue, substepped together (§3), then the contacts' reaction on the joints
-//!    gathered for the next equilibrium ([`reaction`]);
-//! 4. [`skin`](HandSimulation::skin): place the skin over the bones and the deformed tissue (§4).
+//!    of the soft tissue, substepped together (§3);
+//! 4. [`contact_reaction`](HandSimulation::contact_reaction): the contacts' reaction on the
+//!    joints, gathered for the next equilibrium ([`reaction`]);
+//! 5. [`skin`](HandSimulation::skin): place the skin over the bones and the deformed tissue (§4).
 //!
 //! ```
 //! use bevy_hand::anatomy::{Digit, DofKind, HandModel};
@@ -28,6 +29,7 @@
 //! assert!(sim.angles[Digit::Index.index()][DofKind::Pip.index()] > 1.0);
 //! ```
 
+mod coupling;
 pub mod reaction;
 mod relaxation;
 mod rest;
@@ -43,19 +45,15 @@ use bevy_platform::time::Instant;
 use glam::DVec3;
 
 use crate::anatomy::{Digit, HandModel};
-use crate::collision::BoneSite;
 use crate::skeleton::{
-    AngleTable, BARRIER_STIFFNESS, BonePose, DigitLoad, ForceTable, ForceTransition, HandSolution,
-    MAX_DOFS, SolverOptions, TargetAngles, TargetError, TargetForces, TargetTransition,
-    WristSolution, WristTargetForces, bone_layout, digit_angles, forces_for_targets, palm_pose,
-    pose_hand, pose_hand_at, solve_loaded_hand, solve_wrist, wrist_forces_for_targets,
+    AngleTable, BonePose, DigitLoad, ForceTable, ForceTransition, HandSolution, MAX_DOFS,
+    SolverOptions, TargetAngles, TargetError, TargetForces, TargetTransition, WristSolution,
+    WristTargetForces, bone_layout, digit_angles, forces_for_targets, palm_pose, pose_hand,
+    pose_hand_at, solve_loaded_hand, solve_wrist, wrist_forces_for_targets,
 };
 use crate::skin::{SkinConfig, SkinError, SkinSurface, SkinTemplate};
 use crate::tissue::{TissueConfig, TissueError, TissueStepOptions, TissueStepStats, TissueSystem};
-use reaction::{
-    FrictionReaction, ReactionScratch, add_friction_reactions, gather_contact_loads,
-    refresh_barriers, to_model_frame,
-};
+use reaction::{FrictionReaction, ReactionScratch, refresh_barriers};
 use relaxation::CouplingRelaxation;
 use rest::{DigitRest, settle_digits};
 use timings::micros_since;
@@ -104,10 +102,10 @@ pub struct HandSimulation {
     pub reaction_residual: f64,
     /// The tissue's contact torque the last equilibrium balanced, per digit in DOF order
     /// (N·m), to measure the residual against.
-    balanced: Vec<[f64; MAX_DOFS]>,
-    reaction_scratch: ReactionScratch,
+    pub(super) balanced: Vec<[f64; MAX_DOFS]>,
+    pub(super) reaction_scratch: ReactionScratch,
     /// The bones' friction on the objects this step, as reactions on the digits.
-    friction_reactions: Vec<FrictionReaction>,
+    pub(super) friction_reactions: Vec<FrictionReaction>,
     /// Joint targets the drive stage turns into tendon forces, if set.
     targets: Option<TargetTransition>,
     /// What the last drive stage found for the targets.
@@ -118,8 +116,8 @@ pub struct HandSimulation {
     /// the moving ones during a transition), over the targeted DOFs; zero without targets.
     pub target_residual: f64,
     /// The loads the tissue measured after the last tissue stage, before relaxation.
-    measured: Vec<DigitLoad>,
-    relaxation: Vec<CouplingRelaxation>,
+    pub(super) measured: Vec<DigitLoad>,
+    pub(super) relaxation: Vec<CouplingRelaxation>,
     /// Each digit's rest state ([`rest`]).
     rest: [DigitRest; Digit::COUNT],
 }
@@ -221,8 +219,9 @@ impl HandSimulation {
     }
 
     /// Advances by `dt` (s): [`drive`](Self::drive), [`equilibrium`](Self::equilibrium),
-    /// [`tissue`](Self::tissue) (zero stats without tissue), then [`skin`](Self::skin). A `dt`
-    /// that is not finite and positive changes nothing.
+    /// [`tissue`](Self::tissue) (zero stats without tissue),
+    /// [`contact_reaction`](Self::contact_reaction), then [`skin`](Self::skin). A `dt` that is
+    /// not finite and positive changes nothing.
     pub fn step(
         &mut self,
         dt: f64,
@@ -239,6 +238,7 @@ impl HandSimulation {
         self.drive(dt);
         let solution = self.equilibrium();
         let stats = self.tissue(dt, options);
+        self.contact_reaction();
         self.skin();
         (solution, stats)
     }
@@ -388,8 +388,8 @@ impl HandSimulation {
     }
 
     /// Stage 3: steps the soft tissue by `dt` (s) from the previous bone poses to the current
-    /// ones, then gathers its contacts' [`loads`](Self::loads) on the digits if the
-    /// [`reaction`](Self::reaction) is on. Zero stats for a hand without tissue.
+    /// ones: follow, collision and deformation, substepped together. Zero stats for a hand
+    /// without tissue.
     pub fn tissue(&mut self, dt: f64, options: &TissueStepOptions) -> TissueStepStats {
         // Free soft bodies fall in the hand frame under their own gravity, else the one the
         // digits feel.
@@ -405,98 +405,12 @@ impl HandSimulation {
             .as_mut()
             .map(|t| t.step(&self.previous, &self.poses, dt, options))
             .unwrap_or_default();
-        self.gather_reaction();
         self.timings.collision_us = stats.collision_us;
         self.timings.deformation_us = stats.deformation_us;
         stats
     }
 
-    /// The contacts' reaction on the joints, for the next equilibrium, and how far it is from
-    /// the torque the last one balanced.
-    fn gather_reaction(&mut self) {
-        if let Some(tissue) = self.tissue.as_mut().filter(|_| self.reaction) {
-            // The bones' push on the objects at the angles this step solved, before the loads
-            // are measured afresh; each push carries its friction, whose reaction the bone
-            // feels in the next equilibrium.
-            let to_hand = |v: DVec3| to_model_frame(self.model.side, v);
-            self.friction_reactions.clear();
-            for (d, (digit, load)) in self.model.digits.iter().zip(&self.loads).enumerate() {
-                for push in load.barrier_forces(&digit_angles(digit, &self.angles)) {
-                    if push.push <= 0.0 {
-                        continue;
-                    }
-                    let k = push.object;
-                    let at = to_hand(push.point);
-                    tissue.add_object_load(k, to_hand(push.force), at, BARRIER_STIFFNESS);
-                    let site = BoneSite {
-                        digit: digit.digit.index() as u8,
-                        segment: push.site.0 as u8,
-                        sample: push.site.1 as u8,
-                    };
-                    let surface = (to_hand(push.surface), to_hand(push.normal));
-                    let friction = tissue.add_bone_push(k, site, surface, push.push);
-                    if friction != DVec3::ZERO {
-                        self.friction_reactions.push(FrictionReaction {
-                            digit: d,
-                            segment: push.site.0,
-                            point: push.surface,
-                            force: -to_hand(friction),
-                        });
-                    }
-                }
-            }
-        }
-        let Some(tissue) = self.tissue.as_ref().filter(|_| self.reaction) else {
-            // Off, nothing is gathered: the step is the paper's, bit for bit.
-            self.loads.clear();
-            self.measured.clear();
-            self.reaction_residual = 0.0;
-            return;
-        };
-        if tissue.last_step_rested() && self.measured.len() == self.model.digits.len() {
-            // Nothing moved: the tissue would measure the same loads at the same angles.
-            return;
-        }
-        gather_contact_loads(
-            &self.model,
-            tissue,
-            &self.poses,
-            &self.angles,
-            &mut self.reaction_scratch,
-            &mut self.measured,
-        );
-        add_friction_reactions(
-            &self.reaction_scratch,
-            &self.friction_reactions,
-            &mut self.measured,
-        );
-        let mut residual: f64 = 0.0;
-        for (k, load) in self.measured.iter().enumerate() {
-            let balanced = self.balanced.get(k).copied().unwrap_or_default();
-            for (measured, used) in load.torque.iter().zip(balanced) {
-                residual = residual.max((measured - used).abs());
-            }
-        }
-        self.reaction_residual = residual;
-        // Each digit's load moves toward its measurement by its relaxation factor.
-        if self.loads.len() != self.measured.len() {
-            self.loads.clone_from(&self.measured);
-            self.relaxation.clear();
-            self.relaxation
-                .resize(self.loads.len(), CouplingRelaxation::default());
-        } else {
-            for ((load, measured), relaxation) in self
-                .loads
-                .iter_mut()
-                .zip(&self.measured)
-                .zip(&mut self.relaxation)
-            {
-                relaxation.update(load, measured);
-            }
-        }
-    }
-
-    /// Stage 4: places the skin over the bones and the deformed tissue, re-anchoring it if the
+    /// Stage 5: places the skin over the bones and the deformed tissue, re-anchoring it if the
     /// tissue was replaced.
     pub fn skin(&mut self) {
         let Some(skin) = &mut self.skin else {

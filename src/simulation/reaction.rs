@@ -12,7 +12,7 @@
 
 use glam::DVec3;
 
-use crate::anatomy::{HandModel, Side};
+use crate::anatomy::HandModel;
 use crate::skeleton::{
     AngleTable, BoneId, BonePose, DigitKinematics, DigitLoad, MAX_DOFS, digit_angles,
     digit_kinematics, pose_of,
@@ -53,15 +53,6 @@ struct DigitFrame {
 impl DigitFrame {
     fn segments(&self) -> &[usize] {
         &self.segments[..self.dofs]
-    }
-}
-
-/// Mirrors a hand-frame vector of a left hand into the right-hand frame the equilibrium is
-/// solved in, or back (the mirror is its own inverse; an identity for a right hand).
-pub(crate) fn to_model_frame(side: Side, v: DVec3) -> DVec3 {
-    match side {
-        Side::Right => v,
-        Side::Left => DVec3::new(v.x, v.y, -v.z),
     }
 }
 
@@ -131,8 +122,8 @@ pub fn gather_contact_loads(
                 f64::INFINITY
             };
             let stiffness = (SECANT_SAFETY * secant).min(scratch.node_stiffness[i]);
-            let point = to_model_frame(model.side, pose.transform_point(mesh.positions[i]));
-            let force = to_model_frame(model.side, pose.rotation * reaction);
+            let point = model.side.mirror(pose.transform_point(mesh.positions[i]));
+            let force = model.side.mirror(pose.rotation * reaction);
             let frames = &scratch.digits;
             let mut add = |(d, s): (usize, usize), reacting: Option<usize>, force: DVec3| {
                 let (Some(frame), Some(load)) = (frames.get(d), out.get_mut(d)) else {
@@ -242,7 +233,7 @@ fn gather_barriers(
             for (sample, f) in BARRIER_SAMPLES.into_iter().enumerate() {
                 let point =
                     kinematics.bones[1 + s].transform_point(DVec3::X * (f * phalanx.length));
-                let in_hand = to_model_frame(model.side, point);
+                let in_hand = model.side.mirror(point);
                 for (k, object) in tissue.objects().iter().enumerate() {
                     let Some(touch) =
                         object.touch(&object.pose(), in_hand, keep + BARRIER_WINDOW, None)
@@ -255,8 +246,8 @@ fn gather_barriers(
                         (s, sample, k),
                         point,
                         (
-                            to_model_frame(model.side, touch.point),
-                            to_model_frame(model.side, touch.normal),
+                            model.side.mirror(touch.point),
+                            model.side.mirror(touch.normal),
                         ),
                         touch.distance - keep,
                     );

@@ -20,7 +20,7 @@
 use glam::DVec3;
 use nalgebra::{SMatrix, SVector};
 
-use crate::anatomy::{Digit, DigitModel, HandModel, Side, TendonKind};
+use crate::anatomy::{Digit, DigitModel, HandModel, TendonKind};
 
 use super::contact_load::DigitLoad;
 use super::kinematics::{MAX_DOFS, digit_angles, digit_kinematics};
@@ -453,9 +453,7 @@ pub fn solve_loaded_hand(
     options: &SolverOptions,
 ) -> HandSolution {
     let mut opts = *options;
-    if model.side == Side::Left {
-        opts.gravity = opts.gravity.map(|g| DVec3::new(g.x, g.y, -g.z));
-    }
+    opts.gravity = opts.gravity.map(|g| model.side.mirror(g));
     let mut out = HandSolution {
         converged: true,
         ..Default::default()

@@ -12,7 +12,8 @@ use crate::anatomy::{
 };
 
 use super::tables::AngleTable;
-use super::wrist::{WristAngles, forearm_bone_pose};
+use super::tables::WristAngles;
+use crate::anatomy::WristModel;
 
 /// Most DOFs a digit may have.
 pub const MAX_DOFS: usize = 4;
@@ -261,5 +262,38 @@ pub fn pose_hand_at(
             }
             i += 1;
         }
+    }
+}
+
+/// The rotation of the hand relative to the forearm at `angles` (rad), right-hand frame:
+/// deviation about the hand's dorsal axis, then flexion about the forearm's Z.
+pub fn wrist_rotation(angles: &WristAngles) -> DQuat {
+    // Rz(−a) turns +X palmar; Ry(−a) turns +X towards +Z (ulnar).
+    DQuat::from_axis_angle(DVec3::NEG_Z, angles[0])
+        * DQuat::from_axis_angle(DVec3::NEG_Y, angles[1])
+}
+
+/// The pose (hand frame) of a fixed bone that stays behind with the forearm by `share` of
+/// the wrist's turn: its forearm pose carried back into the hand frame by that share of the
+/// angles. Right-hand frame.
+pub(super) fn forearm_bone_pose(
+    wrist: Option<&WristModel>,
+    share: f64,
+    angles: &WristAngles,
+    pose: BonePose,
+) -> BonePose {
+    // At a straight wrist the pose is the fixed one, bit for bit.
+    let Some(wrist) = wrist.filter(|_| share > 0.0 && *angles != [0.0; 2]) else {
+        return pose;
+    };
+    let centre = DVec3::from_array(wrist.centre);
+    // In the forearm frame the bone takes (1 − share) of the angles; the hand frame is the
+    // whole rotation back from there.
+    let kept = 1.0 - share;
+    let back =
+        wrist_rotation(angles).inverse() * wrist_rotation(&[angles[0] * kept, angles[1] * kept]);
+    BonePose {
+        rotation: back * pose.rotation,
+        translation: centre + back * (pose.translation - centre),
     }
 }

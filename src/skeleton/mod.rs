@@ -17,8 +17,10 @@
 
 mod contact_load;
 mod equilibrium;
+mod interpolate;
 mod inverse;
 mod kinematics;
+mod least_effort;
 mod opposition;
 mod poses;
 mod presets;
@@ -31,11 +33,12 @@ pub use equilibrium::{
     DigitSolution, HandSolution, SolverOptions, solve_digit, solve_hand, solve_loaded_digit,
     solve_loaded_hand,
 };
+pub use interpolate::{interpolate_poses, parent_index};
 pub use inverse::{TargetAngles, TargetError, TargetForces, TargetTransition, forces_for_targets};
 pub use kinematics::{
     BoneId, BonePose, DigitKinematics, MAX_DOFS, MAX_PHALANGES, bone_layout, digit_angles,
     digit_kinematics, dof_local_axis, fixed_bone_pose, frame_rotation, local_axis, metacarpal_pose,
-    pose_hand, pose_hand_at, pose_of,
+    pose_hand, pose_hand_at, pose_of, wrist_rotation,
 };
 pub use opposition::{
     Opposition, OppositionGoal, OppositionSite, PINCH_ROLL, opposition, opposition_at, pad,
@@ -46,9 +49,11 @@ pub(crate) use opposition::{
 };
 pub use poses::{NamedPose, PoseError, PoseLibrary};
 pub use presets::Preset;
-pub use tables::{AngleTable, ForceError, ForceTable, lerp_forces, validate_forces};
+pub use tables::{
+    AngleTable, ForceError, ForceTable, WristAngles, WristForces, lerp_forces, validate_forces,
+};
 pub use transition::ForceTransition;
 pub use wrist::{
-    WristAngles, WristForces, WristSolution, WristTargetForces, palm_pose, solve_wrist,
-    validate_wrist_forces, wrist_forces_for_targets, wrist_rotation,
+    WristSolution, WristTargetForces, palm_pose, solve_wrist, validate_wrist_forces,
+    wrist_forces_for_targets,
 };

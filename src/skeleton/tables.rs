@@ -2,7 +2,7 @@
 
 use thiserror::Error;
 
-use crate::anatomy::{Digit, DofKind, TendonKind, WristTendon};
+use crate::anatomy::{Digit, DofKind, TendonKind, WristDof, WristTendon};
 
 /// Tendon forces (N), indexed `[digit.index()][tendon.index()]`. Slots for tendons a digit
 /// does not have are ignored.
@@ -93,3 +93,10 @@ pub fn lerp_forces(a: &ForceTable, b: &ForceTable, s: f64) -> ForceTable {
     }
     out
 }
+
+/// Wrist angles (rad) or torques (N·m), indexed by [`WristDof::index`]: flexion, then ulnar
+/// deviation.
+pub type WristAngles = [f64; WristDof::COUNT];
+
+/// Wrist tendon forces (N), indexed by [`WristTendon::index`].
+pub type WristForces = [f64; WristTendon::COUNT];

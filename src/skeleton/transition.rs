@@ -1,8 +1,9 @@
 //! Force transitions (paper §2.3): from forces F1 to F2 over a duration, sampled at the fixed
 //! step by linear interpolation.
 
+use super::tables::WristForces;
 use super::tables::{ForceError, ForceTable, lerp_forces, validate_forces};
-use super::wrist::{WristForces, validate_wrist_forces};
+use super::wrist::validate_wrist_forces;
 
 /// A linear ramp of tendon forces from one table to another, the wrist's forces beside the
 /// digits' on the same clock.

@@ -10,28 +10,14 @@
 
 use glam::{DQuat, DVec3};
 
-use crate::anatomy::{HandModel, Side, WristDof, WristModel, WristTendon};
+use crate::anatomy::{HandModel, WristDof, WristModel, WristTendon};
 
-use super::inverse::{T, TorqueRows, VecT, least_effort, target_row};
-use super::kinematics::{BonePose, MAX_DOFS};
-
-/// Wrist angles (rad) or torques (N·m), indexed by [`WristDof::index`]: flexion, then ulnar
-/// deviation.
-pub type WristAngles = [f64; WristDof::COUNT];
-
-/// Wrist tendon forces (N), indexed by [`WristTendon::index`].
-pub type WristForces = [f64; WristTendon::COUNT];
+use super::kinematics::{BonePose, MAX_DOFS, wrist_rotation};
+use super::least_effort::{T, TorqueRows, VecT, least_effort, target_row};
+use super::tables::{WristAngles, WristForces};
 
 /// Most projected Newton steps of one wrist solve.
 const MAX_STEPS: usize = 50;
-
-/// The rotation of the hand relative to the forearm at `angles` (rad), right-hand frame:
-/// deviation about the hand's dorsal axis, then flexion about the forearm's Z.
-pub fn wrist_rotation(angles: &WristAngles) -> DQuat {
-    // Rz(−a) turns +X palmar; Ry(−a) turns +X towards +Z (ulnar).
-    DQuat::from_axis_angle(DVec3::NEG_Z, angles[0])
-        * DQuat::from_axis_angle(DVec3::NEG_Y, angles[1])
-}
 
 /// The palm frame in the forearm frame: the map of hand-frame points (m) to forearm-frame
 /// points (m) at wrist `angles` (rad), mirrored for a left hand. The identity for a model
@@ -149,11 +135,6 @@ fn kkt(model: &WristModel, a: &WristAngles, g: &WristAngles) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Mirrors a forearm-frame vector of a left hand into the right-hand frame.
-fn to_right(side: Side, v: DVec3) -> DVec3 {
-    DVec3::new(v.x, v.y, v.z * side.z_sign())
-}
-
 fn tendon_torque(model: &WristModel, forces: &WristForces, a: &WristAngles) -> WristAngles {
     let mut t = [0.0; 2];
     for tendon in &model.tendons {
@@ -182,7 +163,7 @@ pub fn solve_wrist(
     let energy = WristEnergy {
         model: wrist,
         tendon_torque: tendon_torque(wrist, forces, warm),
-        weight: gravity.map(|g| to_right(model.side, g) * wrist.hand_mass),
+        weight: gravity.map(|g| model.side.mirror(g) * wrist.hand_mass),
     };
     let clamp = |a: WristAngles| -> WristAngles {
         std::array::from_fn(|j| {
@@ -323,7 +304,7 @@ pub fn wrist_forces_for_targets(
     let energy = WristEnergy {
         model: wrist,
         tendon_torque: [0.0; 2],
-        weight: gravity.map(|g| to_right(model.side, g) * wrist.hand_mass),
+        weight: gravity.map(|g| model.side.mirror(g) * wrist.hand_mass),
     };
     // With no tendon force the gradient is what the tendons must supply.
     let need = energy.gradient(&angles);
@@ -373,29 +354,4 @@ pub fn validate_wrist_forces(forces: &WristForces) -> Result<(), super::ForceErr
         }
     }
     Ok(())
-}
-
-/// The pose (hand frame) of a fixed bone that stays behind with the forearm by `share` of
-/// the wrist's turn: its forearm pose carried back into the hand frame by that share of the
-/// angles. Right-hand frame.
-pub(super) fn forearm_bone_pose(
-    wrist: Option<&WristModel>,
-    share: f64,
-    angles: &WristAngles,
-    pose: BonePose,
-) -> BonePose {
-    // At a straight wrist the pose is the fixed one, bit for bit.
-    let Some(wrist) = wrist.filter(|_| share > 0.0 && *angles != [0.0; 2]) else {
-        return pose;
-    };
-    let centre = DVec3::from_array(wrist.centre);
-    // In the forearm frame the bone takes (1 − share) of the angles; the hand frame is the
-    // whole rotation back from there.
-    let kept = 1.0 - share;
-    let back =
-        wrist_rotation(angles).inverse() * wrist_rotation(&[angles[0] * kept, angles[1] * kept]);
-    BonePose {
-        rotation: back * pose.rotation,
-        translation: centre + back * (pose.translation - centre),
-    }
 }

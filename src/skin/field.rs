@@ -10,7 +10,7 @@ use crate::anatomy::{Digit, HandModel, Side};
 use crate::skeleton::{AngleTable, BoneId, BonePose, bone_layout, pose_hand, pose_of};
 use crate::tissue::{TissueConfig, tissue_shapes};
 
-use super::binding::closest_on_triangle;
+use crate::geometry::closest_on_triangle;
 
 /// The shape of one primitive, in its own frame.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -40,9 +40,8 @@ use crate::anatomy::{HandModel, Side};
 use crate::geometry::{mirror_points_z, reverse_winding};
 use crate::skeleton::{AngleTable, BonePose, bone_layout, pose_hand, pose_of};
 
-pub use binding::{
-    BoneInfluence, MAX_INFLUENCES, SkinSurface, SkinTemplate, TissueAnchor, closest_on_triangle,
-};
+pub use crate::geometry::closest_on_triangle;
+pub use binding::{BoneInfluence, MAX_INFLUENCES, SkinSurface, SkinTemplate, TissueAnchor};
 pub use topology::{Topology, check_topology};
 // Stages of the skin build, internal: polygonise the implicit field, simplify, bind.
 pub(crate) use binding::bone_influence;

@@ -19,15 +19,19 @@
 mod bone_obstacles;
 mod config;
 mod constraint;
+mod deform;
 mod integrate;
 mod mesh;
 mod objects;
 mod part;
+mod separate;
 mod shapes;
 mod soft_body;
 mod springs;
+mod substeps;
 mod system;
 mod validate;
+mod verdicts;
 mod volume;
 
 pub use config::{

@@ -6,24 +6,13 @@
 use glam::DVec3;
 
 use crate::collision::{
-    BONE_STICK_STIFFNESS, BoneSite, CONTACT_MARGIN, Collision, ContactObject, ObjectError, overlap,
+    BONE_OBJECT, BONE_STICK_STIFFNESS, BoneSite, CONTACT_MARGIN, Collision, ContactObject,
+    ObjectAt, ObjectError, overlap,
 };
 use crate::skeleton::BonePose;
 
-use super::bone_obstacles::BONE_OBJECT;
 use super::constraint::NodeConstraint;
 use super::system::TissueSystem;
-
-/// A scene object as one substep of `touch_objects` sees it.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct ObjectAt {
-    /// Its pose at the substep (hand frame).
-    at: BonePose,
-    /// Its pose where the next integration ends (hand frame).
-    ahead: BonePose,
-    /// Its box over the whole step (m, hand frame).
-    swept: (DVec3, DVec3),
-}
 
 /// Marks a node resting on no object.
 const NO_OBJECT: u32 = u32::MAX;

@@ -2,51 +2,24 @@
 //! pipeline of named stages; see [`TissueSystem::step`].
 
 use bevy_platform::time::Instant;
-use glam::{DQuat, DVec3};
+use glam::DVec3;
 
 use crate::anatomy::{HandModel, Side};
-use crate::collision::{Collision, ContactSurface, Hold};
+use crate::collision::{Collision, ContactSurface, ObjectAt, bone_capsules};
 use crate::geometry::{mirror_points_z, reverse_winding};
-use crate::skeleton::{BoneId, BonePose, pose_of};
+use crate::skeleton::{BoneId, BonePose, interpolate_poses, parent_index};
 
-use super::bone_obstacles::bone_capsules;
-use super::config::{
-    CollisionSchedule, ContactModel, TissueConfig, TissueStepOptions, TissueStepStats,
-};
-use super::constraint::NodeConstraint;
-use super::integrate::{Integrator, IntegratorWorkspace, substep};
+use super::config::{CollisionSchedule, TissueConfig, TissueStepOptions, TissueStepStats};
+use super::deform::{DeformScratch, integrate};
 use super::mesh::TissueMesh;
-use super::objects::ObjectAt;
 use super::part::TissuePart;
 use super::shapes::tissue_shapes;
-use super::springs::{spring_forces, stiffest_mode};
-use super::volume::VolumeWorkspace;
 
 pub use crate::collision::MAX_COLLISION_SUBSTEPS;
 
 /// Pushes out of the other surface's prisms per projection under the swept schedule: one
 /// left single nodes 0.03–0.25 mm deep in sheared layers beside a joint on the suite.
 const SWEPT_PUSH_OUT_TRIES: usize = 8;
-
-/// Most re-solves of one substep after contacts that pulled let go.
-const ACTIVE_SET_PASSES: usize = 4;
-
-/// Sweep samples per step: the relative path of a node is measured on this many chords.
-const SWEEP_SAMPLES: usize = 4;
-
-/// Most rounds of volume restore and push off the objects at the end of a step.
-const OBJECT_VOLUME_ROUNDS: usize = 4;
-
-/// The index of `id`'s parent bone in `layout`: a phalanx hangs from the bone before it in
-/// its digit, a metacarpal and a fixed bone from the hand frame.
-fn parent_index(layout: &[BoneId], id: BoneId) -> Option<usize> {
-    let parent = match id {
-        BoneId::Phalanx(d, 0) => BoneId::Metacarpal(d),
-        BoneId::Phalanx(d, s) => BoneId::Phalanx(d, s - 1),
-        _ => return None,
-    };
-    layout.iter().position(|&b| b == parent)
-}
 
 /// Every soft-tissue mesh of a hand, and their collision surfaces.
 pub struct TissueSystem {
@@ -55,99 +28,28 @@ pub struct TissueSystem {
     /// Their collision surfaces, one per part in the same order.
     pub collision: Collision,
     /// Each bone's parent in the same layout, `None` for a bone on the hand frame.
-    parents: Vec<Option<usize>>,
-    scratch: DeformScratch,
+    pub(super) parents: Vec<Option<usize>>,
+    pub(super) scratch: DeformScratch,
     /// Bone poses of the current collision substep, reused.
-    interpolated: Vec<BonePose>,
+    pub(super) interpolated: Vec<BonePose>,
     /// Each scene object's pose at the substep and at the hold's end, and its swept box:
     /// taken once per substep, not once per node (`touch_objects`).
     pub(crate) object_poses: Vec<ObjectAt>,
     /// Bone poses at the sweep's sample times, reused.
-    sweep_samples: Vec<Vec<BonePose>>,
+    pub(super) sweep_samples: Vec<Vec<BonePose>>,
     /// Per part, how far its nodes may deform this step (m), for the sweep.
-    margins: Vec<f64>,
+    pub(super) margins: Vec<f64>,
     /// Deepest penetration the last step left (m).
-    last_penetration: f64,
+    pub(super) last_penetration: f64,
     /// The bone poses the last full step ended at (empty before the first).
-    settled_poses: Vec<BonePose>,
+    pub(super) settled_poses: Vec<BonePose>,
     /// An object was added, removed or moved since the last full step.
     pub(crate) objects_changed: bool,
     /// Hand-frame box (m) the surfaces spanned over the last step, grown: objects outside it
     /// touch nothing (`TissueSystem::update_reach`).
     pub(crate) reach: (DVec3, DVec3),
     /// The last step was [`at_rest`](Self::at_rest): it changed nothing.
-    rested: bool,
-}
-
-fn interpolate(a: &BonePose, b: &BonePose, s: f64) -> BonePose {
-    BonePose {
-        rotation: DQuat::slerp(a.rotation, b.rotation, s),
-        translation: a.translation.lerp(b.translation, s),
-    }
-}
-
-/// Reused buffers of the deformation stage.
-#[derive(Default)]
-struct DeformScratch {
-    integrator: IntegratorWorkspace,
-    volume: VolumeWorkspace,
-    modes: Vec<(f64, f64, DVec3)>,
-    /// Positions and velocities before a substep the active set may solve again.
-    saved: (Vec<DVec3>, Vec<DVec3>),
-}
-
-/// Integrates one mesh over `h` (s) under its node constraints, in as many substeps as the
-/// integrator needs to be stable, and restores its volume.
-fn integrate(
-    part: &mut TissuePart,
-    h: f64,
-    options: &TissueStepOptions,
-    scratch: &mut DeformScratch,
-    stats: &mut TissueStepStats,
-) {
-    let steps = if options.substeps > 0 {
-        options.substeps
-    } else if options.integrator == Integrator::ImplicitEuler {
-        1
-    } else {
-        let (w2, g) = stiffest_mode(&part.mesh, &mut scratch.modes);
-        let stable = options.integrator.stable_step(w2, g);
-        ((h / stable).ceil() as u32).max(1)
-    };
-    stats.integration_substeps = stats.integration_substeps.max(steps);
-    let hs = h / steps as f64;
-    part.freed.fill(false);
-    for _ in 0..steps {
-        // Active set: a contact whose force would pull lets go, and the substep is solved
-        // again without it. Pinned contacts (no normal) keep the paper's release rule.
-        let active_set = part.constraints.iter().any(NodeConstraint::has_normal);
-        if active_set {
-            scratch.saved.0.clone_from(&part.mesh.positions);
-            scratch.saved.1.clone_from(&part.mesh.velocities);
-        }
-        for attempt in 0..=ACTIVE_SET_PASSES {
-            substep(
-                &mut part.mesh,
-                &part.constraints,
-                options.integrator,
-                hs,
-                &mut scratch.integrator,
-                &mut part.contact_forces,
-            );
-            stats.solver_iterations = stats
-                .solver_iterations
-                .max(scratch.integrator.cg_iterations);
-            stats.solves += 1;
-            stats.solver_iterations_total += scratch.integrator.cg_iterations as u64;
-            if !active_set || attempt == ACTIVE_SET_PASSES || !part.release_pulling_contacts() {
-                break;
-            }
-            part.mesh.positions.clone_from(&scratch.saved.0);
-            part.mesh.velocities.clone_from(&scratch.saved.1);
-        }
-    }
-    part.restore_free_volume(options, h, &mut scratch.volume);
-    part.hold_forces_fresh = false;
+    pub(super) rested: bool,
 }
 
 fn mirror(mesh: &mut TissueMesh) {
@@ -390,7 +292,7 @@ impl TissueSystem {
     /// left no penetration, and no object was added, removed or moved since. A held fist or
     /// a held grasp then costs nothing; before, a fist spent 100 µs a step syncing and testing
     /// every pair.
-    fn at_rest(&self, previous: &[BonePose], poses: &[BonePose]) -> bool {
+    pub(super) fn at_rest(&self, previous: &[BonePose], poses: &[BonePose]) -> bool {
         !self.objects_changed
             && self.last_penetration == 0.0
             && previous == poses
@@ -399,7 +301,7 @@ impl TissueSystem {
     }
 
     /// Nodes held in contact now, over every mesh.
-    fn held_contacts(&self) -> usize {
+    pub(super) fn held_contacts(&self) -> usize {
         self.parts
             .iter()
             .map(|p| p.constraints.iter().filter(|c| c.is_contact()).count())
@@ -408,7 +310,7 @@ impl TissueSystem {
 
     /// The statistics of a step [`at_rest`](Self::at_rest): no collision pass ran, so no
     /// substep; the meshes as the last step left them, and so the loads on the objects.
-    fn rest_stats(&mut self, poses: &[BonePose]) -> TissueStepStats {
+    pub(super) fn rest_stats(&mut self, poses: &[BonePose]) -> TissueStepStats {
         for part in &mut self.parts {
             part.last_displacement = 0.0;
         }
@@ -431,12 +333,9 @@ impl TissueSystem {
         }
     }
 
-    /// The bone poses at fraction `t` of a step from `previous` to `poses`, into `out`. With
-    /// `by_joint` each bone's pose relative to its parent is interpolated (rotation by slerp,
-    /// offset linearly), so a joint turns about its centre and two bones that share a joint
-    /// never part or overlap in between, however far the joint swings; without it each
-    /// bone's hand-frame pose is.
-    fn interpolate(
+    /// The bone poses at fraction `t` of a step from `previous` to `poses`, into `out`
+    /// ([`interpolate_poses`]).
+    pub(super) fn interpolate(
         &self,
         previous: &[BonePose],
         poses: &[BonePose],
@@ -444,86 +343,12 @@ impl TissueSystem {
         by_joint: bool,
         out: &mut Vec<BonePose>,
     ) {
-        out.clear();
-        for (k, end) in poses.iter().enumerate() {
-            let Some(begin) = previous.get(k) else {
-                out.push(*end);
-                continue;
-            };
-            let parent = self.parents.get(k).copied().flatten().filter(|_| by_joint);
-            let pose = match parent {
-                Some(p) if p < k && p < previous.len() => {
-                    let local = |parent: &BonePose, child: &BonePose| {
-                        let inv = parent.rotation.inverse();
-                        BonePose {
-                            rotation: inv * child.rotation,
-                            translation: inv * (child.translation - parent.translation),
-                        }
-                    };
-                    let l = interpolate(&local(&previous[p], begin), &local(&poses[p], end), t);
-                    let parent = out[p];
-                    BonePose {
-                        rotation: parent.rotation * l.rotation,
-                        translation: parent.translation + parent.rotation * l.translation,
-                    }
-                }
-                _ => interpolate(begin, end, t),
-            };
-            out.push(pose);
-        }
-    }
-
-    /// Collision substeps for a step from `previous` to `poses`, from the sweep of the surface
-    /// pairs ([`Collision::sweep`]): so that no surface node moves more than a layer thickness
-    /// relative to a surface it can reach in one, counting the bones' motion and, for an
-    /// awake mesh, the last step's deformation.
-    pub fn collision_substeps(&mut self, previous: &[BonePose], poses: &[BonePose]) -> u32 {
-        let mut samples = std::mem::take(&mut self.sweep_samples);
-        samples.resize_with(SWEEP_SAMPLES + 1, Vec::new);
-        for (k, sample) in samples.iter_mut().enumerate() {
-            self.interpolate(
-                previous,
-                poses,
-                k as f64 / SWEEP_SAMPLES as f64,
-                true,
-                sample,
-            );
-        }
-        self.margins.clear();
-        self.margins.extend(self.parts.iter().map(|p| {
-            // Deformation this step is bounded by the last step's: tissue moves smoothly at
-            // the scale of a step, its fast modes only jitter in place.
-            if p.sleeping { 0.0 } else { p.last_displacement }
-        }));
-        let substeps = self.collision.sweep(&samples, &self.margins);
-        self.sweep_samples = samples;
-        substeps
-    }
-
-    /// Collision substeps of the [`CollisionSchedule::Global`] schedule: so that no surface
-    /// node moves more than its layer thickness in one, counting its bone's rigid motion and,
-    /// for an awake mesh, the last step's deformation.
-    pub fn rigid_substeps(&self, previous: &[BonePose], poses: &[BonePose]) -> u32 {
-        let mut ratio: f64 = 1.0;
-        for (part, surface) in self.parts.iter().zip(&self.collision.surfaces) {
-            let (a, b) = (pose_of(previous, part.bone), pose_of(poses, part.bone));
-            let layer = &surface.layer;
-            let reach = layer.bounds.0.length().max(layer.bounds.1.length());
-            let angle = a.turn_to(&b);
-            let rigid = (b.translation - a.translation).length() + angle * reach;
-            let deform = if part.sleeping {
-                0.0
-            } else {
-                part.last_displacement
-            };
-            ratio = ratio.max((rigid + deform) / layer.thickness);
-        }
-        (ratio.ceil() as u32).clamp(1, MAX_COLLISION_SUBSTEPS)
+        interpolate_poses(&self.parents, previous, poses, t, by_joint, out);
     }
 
     /// Stage: the meshes' surfaces at `poses`, for collision: those in a selected pair or
     /// resting on another (`all`: every one).
-    fn sync(&mut self, poses: &[BonePose], all: bool) {
+    pub(super) fn sync(&mut self, poses: &[BonePose], all: bool) {
         let collision = &mut self.collision;
         for (i, part) in self.parts.iter().enumerate() {
             let wanted = all || collision.is_selected(i);
@@ -542,7 +367,7 @@ impl TissueSystem {
     /// nodes, keeps the resting contacts that still hold, then detects and projects until
     /// nothing penetrates.
     #[allow(clippy::too_many_arguments)]
-    fn collide(
+    pub(super) fn collide(
         &mut self,
         poses: &[BonePose],
         (t, dt, substeps): (f64, f64, u32),
@@ -575,7 +400,7 @@ impl TissueSystem {
     }
 
     /// Detect-and-project passes between the selected tissue surface pairs.
-    fn collide_tissue(
+    pub(super) fn collide_tissue(
         &mut self,
         poses: &[BonePose],
         options: &TissueStepOptions,
@@ -595,108 +420,10 @@ impl TissueSystem {
         }
     }
 
-    /// Applies the collision's verdict on each resting contact: a held node is constrained to
-    /// the other surface ([`ContactModel`]), a released one wakes its mesh.
-    ///
-    /// With `reuse_forces` a pinned-contact mesh's spring forces are computed once between
-    /// integrations: between them only projections move its nodes, and the test only asks
-    /// which way the springs press.
-    fn hold_contacts(&mut self, poses: &[BonePose], reuse_forces: bool, model: ContactModel) {
-        let Self {
-            parts, collision, ..
-        } = self;
-        for (a, part) in parts.iter_mut().enumerate() {
-            if !collision.surfaces[a].has_resting_contacts() {
-                continue;
-            }
-            let TissuePart {
-                mesh,
-                constraints,
-                contact_forces,
-                hold_forces,
-                hold_forces_fresh,
-                sleeping,
-                ..
-            } = part;
-            // A sleeping mesh's springs are at rest: only an awake one can pull a node off.
-            let springs = (model == ContactModel::Pinned && !*sleeping).then(|| {
-                if !reuse_forces || !*hold_forces_fresh {
-                    hold_forces.resize(mesh.node_count(), DVec3::ZERO);
-                    spring_forces(mesh, &mesh.positions, &mesh.velocities, hold_forces);
-                    *hold_forces_fresh = true;
-                }
-                &hold_forces[..]
-            });
-            let mut apply = |i: usize, verdict| match verdict {
-                Hold::Pinned => {
-                    constraints[i] = NodeConstraint::Contact {
-                        normal: DVec3::ZERO,
-                        anchor: mesh.positions[i],
-                        stick: true,
-                        friction: DVec3::ZERO,
-                    };
-                    mesh.velocities[i] = DVec3::ZERO;
-                }
-                Hold::Held {
-                    normal,
-                    anchor,
-                    stick,
-                    friction,
-                } => {
-                    constraints[i] = NodeConstraint::Contact {
-                        normal,
-                        anchor,
-                        stick,
-                        friction,
-                    };
-                }
-                Hold::Released => *sleeping = false,
-            };
-            match model {
-                ContactModel::Frictional => {
-                    collision.hold_frictional(a, poses, contact_forces, &mut apply)
-                }
-                ContactModel::Pinned => collision.hold_pinned(a, poses, springs, &mut apply),
-            }
-        }
-    }
-
-    /// Projects the detected contacts and moves, stops and pins their nodes.
-    fn resolve(&mut self, poses: &[BonePose], model: ContactModel) {
-        self.collision.resolve(poses);
-        for part in &mut self.parts {
-            part.pushed = 0.0;
-        }
-        for p in self.collision.projections() {
-            let part = &mut self.parts[p.surface];
-            let moved = part.mesh.positions[p.node].distance(p.local);
-            part.pushed = part.pushed.max(moved);
-            part.mesh.positions[p.node] = p.local;
-            part.mesh.velocities[p.node] = DVec3::ZERO;
-            part.constraints[p.node] = NodeConstraint::Contact {
-                // A pin has no normal: the paper's rule, not the active set, lets it go.
-                normal: match model {
-                    ContactModel::Pinned => DVec3::ZERO,
-                    ContactModel::Frictional => p.normal,
-                },
-                anchor: p.local,
-                stick: true,
-                friction: DVec3::ZERO,
-            };
-            if p.wakes {
-                part.sleeping = false;
-            }
-        }
-        // A node may be pushed again at every pass: the dent grows by the farthest push.
-        for part in &mut self.parts {
-            part.dent += part.pushed;
-        }
-    }
-
     /// Stage, between substeps: integrates up to fraction `t` of the step of `dt` (s) each
     /// awake mesh the projections have dented by more than its layer thickness since it was
     /// last integrated, so its springs answer the push before the next substep pushes again.
-    fn deform_dented(
+    pub(super) fn deform_dented(
         &mut self,
         t: f64,
         dt: f64,
@@ -717,7 +444,7 @@ impl TissueSystem {
     /// Stage: deformation up to fraction `t` of the step of `dt` (s), or by exactly `fixed`
     /// (s): integrate every awake mesh under its node constraints, restore its volume, and
     /// let it sleep once at rest.
-    fn deform(
+    pub(super) fn deform(
         &mut self,
         t: f64,
         dt: f64,
@@ -749,93 +476,5 @@ impl TissueSystem {
                 part.sleeping = true;
             }
         }
-    }
-
-    /// Stage: deformation and the volume projection moved free nodes near a contact; project
-    /// once more at the final `poses` so the step ends without interpenetration, the objects last.
-    /// Returns the deepest penetration left (m) and the µs spent on objects.
-    fn separate(&mut self, poses: &[BonePose], options: &TissueStepOptions) -> (f64, f64) {
-        let mut objects_us = 0.0;
-        self.collision.select_all();
-        self.sync(poses, true);
-        let mut after = 0.0;
-        for _ in 0..options.collision_passes.max(1) {
-            let found = self.collision.detect(poses);
-            after = found.deepest;
-            if found.contacts == 0 {
-                break;
-            }
-            self.resolve(poses, options.contact_model);
-            // This projection answers the contact projection, not an integration step: it
-            // changes no velocity.
-            for part in self.parts.iter_mut().filter(|p| !p.sleeping) {
-                part.restore_free_volume(options, 0.0, &mut self.scratch.volume);
-            }
-            self.sync(poses, true);
-            after = self.collision.detect(poses).deepest;
-        }
-        for _ in 0..options.collision_passes.max(1) {
-            if after <= 0.0 {
-                break;
-            }
-            // Last projections without volume correction: contacts win over volume.
-            self.resolve(poses, options.contact_model);
-            self.sync(poses, true);
-            after = self.collision.detect(poses).deepest;
-        }
-        if self.touches_objects() {
-            // Off the objects last, then measure what is left.
-            let start = Instant::now();
-            self.touch_objects(poses, 1.0, None);
-            // The push off the objects takes volume from the meshes it dents (2.9e-3 in the
-            // power grasp, 3.5e-2 in the wrap): give it back to those alone, with the nodes on
-            // an object held where they are (moved out with the rest they went back in, and
-            // the second push took 4.9e-3 again in the wrap), then push off once more. The
-            // restore can move free nodes into the object too (a push that took 6.6e-2 of a
-            // pulp in the wrap test): alternate until the volume holds.
-            for _ in 0..OBJECT_VOLUME_ROUNDS {
-                let mut restored = false;
-                for (part, surface) in self.parts.iter_mut().zip(&self.collision.surfaces) {
-                    let on_object =
-                        (0..part.mesh.node_count()).any(|i| surface.resting_object(i).is_some());
-                    if on_object
-                        && !part.sleeping
-                        && part.mesh.volume_error() >= options.volume_tolerance
-                    {
-                        part.restore_volume_holding(
-                            options,
-                            |i| surface.resting_object(i).is_some(),
-                            &mut self.scratch.volume,
-                        );
-                        restored = true;
-                    }
-                }
-                if !restored {
-                    break;
-                }
-                self.sync(poses, true);
-                self.touch_objects(poses, 1.0, None);
-            }
-            after = after.max(self.touch_objects(poses, 1.0, None));
-            self.sync(poses, true);
-            objects_us += start.elapsed().as_secs_f64() * 1e6;
-        }
-        (after, objects_us)
-    }
-
-    /// Collision substeps for the objects' motion: none moves more than the thinnest layer
-    /// in one.
-    fn object_substeps(&self) -> u32 {
-        let travel = self.object_travel();
-        if travel <= 0.0 {
-            return 1;
-        }
-        let thinnest = self
-            .collision
-            .surfaces
-            .iter()
-            .map(|s| s.layer.thickness)
-            .fold(f64::INFINITY, f64::min);
-        ((travel / thinnest).ceil() as u32).clamp(1, MAX_COLLISION_SUBSTEPS)
     }
 }

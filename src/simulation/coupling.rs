@@ -1,0 +1,100 @@
+//! The contact reaction stage: what the tissue's contacts and the bones' barriers put on the
+//! joints, relaxed into the load the next equilibrium balances ([`relaxation`](super::relaxation)).
+
+use glam::DVec3;
+
+use crate::collision::BoneSite;
+use crate::skeleton::{BARRIER_STIFFNESS, digit_angles};
+
+use super::HandSimulation;
+use super::reaction::{FrictionReaction, add_friction_reactions, gather_contact_loads};
+use super::relaxation::CouplingRelaxation;
+
+impl HandSimulation {
+    /// Stage 4: the contacts' reaction on the joints, gathered into [`loads`](Self::loads) for
+    /// the next equilibrium if the [`reaction`](Self::reaction) is on, and how far it is from
+    /// the torque the last one balanced ([`reaction_residual`](Self::reaction_residual)). The
+    /// bones' own pushes on the objects (the barriers) are added to the objects' loads first.
+    pub fn contact_reaction(&mut self) {
+        if let Some(tissue) = self.tissue.as_mut().filter(|_| self.reaction) {
+            // The bones' push on the objects at the angles this step solved, before the loads
+            // are measured afresh; each push carries its friction, whose reaction the bone
+            // feels in the next equilibrium.
+            let to_hand = |v: DVec3| self.model.side.mirror(v);
+            self.friction_reactions.clear();
+            for (d, (digit, load)) in self.model.digits.iter().zip(&self.loads).enumerate() {
+                for push in load.barrier_forces(&digit_angles(digit, &self.angles)) {
+                    if push.push <= 0.0 {
+                        continue;
+                    }
+                    let k = push.object;
+                    let at = to_hand(push.point);
+                    tissue.add_object_load(k, to_hand(push.force), at, BARRIER_STIFFNESS);
+                    let site = BoneSite {
+                        digit: digit.digit.index() as u8,
+                        segment: push.site.0 as u8,
+                        sample: push.site.1 as u8,
+                    };
+                    let surface = (to_hand(push.surface), to_hand(push.normal));
+                    let friction = tissue.add_bone_push(k, site, surface, push.push);
+                    if friction != DVec3::ZERO {
+                        self.friction_reactions.push(FrictionReaction {
+                            digit: d,
+                            segment: push.site.0,
+                            point: push.surface,
+                            force: -to_hand(friction),
+                        });
+                    }
+                }
+            }
+        }
+        let Some(tissue) = self.tissue.as_ref().filter(|_| self.reaction) else {
+            // Off, nothing is gathered: the step is the paper's, bit for bit.
+            self.loads.clear();
+            self.measured.clear();
+            self.reaction_residual = 0.0;
+            return;
+        };
+        if tissue.last_step_rested() && self.measured.len() == self.model.digits.len() {
+            // Nothing moved: the tissue would measure the same loads at the same angles.
+            return;
+        }
+        gather_contact_loads(
+            &self.model,
+            tissue,
+            &self.poses,
+            &self.angles,
+            &mut self.reaction_scratch,
+            &mut self.measured,
+        );
+        add_friction_reactions(
+            &self.reaction_scratch,
+            &self.friction_reactions,
+            &mut self.measured,
+        );
+        let mut residual: f64 = 0.0;
+        for (k, load) in self.measured.iter().enumerate() {
+            let balanced = self.balanced.get(k).copied().unwrap_or_default();
+            for (measured, used) in load.torque.iter().zip(balanced) {
+                residual = residual.max((measured - used).abs());
+            }
+        }
+        self.reaction_residual = residual;
+        // Each digit's load moves toward its measurement by its relaxation factor.
+        if self.loads.len() != self.measured.len() {
+            self.loads.clone_from(&self.measured);
+            self.relaxation.clear();
+            self.relaxation
+                .resize(self.loads.len(), CouplingRelaxation::default());
+        } else {
+            for ((load, measured), relaxation) in self
+                .loads
+                .iter_mut()
+                .zip(&self.measured)
+                .zip(&mut self.relaxation)
+            {
+                relaxation.update(load, measured);
+            }
+        }
+    }
+}
