@@ -1,0 +1,203 @@
+//! Newton's third law at the interfaces of a contact, every step, in a power grasp of a ball, a
+//! tip pinch of a cube and a press of a plane into the palm and fingers:
+//!
+//! - **object–tissue**: the force and torque the hand reports on an object from its tissue
+//!   (`ContactObject::force` less the bones' share `bone_force`, and the same for the torque)
+//!   are, to 1e-9 relative, minus the sum of the contact forces the object's nodes took in
+//!   their integration, recomputed here node by node from the tissue's own state;
+//! - **tissue–bone at rest**: once the scene has settled, what the object feels from the
+//!   tissue and what the bones feel through it (the quasi-static contact force, minus the
+//!   elastic force at each contact node, which the reaction on the joints is made of) agree
+//!   within the solver's tolerance: the tissue in between carries no momentum.
+
+use bevy_hand::anatomy::{Digit, HandModel};
+use bevy_hand::collision::ContactObject;
+use bevy_hand::simulation::HandSimulation;
+use bevy_hand::skeleton::{
+    AngleTable, BonePose, OppositionGoal, OppositionSite, PINCH_ROLL, Preset, SolverOptions,
+    opposition_at,
+};
+use bevy_hand::tissue::{TissueConfig, TissueStepOptions, elastic_forces};
+use glam::{DQuat, DVec3};
+use parry3d::shape::SharedShape;
+
+const DT: f64 = 0.01;
+
+/// The tissue's force and torque (about the object's origin) on object `k`, summed node by
+/// node from the contact forces of the nodes resting on it (N, N·m, hand frame); with
+/// `quasi_static`, from minus the elastic force at those nodes instead.
+fn tissue_on_object(sim: &HandSimulation, k: usize, quasi_static: bool) -> (DVec3, DVec3) {
+    let tissue = sim.tissue.as_ref().unwrap();
+    let origin = tissue.objects()[k].pose().translation;
+    let (mut force, mut torque) = (DVec3::ZERO, DVec3::ZERO);
+    for (part, surface) in tissue.parts.iter().zip(&tissue.collision.surfaces) {
+        let pose = surface.pose(&sim.poses);
+        let mesh = &part.mesh;
+        let mut elastic = vec![DVec3::ZERO; mesh.node_count()];
+        if quasi_static {
+            elastic_forces(mesh, &mesh.positions, &mut elastic);
+        }
+        for (i, elastic) in elastic.iter().enumerate().take(mesh.surface_count) {
+            if surface.resting_object(i) != Some(k) || !part.constraints[i].is_contact() {
+                continue;
+            }
+            // The object pushes the node with the contact force; the node pushes back.
+            let on_node = if quasi_static {
+                -*elastic
+            } else {
+                part.contact_forces[i]
+            };
+            let on_object = -(pose.rotation * on_node);
+            let at = pose.transform_point(mesh.positions[i]);
+            force += on_object;
+            torque += (at - origin).cross(on_object);
+        }
+    }
+    (force, torque)
+}
+
+/// The hand's reported tissue load on object `k` (N, N·m): its whole load less the bones'.
+fn reported(sim: &HandSimulation, k: usize) -> (DVec3, DVec3) {
+    let o = &sim.tissue.as_ref().unwrap().objects()[k];
+    (o.force - o.bone_force, o.torque - o.bone_torque)
+}
+
+/// Steps `sim` for `steps` steps, calling `drive(step, sim)` before each, and checks the
+/// object–tissue balance of object 0 every step; then the tissue–bone balance at rest.
+/// Returns the largest tissue force on the object (N).
+fn run(
+    label: &str,
+    sim: &mut HandSimulation,
+    steps: usize,
+    mut drive: impl FnMut(usize, &mut HandSimulation),
+) -> f64 {
+    let options = TissueStepOptions::default();
+    let mut largest: f64 = 0.0;
+    let mut worst: f64 = 0.0;
+    for step in 0..steps {
+        drive(step, sim);
+        sim.step(DT, &options);
+        let (f, t) = tissue_on_object(sim, 0, false);
+        let (rf, rt) = reported(sim, 0);
+        let scale_f = f.length().max(rf.length()).max(1e-6);
+        let scale_t = t.length().max(rt.length()).max(1e-9);
+        let gap = ((f - rf).length() / scale_f).max((t - rt).length() / scale_t);
+        worst = worst.max(gap);
+        assert!(
+            gap <= 1e-9,
+            "{label}, step {step}: tissue on object {f} N, {t} N·m; reported {rf} N, {rt} N·m"
+        );
+        largest = largest.max(f.length());
+    }
+    let (f, _) = tissue_on_object(sim, 0, false);
+    let (q, _) = tissue_on_object(sim, 0, true);
+    let rest_gap = (f - q).length() / f.length().max(1e-6);
+    println!(
+        "{label}: object–tissue balance to {worst:.1e} relative over {steps} steps; largest \
+         tissue force {largest:.3} N; at rest the object feels {:.4} N, the bones {:.4} N \
+         through the tissue ({rest_gap:.1e} relative)",
+        f.length(),
+        q.length()
+    );
+    assert!(largest > 0.05, "{label}: the tissue pressed the object");
+    assert!(
+        rest_gap <= 1e-2,
+        "{label}: at rest {f} N on the object, {q} N on the bones"
+    );
+    largest
+}
+
+fn at(translation: DVec3) -> BonePose {
+    BonePose {
+        rotation: DQuat::IDENTITY,
+        translation,
+    }
+}
+
+fn hand() -> HandSimulation {
+    HandSimulation::new(HandModel::generic(), Some(&TissueConfig::default()))
+}
+
+#[test]
+fn a_power_grasp_of_a_ball_is_balanced_at_every_interface() {
+    let mut sim = hand();
+    let ball = ContactObject::new(SharedShape::ball(0.03), at(DVec3::new(0.08, -0.055, 0.005)));
+    sim.tissue.as_mut().unwrap().add_object(ball.unwrap());
+    sim.drive.retarget(&Preset::Grasp.forces(), 0.4).unwrap();
+    run("power grasp", &mut sim, 100, |_, _| {});
+}
+
+#[test]
+fn a_tip_pinch_of_a_cube_is_balanced_at_every_interface() {
+    let model = HandModel::generic();
+    let mut prefer = AngleTable::default();
+    {
+        use bevy_hand::anatomy::DofKind::*;
+        let row = &mut prefer[Digit::Index.index()];
+        row[McpFlexion.index()] = 60f64.to_radians();
+        row[Pip.index()] = 75f64.to_radians();
+        row[Dip.index()] = 35f64.to_radians();
+    }
+    let goal = OppositionGoal {
+        finger: Digit::Index,
+        site: OppositionSite::Pad,
+        gap: 0.02,
+        prefer: Some(prefer),
+        roll: PINCH_ROLL,
+    };
+    let found = opposition_at(&model, &goal).unwrap();
+    let mut cube = found.between(&model);
+    cube.translation += cube.rotation * DVec3::Y * 6e-3;
+    let solver = SolverOptions::default();
+    let reach = found.grip_forces(&model, 0.0, &solver).unwrap().forces;
+    let squeeze = found.grip_forces(&model, 2.0, &solver).unwrap().forces;
+    let mut sim = hand();
+    let object = ContactObject::new(SharedShape::cuboid(0.01, 0.01, 0.01), cube).unwrap();
+    sim.tissue.as_mut().unwrap().add_object(object);
+    sim.drive.retarget(&reach, 0.4).unwrap();
+    run("tip pinch", &mut sim, 120, |step, sim| {
+        if step == 60 {
+            sim.drive.retarget(&squeeze, 0.3).unwrap();
+        }
+    });
+}
+
+#[test]
+fn a_plate_pressed_into_the_fingers_is_balanced_at_every_interface() {
+    let mut sim = hand();
+    // The palmar surface of the fingers beyond the thumb's reach at rest, lowest point (m,
+    // hand frame).
+    let lowest = sim
+        .tissue
+        .as_ref()
+        .unwrap()
+        .parts
+        .iter()
+        .flat_map(|p| {
+            let pose = p.bone.map_or(BonePose::default(), |b| sim.poses[b]);
+            p.mesh.positions[..p.mesh.surface_count]
+                .iter()
+                .map(move |x| pose.transform_point(*x))
+        })
+        .filter(|x| x.x > 0.13)
+        .map(|x| x.y)
+        .fold(f64::INFINITY, f64::min);
+    // A flat plate under the fingers (100 mm by 100 mm, 20 mm thick), raised 3 mm into their
+    // tissue over 0.3 s, then held.
+    let plate = SharedShape::cuboid(0.05, 0.01, 0.05);
+    let from = lowest - 0.011;
+    let centre = |y: f64| at(DVec3::new(0.18, y, 0.0));
+    let k = sim
+        .tissue
+        .as_mut()
+        .unwrap()
+        .add_object(ContactObject::new(plate, centre(from)).unwrap());
+    run("plate press", &mut sim, 80, |step, sim| {
+        let s = (step as f64 / 30.0).min(1.0);
+        sim.tissue
+            .as_mut()
+            .unwrap()
+            .move_object(k, centre(from + 4e-3 * s))
+            .unwrap();
+    });
+}
