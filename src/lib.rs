@@ -70,7 +70,8 @@
 //! |---|---|
 //! | `Drive` | sample the tendon-force transition |
 //! | `Equilibrium` | joint angles and bone poses; bone `Transform`s |
-//! | `Tissue` | follow, collision, deformation, volume; tissue contact messages |
+//! | `Tissue` | follow; then [`plugin::HandSubstepSchedule`] once per collision substep, its sets `Collision` then `Deformation` (with volume); the last separation; contact messages |
+//! | `ContactReaction` | the contacts' reaction on the joints; each object's load |
 //! | `Skin` | place the skin |
 //! | `Diagnostics` | publish timings and statistics |
 //! | `MeshUpload` | (`PostUpdate`) write tissue and skin vertices into `Assets<Mesh>` in place |

@@ -196,3 +196,54 @@ fn an_out_of_range_tissue_resolution_is_rejected_and_the_old_tissue_kept() {
         triangles(&app)
     );
 }
+
+/// What a system ordered between the substep sets saw: the substep and its count, per run.
+#[derive(Resource, Default)]
+struct SeenSubsteps(Vec<(u32, u32)>);
+
+/// A system of the user's runs between [`HandSystems::Collision`] and
+/// [`HandSystems::Deformation`] in the substep schedule: once per collision substep of the
+/// step, in order, and as many times as the tissue step reports substeps.
+#[test]
+fn a_system_can_run_between_a_substeps_collision_and_its_deformation() {
+    use bevy_hand::plugin::{HandSubstep, HandSubstepSchedule};
+    let mut app = app(Duration::from_millis(10));
+    app.init_resource::<SeenSubsteps>().add_systems(
+        HandSubstepSchedule,
+        (|substep: Res<HandSubstep>, mut seen: ResMut<SeenSubsteps>| {
+            seen.0.push((substep.current, substep.count));
+        })
+        .after(HandSystems::Collision)
+        .before(HandSystems::Deformation),
+    );
+    let hand = app
+        .world_mut()
+        .spawn((
+            Hand::default(),
+            HandTissue::default(),
+            TendonForces::default().with_transition(0.2),
+        ))
+        .id();
+    app.update();
+    app.world_mut()
+        .get_mut::<TendonForces>(hand)
+        .unwrap()
+        .target = Preset::Fist.forces();
+    let mut reported = 0;
+    for _ in 0..30 {
+        let before = app.world().resource::<SeenSubsteps>().0.len();
+        app.update();
+        let seen = &app.world().resource::<SeenSubsteps>().0[before..];
+        let stats = app.world().get::<HandStats>(hand).unwrap();
+        // One hand step per 10 ms update: the runs of this update are this step's substeps.
+        assert_eq!(seen.len() as u32, stats.tissue.collision_substeps);
+        for (k, &(current, count)) in seen.iter().enumerate() {
+            assert_eq!((current, count), (k as u32 + 1, seen.len() as u32));
+        }
+        reported += stats.tissue.collision_substeps;
+    }
+    assert!(
+        reported > 30,
+        "the closing fist takes several substeps a step: {reported}"
+    );
+}

@@ -43,10 +43,12 @@ mod pose_asset;
 #[cfg(feature = "render")]
 mod render;
 mod rig;
+mod sets;
 mod settings;
 mod skin;
 mod soft_body;
 mod stats;
+mod substeps;
 mod systems;
 mod tissue;
 
@@ -73,46 +75,13 @@ pub use pose_asset::{PoseLibraryAsset, PoseLibraryLoader, PoseLibraryLoaderError
 pub use render::{HandMaterials, HandView};
 #[cfg(feature = "debug")]
 pub(crate) use rig::HandRig;
+pub use sets::HandSystems;
 pub use settings::HandSettings;
 pub use skin::{HandSkin, Skin, skin_surface};
 pub use soft_body::SoftBall;
 pub use stats::{HandStats, HandTimings};
+pub use substeps::{HandSubstep, HandSubstepSchedule};
 pub use tissue::{HandTissue, SoftTissue, tissue_surface_positions};
-
-/// The phases of one simulation step, in order. The first five run chained in the plugin's
-/// step schedule ([`HandStep`] by default, once per δ of the hands' own clock);
-/// [`HandSystems::MeshUpload`] runs in `PostUpdate`. Each phase calls one stage method of the
-/// core's [`HandSimulation`](crate::simulation::HandSimulation), hands in parallel where the
-/// stage is heavy.
-///
-/// | phase | what it does |
-/// |---|---|
-/// | `Drive` | places each hand where its frame's motion has it at this step's time (a hand moved by its `Transform` moves through a frame's steps, not in one jump); samples the tendon-force transition for this step (paper §2.3) |
-/// | `Equilibrium` | the scene's [`HandObject`]s into each hand's frame; solves the joint angles (with the objects' barriers where they are now, reaction on), then forward kinematics places the bones (§2.2) |
-/// | `Tissue` | the tissue step: rigid follow (§3.2), collision (§3.3), deformation and incompressibility (§3.4), substepped together; then [`TissueContactStarted`] / [`TissueContactEnded`] and [`ObjectContactStarted`] / [`ObjectContactEnded`] messages and each object's [`HandObjectLoad`] |
-/// | `Skin` | places the skin over the bones and the deformed tissue (§4) |
-/// | `Diagnostics` | publishes the step's timings and tissue statistics to Bevy's diagnostics |
-/// | `MeshUpload` | writes deformed tissue and skin vertices and normals into `Assets<Mesh>` in place |
-///
-/// Order your own systems against these sets in the step schedule, e.g. write
-/// [`TendonForces`] `.before(HandSystems::Drive)` and read [`JointAngles`]
-/// `.after(HandSystems::Equilibrium)`; or simply write in `Update` and read the result the
-/// next frame.
-#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum HandSystems {
-    /// Stage 1: force transitions.
-    Drive,
-    /// Stage 2: equilibrium and forward kinematics.
-    Equilibrium,
-    /// Stage 3: soft tissue: follow, collision, deformation and volume.
-    Tissue,
-    /// Stage 4: skin update.
-    Skin,
-    /// After the stages: diagnostics.
-    Diagnostics,
-    /// In `PostUpdate` before asset events: mesh upload.
-    MeshUpload,
-}
 
 /// Simulates every [`Hand`] in the app.
 ///
@@ -173,6 +142,7 @@ impl HandPlugin {
 
 impl Plugin for HandPlugin {
     fn build(&self, app: &mut App) {
+        substeps::add_substep_schedule(app);
         app.init_resource::<HandSettings>()
             .add_message::<HandInputError>()
             .add_message::<TissueContactStarted>()
@@ -233,6 +203,7 @@ impl Plugin for HandPlugin {
                 HandSystems::Drive,
                 HandSystems::Equilibrium,
                 HandSystems::Tissue,
+                HandSystems::ContactReaction,
                 HandSystems::Skin,
                 HandSystems::Diagnostics,
             )
@@ -260,14 +231,18 @@ impl Plugin for HandPlugin {
                     .in_set(HandSystems::Equilibrium),
                 (
                     soft_body::hold_soft_balls_in_the_world,
-                    tissue::step_tissue,
+                    substeps::begin_tissue_step,
+                    substeps::run_tissue_substeps,
+                    substeps::end_tissue_step,
                     tissue::place_tissue,
                     soft_body::place_soft_balls,
                     contacts::report_contacts,
-                    objects::report_object_loads,
                 )
                     .chain()
                     .in_set(HandSystems::Tissue),
+                (substeps::contact_reaction, objects::report_object_loads)
+                    .chain()
+                    .in_set(HandSystems::ContactReaction),
                 skin::update_skin.in_set(HandSystems::Skin),
                 diagnostics::publish.in_set(HandSystems::Diagnostics),
             ),

@@ -21,6 +21,8 @@ pub(crate) struct HandRig {
     pub generation: u64,
     /// The hand's `JointTargets` were rejected and have not changed since: not retried.
     pub targets_rejected: bool,
+    /// Collision substeps of the tissue step under way (zero outside one, or at rest).
+    pub substeps: u32,
 }
 
 impl HandRig {
@@ -138,6 +140,7 @@ pub(crate) fn rebuild_rig(world: &mut World, hand: Entity) {
         bones,
         generation,
         targets_rejected: false,
+        substeps: 0,
     });
 }
 

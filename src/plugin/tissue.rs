@@ -6,13 +6,11 @@ use bevy::platform::time::Instant;
 use bevy::prelude::*;
 use glam::DVec3;
 
-use crate::simulation::is_step;
 use crate::skeleton::pose_of;
-use crate::tissue::{TissueConfig, TissueStepOptions};
+use crate::tissue::TissueConfig;
 
 use super::mesh::{to_bevy_mesh, write_vertices};
 use super::rig::{HandRig, bone_name, pose_to_transform};
-use super::settings::HandSettings;
 use super::stats::{HandStats, HandTimings};
 
 /// Put this on a [`Hand`](super::Hand) to give it soft tissue: a pulp on every phalanx of the
@@ -157,43 +155,6 @@ pub(crate) fn spawn_tissue_entity(
     #[cfg(feature = "render")]
     super::render::attach_tissue_material(world, id);
     (id, handle)
-}
-
-/// Stage 3: collision, deformation and incompressibility of every hand's tissue, hands in
-/// parallel (see [`HandSettings::parallel`]). One stage, because collision substeps interleave with the integration; their
-/// times are reported separately.
-pub(crate) fn step_tissue(
-    time: Res<Time>,
-    settings: Res<HandSettings>,
-    mut hands: Query<(&mut HandRig, &mut HandStats, &mut HandTimings)>,
-) {
-    let dt = time.delta_secs_f64();
-    if !is_step(dt) {
-        return;
-    }
-    let options = TissueStepOptions {
-        integrator: settings.integrator,
-        substeps: settings.tissue_substeps,
-        schedule: settings.tissue_schedule,
-        contact_model: settings.tissue_contact_model,
-        ..default()
-    };
-    let step =
-        |(mut rig, mut stats, mut timings): (Mut<HandRig>, Mut<HandStats>, Mut<HandTimings>)| {
-            if rig.sim.tissue.is_none() {
-                return;
-            }
-            stats.tissue = rig.sim.tissue(dt, &options);
-            rig.sim.contact_reaction();
-            stats.reaction_residual = rig.sim.reaction_residual;
-            timings.collision_us = rig.sim.timings.collision_us;
-            timings.deformation_us = rig.sim.timings.deformation_us;
-        };
-    if settings.parallel {
-        hands.par_iter_mut().for_each(step);
-    } else {
-        hands.iter_mut().for_each(step);
-    }
 }
 
 /// Stage 3, after the step: each tissue entity takes its bone's pose.

@@ -391,19 +391,55 @@ impl HandSimulation {
     /// ones: follow, collision and deformation, substepped together. Zero stats for a hand
     /// without tissue.
     pub fn tissue(&mut self, dt: f64, options: &TissueStepOptions) -> TissueStepStats {
+        let substeps = self.begin_tissue(dt, options);
+        for s in 1..=substeps {
+            self.collision_substep(s);
+            self.deformation_substep(s);
+        }
+        self.end_tissue()
+    }
+
+    /// The tissue stage in its parts, as the plugin's substep schedule runs it: plans the
+    /// step of `dt` (s) and returns its collision substeps, each to be run by
+    /// [`collision_substep`](Self::collision_substep) then
+    /// [`deformation_substep`](Self::deformation_substep), before
+    /// [`end_tissue`](Self::end_tissue). Zero without tissue or when the tissue is at rest.
+    pub fn begin_tissue(&mut self, dt: f64, options: &TissueStepOptions) -> u32 {
         // Free soft bodies fall in the hand frame under their own gravity, else the one the
         // digits feel.
         let gravity = match self.free_body_gravity {
             Some(g) => self.palm.rotation.inverse() * g,
             None => self.digit_solver().gravity.unwrap_or(DVec3::ZERO),
         };
+        let Some(tissue) = &mut self.tissue else {
+            return 0;
+        };
+        tissue.set_soft_body_gravity(gravity);
+        tissue.begin_step(&self.previous, &self.poses, dt, options)
+    }
+
+    /// Collision at substep `s` of the tissue stage ([`TissueSystem::collision_substep`]).
+    pub fn collision_substep(&mut self, s: u32) {
         if let Some(tissue) = &mut self.tissue {
-            tissue.set_soft_body_gravity(gravity);
+            tissue.collision_substep(s, &self.previous, &self.poses);
         }
+    }
+
+    /// Deformation at substep `s` of the tissue stage, after its collision
+    /// ([`TissueSystem::deformation_substep`]).
+    pub fn deformation_substep(&mut self, s: u32) {
+        if let Some(tissue) = &mut self.tissue {
+            tissue.deformation_substep(s);
+        }
+    }
+
+    /// Ends the tissue stage ([`TissueSystem::end_step`]): its statistics, zero without
+    /// tissue.
+    pub fn end_tissue(&mut self) -> TissueStepStats {
         let stats = self
             .tissue
             .as_mut()
-            .map(|t| t.step(&self.previous, &self.poses, dt, options))
+            .map(|t| t.end_step(&self.previous, &self.poses))
             .unwrap_or_default();
         self.timings.collision_us = stats.collision_us;
         self.timings.deformation_us = stats.deformation_us;

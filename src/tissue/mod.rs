@@ -21,6 +21,7 @@ mod config;
 mod constraint;
 mod deform;
 mod integrate;
+mod measures;
 mod mesh;
 mod objects;
 mod part;

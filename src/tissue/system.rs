@@ -50,6 +50,19 @@ pub struct TissueSystem {
     pub(crate) reach: (DVec3, DVec3),
     /// The last step was [`at_rest`](Self::at_rest): it changed nothing.
     pub(super) rested: bool,
+    /// The step between [`begin_step`](Self::begin_step) and [`end_step`](Self::end_step).
+    running: Option<RunningStep>,
+}
+
+/// A step under way: what its stages share.
+struct RunningStep {
+    /// Its length (s).
+    dt: f64,
+    options: TissueStepOptions,
+    /// Its collision substeps.
+    substeps: u32,
+    /// Its statistics so far.
+    stats: TissueStepStats,
 }
 
 fn mirror(mesh: &mut TissueMesh) {
@@ -96,50 +109,8 @@ impl TissueSystem {
             objects_changed: false,
             reach: (DVec3::NEG_INFINITY, DVec3::INFINITY),
             rested: false,
+            running: None,
         }
-    }
-
-    /// Total nodes.
-    pub fn node_count(&self) -> usize {
-        self.parts.iter().map(|p| p.mesh.node_count()).sum()
-    }
-
-    /// Total springs.
-    pub fn spring_count(&self) -> usize {
-        self.parts.iter().map(|p| p.mesh.springs.len()).sum()
-    }
-
-    /// Mechanical energy of all tissue relative to its bones (J): kinetic energy of the node
-    /// velocities in the bone frames plus the potential energy of the springs.
-    pub fn energy(&self) -> f64 {
-        let mut e = 0.0;
-        for part in &self.parts {
-            let m = &part.mesh;
-            for (v, &mass) in m.velocities.iter().zip(&m.masses) {
-                e += 0.5 * mass * v.length_squared();
-            }
-            for s in &m.springs {
-                let l = m.positions[s.a as usize].distance(m.positions[s.b as usize]);
-                e += 0.5 * s.stiffness * (l - s.rest_length).powi(2);
-            }
-        }
-        e
-    }
-
-    /// The deepest dent in the tissue (m): the largest distance of a surface node from its
-    /// rest place on its bone. The pulps' compression where they press on something.
-    pub fn deepest_dent(&self) -> f64 {
-        self.parts
-            .iter()
-            .filter(|p| !p.free)
-            .flat_map(|p| {
-                let m = &p.mesh;
-                m.positions[..m.surface_count]
-                    .iter()
-                    .zip(&m.rest)
-                    .map(|(x, r)| x.distance(*r))
-            })
-            .fold(0.0, f64::max)
     }
 
     /// Wakes every mesh, so the next step integrates them all (for measurements).
@@ -177,13 +148,34 @@ impl TissueSystem {
         dt: f64,
         options: &TissueStepOptions,
     ) -> TissueStepStats {
+        let substeps = self.begin_step(previous, poses, dt, options);
+        for s in 1..=substeps {
+            self.collision_substep(s, previous, poses);
+            self.deformation_substep(s);
+        }
+        self.end_step(previous, poses)
+    }
+
+    /// Stage 1 of [`step`](Self::step): plans a step of `dt` (s) from `previous` to `poses`:
+    /// returns its collision substeps, each to be run by
+    /// [`collision_substep`](Self::collision_substep) then
+    /// [`deformation_substep`](Self::deformation_substep), before
+    /// [`end_step`](Self::end_step); zero when nothing can change (the step is at rest).
+    pub fn begin_step(
+        &mut self,
+        previous: &[BonePose],
+        poses: &[BonePose],
+        dt: f64,
+        options: &TissueStepOptions,
+    ) -> u32 {
         self.update_reach(previous, poses);
         self.pose_bone_obstacles(previous, poses);
         self.rested = self.at_rest(previous, poses);
-        if self.rested {
-            return self.rest_stats(poses);
-        }
         let mut stats = TissueStepStats::default();
+        if self.rested {
+            self.running = None;
+            return 0;
+        }
         for part in &mut self.parts {
             part.reattach();
             part.start.clone_from(&part.mesh.positions);
@@ -202,33 +194,85 @@ impl TissueSystem {
         let substeps = substeps.max(self.object_substeps());
         stats.collision_substeps = substeps;
         stats.collision_us += start.elapsed().as_secs_f64() * 1e6;
+        self.running = Some(RunningStep {
+            dt,
+            options: *options,
+            substeps,
+            stats,
+        });
+        substeps
+    }
+
+    /// Stage 2 of [`step`](Self::step), at substep `s` (1 to the count
+    /// [`begin_step`](Self::begin_step) returned): collision at the bone poses interpolated
+    /// joint by joint to that substep's time, of the surface pairs due at it (hold resting
+    /// contacts, detect, project onto separating planes), and the objects last. Does nothing
+    /// outside a step.
+    pub fn collision_substep(&mut self, s: u32, previous: &[BonePose], poses: &[BonePose]) {
+        let Some(mut run) = self.running.take() else {
+            return;
+        };
+        let swept = run.options.schedule == CollisionSchedule::Swept;
+        let t = s as f64 / run.substeps as f64;
         let mut interpolated = std::mem::take(&mut self.interpolated);
-        for s in 1..=substeps {
-            let t = s as f64 / substeps as f64;
-            self.interpolate(previous, poses, t, swept, &mut interpolated);
-            let start = Instant::now();
-            if swept {
-                self.collision.select_due(s, substeps);
-            } else {
-                self.collision.select_all();
-            }
-            self.collide(&interpolated, (t, dt, substeps), options, swept, &mut stats);
-            stats.collision_us += start.elapsed().as_secs_f64() * 1e6;
-            let start = Instant::now();
-            if !swept {
-                let h = dt / substeps as f64;
-                self.deform(t, dt, Some(h), options, &mut stats);
-            } else if s < substeps {
-                self.deform_dented(t, dt, options, &mut stats);
-            }
-            stats.deformation_us += start.elapsed().as_secs_f64() * 1e6;
-        }
-        self.interpolated = interpolated;
+        self.interpolate(previous, poses, t, swept, &mut interpolated);
+        let start = Instant::now();
         if swept {
-            let start = Instant::now();
-            self.deform(1.0, dt, None, options, &mut stats);
-            stats.deformation_us += start.elapsed().as_secs_f64() * 1e6;
+            self.collision.select_due(s, run.substeps);
+        } else {
+            self.collision.select_all();
         }
+        self.collide(
+            &interpolated,
+            (t, run.dt, run.substeps),
+            &run.options,
+            swept,
+            &mut run.stats,
+        );
+        run.stats.collision_us += start.elapsed().as_secs_f64() * 1e6;
+        self.interpolated = interpolated;
+        self.running = Some(run);
+    }
+
+    /// Stage 3 of [`step`](Self::step), at substep `s`, after its collision: under the
+    /// global schedule every awake mesh integrates the substep; under the swept one the
+    /// meshes the projections have dented by more than their layer thickness integrate up to
+    /// this substep, and at the last substep every awake mesh integrates to the step's end,
+    /// once. Integration holds contact nodes on the surfaces they rest on, restores volume
+    /// and lets a mesh at rest sleep. Does nothing outside a step.
+    pub fn deformation_substep(&mut self, s: u32) {
+        let Some(mut run) = self.running.take() else {
+            return;
+        };
+        let t = s as f64 / run.substeps as f64;
+        let start = Instant::now();
+        if run.options.schedule != CollisionSchedule::Swept {
+            let h = run.dt / run.substeps as f64;
+            self.deform(t, run.dt, Some(h), &run.options, &mut run.stats);
+        } else if s < run.substeps {
+            self.deform_dented(t, run.dt, &run.options, &mut run.stats);
+        } else {
+            self.deform(1.0, run.dt, None, &run.options, &mut run.stats);
+        }
+        run.stats.deformation_us += start.elapsed().as_secs_f64() * 1e6;
+        self.running = Some(run);
+    }
+
+    /// Stage 4 of [`step`](Self::step): separates what the deformation left interpenetrating,
+    /// lets the meshes at rest sleep, sums the loads on the objects, and returns the step's
+    /// statistics (those of a step at rest when [`begin_step`](Self::begin_step) found it
+    /// so).
+    pub fn end_step(&mut self, previous: &[BonePose], poses: &[BonePose]) -> TissueStepStats {
+        let Some(run) = self.running.take() else {
+            return self.rest_stats(poses);
+        };
+        let RunningStep {
+            dt,
+            options,
+            mut stats,
+            ..
+        } = run;
+        let options = &options;
         let start = Instant::now();
         let (after, objects_us) = self.separate(poses, options);
         stats.max_penetration_after = after;
@@ -298,39 +342,6 @@ impl TissueSystem {
             && previous == poses
             && self.settled_poses == poses
             && self.parts.iter().all(|p| p.sleeping)
-    }
-
-    /// Nodes held in contact now, over every mesh.
-    pub(super) fn held_contacts(&self) -> usize {
-        self.parts
-            .iter()
-            .map(|p| p.constraints.iter().filter(|c| c.is_contact()).count())
-            .sum()
-    }
-
-    /// The statistics of a step [`at_rest`](Self::at_rest): no collision pass ran, so no
-    /// substep; the meshes as the last step left them, and so the loads on the objects.
-    pub(super) fn rest_stats(&mut self, poses: &[BonePose]) -> TissueStepStats {
-        for part in &mut self.parts {
-            part.last_displacement = 0.0;
-        }
-        // Summed afresh: the bones' push is added on top after each step.
-        self.object_loads(poses);
-        TissueStepStats {
-            object_contacts: self.collision.objects.iter().map(|o| o.contacts).sum(),
-            held_contacts: self.held_contacts(),
-            max_contact_force: self
-                .parts
-                .iter()
-                .map(|p| p.net_contact_force().length())
-                .fold(0.0, f64::max),
-            max_volume_error: self
-                .parts
-                .iter()
-                .map(|p| p.mesh.volume_error())
-                .fold(0.0, f64::max),
-            ..Default::default()
-        }
     }
 
     /// The bone poses at fraction `t` of a step from `previous` to `poses`, into `out`
