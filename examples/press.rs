@@ -19,7 +19,7 @@
 mod font;
 
 use bevy_hand::anatomy::{Digit, HandModel};
-use bevy_hand::collision::{ContactObject, Friction};
+use bevy_hand::contact::{ContactObject, Friction};
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{BoneId, BonePose, pose_of};
 use bevy_hand::tissue::{NodeConstraint, TissueConfig, TissueStepOptions, TissueSystem};

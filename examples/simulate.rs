@@ -22,7 +22,7 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use bevy_hand::anatomy::{Digit, HandModel};
-use bevy_hand::collision::{ContactObject, Friction};
+use bevy_hand::contact::{ContactObject, Friction};
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{BonePose, PoseLibrary};
 use bevy_hand::skin::SkinConfig;

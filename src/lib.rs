@@ -83,6 +83,7 @@
 
 pub mod anatomy;
 pub mod collision;
+pub mod contact;
 pub mod geometry;
 pub mod plugin;
 pub mod simulation;
@@ -93,7 +94,7 @@ pub mod tissue;
 /// The types most users need.
 pub mod prelude {
     pub use crate::anatomy::{Digit, DofKind, HandModel, Side, TendonKind, WristDof, WristTendon};
-    pub use crate::collision::Friction;
+    pub use crate::contact::Friction;
     pub use crate::plugin::PoseLibraryAsset;
     pub use crate::plugin::{
         Bone, Hand, HandClock, HandDrive, HandInputError, HandModelAsset, HandModelHandle,

@@ -5,7 +5,7 @@
 //! what the last contact left behind.
 
 use bevy_hand::anatomy::HandModel;
-use bevy_hand::collision::ContactObject;
+use bevy_hand::contact::ContactObject;
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{BonePose, Preset};
 use bevy_hand::tissue::{ContactModel, TissueConfig, TissueStepOptions, TissueStepStats};

@@ -11,7 +11,7 @@
 //!   within the solver's tolerance: the tissue in between carries no momentum.
 
 use bevy_hand::anatomy::{Digit, HandModel};
-use bevy_hand::collision::ContactObject;
+use bevy_hand::contact::ContactObject;
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{
     AngleTable, BonePose, OppositionGoal, OppositionSite, PINCH_ROLL, Preset, SolverOptions,

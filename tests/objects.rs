@@ -3,7 +3,7 @@
 //! every contact go, and one that touches nothing changes nothing.
 
 use bevy_hand::anatomy::{Digit, HandModel};
-use bevy_hand::collision::{ContactObject, Friction, ObjectError};
+use bevy_hand::contact::{ContactObject, Friction, ObjectError};
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{BoneId, BonePose, pose_of};
 use bevy_hand::tissue::{ContactModel, TissueConfig, TissueStepOptions};

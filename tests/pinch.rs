@@ -5,7 +5,7 @@
 //! (`assets/scenarios/objects/tip_pinch_cube.ron` and `lateral_pinch_cube.ron` run the same).
 
 use bevy_hand::anatomy::{Digit, HandModel};
-use bevy_hand::collision::ContactObject;
+use bevy_hand::contact::ContactObject;
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{
     AngleTable, BonePose, Opposition, OppositionGoal, OppositionSite, PINCH_ROLL, SolverOptions,

@@ -5,7 +5,7 @@
 //! (penetration ≤ 0.05 mm, volume error ≤ 1e-3).
 
 use bevy_hand::anatomy::{Digit, DofKind, HandModel, TendonKind};
-use bevy_hand::collision::ContactObject;
+use bevy_hand::contact::ContactObject;
 use bevy_hand::simulation::reaction::BONE_CLEARANCE;
 use bevy_hand::simulation::{HandSimulation, WAKE_ANGLE};
 use bevy_hand::skeleton::{

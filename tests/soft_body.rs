@@ -3,7 +3,7 @@
 //! penetrated, pushes the plates with equal and opposite forces, and springs back.
 
 use bevy_hand::anatomy::HandModel;
-use bevy_hand::collision::ContactObject;
+use bevy_hand::contact::ContactObject;
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::BonePose;
 use bevy_hand::tissue::{SoftBodySpec, TissueConfig, TissueError, TissueStepOptions};

@@ -4,7 +4,7 @@
 //! paper's tissue (neither) settles with a pulp folded inside out, which the test prints.
 
 use bevy_hand::anatomy::HandModel;
-use bevy_hand::collision::ContactObject;
+use bevy_hand::contact::ContactObject;
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::BonePose;
 use bevy_hand::tissue::{TissueConfig, TissueMaterial, TissueStepOptions};

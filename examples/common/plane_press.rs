@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use bevy_hand::anatomy::{Digit, HandModel};
-use bevy_hand::collision::{ContactObject, Friction};
+use bevy_hand::contact::{ContactObject, Friction};
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{BoneId, BonePose, pose_of};
 use bevy_hand::tissue::{Integrator, TissueConfig, TissueMaterial, TissueStepOptions};

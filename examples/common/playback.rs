@@ -3,7 +3,7 @@
 //! its objects spawned in the hand frame and moved along their paths.
 
 use bevy::prelude::*;
-use bevy_hand::collision::Friction;
+use bevy_hand::contact::Friction;
 use bevy_hand::prelude::*;
 use bevy_hand::skeleton::PoseLibrary;
 

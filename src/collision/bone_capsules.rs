@@ -6,11 +6,7 @@ use parry3d::shape::SharedShape;
 use crate::anatomy::{FixedBoneShape, HandModel};
 use crate::skeleton::{BoneId, BonePose};
 
-use super::object::{BONE_CLEARANCE, ContactObject};
-
-/// Where a node resting on bone obstacle `j` records it: `BONE_OBJECT + j`, far above any
-/// scene object's index.
-pub(crate) const BONE_OBJECT: u32 = 1 << 24;
+use crate::contact::{BONE_CLEARANCE, ContactObject};
 
 /// One capsule per bone of `model`, with its index in `layout`: a metacarpal, phalanx, radius
 /// or ulna along its X from its base to its length; a carpal along its X semi-axis, capped by

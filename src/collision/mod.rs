@@ -1,33 +1,19 @@
 //! Collision between soft-tissue surfaces (paper §3.3) and against the scene's rigid objects:
 //! two-layer prisms with a bounding-volume tree per surface, detection, resolution by
-//! projection onto a separating plane, the resting contacts that persist between steps and
-//! how they hold (the paper's pins, or Coulomb [`Friction`]), and [`ContactObject`]s (parry
-//! shapes, kinematic).
-//!
-//! ```
-//! use bevy_hand::collision::ContactObject;
-//! use bevy_hand::skeleton::BonePose;
-//! use parry3d::shape::SharedShape;
-//!
-//! // A 30 mm ball posed in the hand frame; a ball of no size is refused, naming the field.
-//! let ball = ContactObject::new(SharedShape::ball(0.015), BonePose::default());
-//! assert!(ball.is_ok());
-//! assert!(ContactObject::new(SharedShape::ball(0.0), BonePose::default()).is_err());
-//! ```
+//! projection onto a separating plane, and whether the resting contacts that persist between
+//! steps still hold (the paper's pins, or Coulomb friction). What a contact is — the objects,
+//! friction, the resting state and its verdicts — is [`crate::contact`]'s.
 //!
 //! It knows surfaces (nodes, triangles, the bone each rides on), not tissue: the tissue step
 //! calls it in named stages — [`ContactSurface::sync`] the nodes, [`Collision::hold_pinned`]
 //! or [`Collision::hold_frictional`] the resting contacts, [`Collision::detect`],
-//! [`Collision::resolve`] — and applies the [`Projection`]s and [`Hold`] verdicts to its own
+//! [`Collision::resolve`] — and applies the [`Projection`]s and [`Hold`](crate::contact::Hold) verdicts to its own
 //! meshes as node constraints.
 
 mod bone_capsules;
-mod bone_friction;
 mod contact;
-mod friction;
 mod layer;
 mod narrow_phase;
-mod object;
 mod prism;
 mod resolve;
 mod surface;
@@ -35,16 +21,12 @@ mod sweep;
 
 use glam::DVec3;
 
-pub(crate) use bone_capsules::{BONE_OBJECT, bone_capsules};
-pub(crate) use bone_friction::BoneAnchor;
-pub use bone_friction::{BONE_STICK_STIFFNESS, BoneSite};
-pub(crate) use contact::NO_CONTACT;
-pub use contact::{CONTACT_MARGIN, CONTACT_SLIP, Contact, Hold};
-pub use friction::Friction;
+use crate::contact::ContactObject;
+
+pub(crate) use bone_capsules::bone_capsules;
+pub use contact::Contact;
 pub use layer::CollisionLayer;
 pub use narrow_phase::Detection;
-pub(crate) use object::ObjectAt;
-pub use object::{BONE_CLEARANCE, ContactObject, ObjectError, Touch, validate_pose};
 pub use prism::Prism;
 pub use resolve::Projection;
 pub use surface::ContactSurface;

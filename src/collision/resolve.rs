@@ -106,7 +106,7 @@ impl Collision {
         let pose = surface.pose(poses);
         surface.resting.start(
             c.node,
-            c.other,
+            c.other as u32,
             inverse * (target - other_pose.translation),
             inverse * outward,
         );

@@ -4,11 +4,11 @@
 use glam::DVec3;
 
 use crate::geometry::vertex_normals;
-use crate::skeleton::{BonePose, pose_of};
+use crate::skeleton::{BonePose, pose_of, posed_box};
 
-use super::contact::{NO_CONTACT, RestingContacts};
-use super::friction::Friction;
 use super::layer::CollisionLayer;
+use crate::contact::Friction;
+use crate::contact::{NO_CONTACT, Obstacle, RestingContacts};
 
 /// The collision state of one surface.
 pub struct ContactSurface {
@@ -31,7 +31,7 @@ pub struct ContactSurface {
     pub friction: Friction,
     /// What each node rests on among the scene's objects: `with` is an object index, the
     /// plane its anchor and normal in the object's frame.
-    pub(crate) on_objects: RestingContacts,
+    pub(crate) on_objects: RestingContacts<Option<Obstacle>>,
 }
 
 /// Smallest distance from a surface node to the node under it (m): `positions[i]` against
@@ -72,7 +72,7 @@ impl ContactSurface {
             world_normals: Vec::new(),
             resting: RestingContacts::new(surface),
             friction: Friction::default(),
-            on_objects: RestingContacts::new(surface),
+            on_objects: RestingContacts::obstacles(surface),
         }
     }
 
@@ -102,7 +102,7 @@ impl ContactSurface {
         if self.resting.len() != positions.len() {
             // A mesh replaced through the public field starts with no contact memory.
             self.resting = RestingContacts::new(positions.len());
-            self.on_objects = RestingContacts::new(positions.len());
+            self.on_objects = RestingContacts::obstacles(positions.len());
         }
         self.world.clear();
         self.world_normals.clear();
@@ -115,11 +115,16 @@ impl ContactSurface {
     /// The scene object node `i` rests on, if any ([`crate::tissue::TissueSystem::objects`]
     /// index).
     pub fn resting_object(&self, i: usize) -> Option<usize> {
-        self.on_objects
-            .with
-            .get(i)
-            .filter(|&&k| k != NO_CONTACT)
-            .map(|&k| k as usize)
+        match self.on_objects.with.get(i).copied().flatten() {
+            Some(Obstacle::Object(k)) => Some(k),
+            _ => None,
+        }
+    }
+
+    /// The obstacle node `i` rests on, if any: a scene object, or for a free soft body a
+    /// bone's capsule.
+    pub fn resting_obstacle(&self, i: usize) -> Option<Obstacle> {
+        self.on_objects.with.get(i).copied().flatten()
     }
 
     /// The surface node `i` rests on, if any (index into [`crate::collision::Collision`]'s
@@ -142,25 +147,4 @@ impl ContactSurface {
         let (lo, hi) = self.layer.bounds;
         posed_box(lo, hi, pose, (DVec3::INFINITY, DVec3::NEG_INFINITY))
     }
-}
-
-/// The box (m) of `grown` and the eight corners of the box `lo`–`hi` placed at `pose`.
-pub(crate) fn posed_box(
-    lo: DVec3,
-    hi: DVec3,
-    pose: &BonePose,
-    grown: (DVec3, DVec3),
-) -> (DVec3, DVec3) {
-    let (mut a, mut b) = grown;
-    for k in 0..8 {
-        let c = DVec3::new(
-            if k & 1 == 0 { lo.x } else { hi.x },
-            if k & 2 == 0 { lo.y } else { hi.y },
-            if k & 4 == 0 { lo.z } else { hi.z },
-        );
-        let w = pose.transform_point(c);
-        a = a.min(w);
-        b = b.max(w);
-    }
-    (a, b)
 }

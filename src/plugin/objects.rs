@@ -7,7 +7,7 @@ use bevy::prelude::*;
 use glam::{DQuat, DVec3};
 use parry3d::shape::SharedShape;
 
-use crate::collision::{ContactObject, Friction};
+use crate::contact::{ContactObject, Friction};
 use crate::skeleton::BonePose;
 
 use super::rig::HandRig;

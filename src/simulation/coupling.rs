@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use crate::collision::BoneSite;
+use crate::contact::BoneSite;
 use crate::skeleton::{BARRIER_STIFFNESS, digit_angles};
 
 use super::HandSimulation;

@@ -22,8 +22,8 @@ use crate::tissue::{TissueSystem, elastic_forces};
 /// How much stiffer than its secant a contact is taken to be.
 const SECANT_SAFETY: f64 = 2.0;
 
-pub use crate::collision::BONE_CLEARANCE;
-use crate::collision::BONE_STICK_STIFFNESS;
+pub use crate::contact::BONE_CLEARANCE;
+use crate::contact::BONE_STICK_STIFFNESS;
 
 /// How far from an object a bone gets a barrier (m, beyond the clearance): farther than a
 /// finger moves in a step, so the barrier is there before the bone arrives.

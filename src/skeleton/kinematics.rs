@@ -297,3 +297,19 @@ pub(super) fn forearm_bone_pose(
         translation: centre + back * (pose.translation - centre),
     }
 }
+
+/// The box (m) of `grown` and the eight corners of the box `lo`–`hi` placed at `pose`.
+pub fn posed_box(lo: DVec3, hi: DVec3, pose: &BonePose, grown: (DVec3, DVec3)) -> (DVec3, DVec3) {
+    let (mut a, mut b) = grown;
+    for k in 0..8 {
+        let c = DVec3::new(
+            if k & 1 == 0 { lo.x } else { hi.x },
+            if k & 2 == 0 { lo.y } else { hi.y },
+            if k & 4 == 0 { lo.z } else { hi.z },
+        );
+        let w = pose.transform_point(c);
+        a = a.min(w);
+        b = b.max(w);
+    }
+    (a, b)
+}

@@ -38,7 +38,7 @@ pub use inverse::{TargetAngles, TargetError, TargetForces, TargetTransition, for
 pub use kinematics::{
     BoneId, BonePose, DigitKinematics, MAX_DOFS, MAX_PHALANGES, bone_layout, digit_angles,
     digit_kinematics, dof_local_axis, fixed_bone_pose, frame_rotation, local_axis, metacarpal_pose,
-    pose_hand, pose_hand_at, pose_of, wrist_rotation,
+    pose_hand, pose_hand_at, pose_of, posed_box, wrist_rotation,
 };
 pub use opposition::{
     Opposition, OppositionGoal, OppositionSite, PINCH_ROLL, opposition, opposition_at, pad,

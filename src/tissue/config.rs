@@ -81,7 +81,7 @@ pub enum CollisionSchedule {
 )]
 pub enum ContactModel {
     /// The paper's: held where it is in all three coordinates for the step, let go when its
-    /// springs pull it off or the other surface has slid [`crate::collision::CONTACT_SLIP`]
+    /// springs pull it off or the other surface has slid [`crate::contact::CONTACT_SLIP`]
     /// under it. The default: the suite's penetration and volume bounds were met with it.
     #[default]
     Pinned,

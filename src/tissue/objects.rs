@@ -5,17 +5,14 @@
 
 use glam::DVec3;
 
-use crate::collision::{
-    BONE_OBJECT, BONE_STICK_STIFFNESS, BoneSite, CONTACT_MARGIN, Collision, ContactObject,
-    ObjectAt, ObjectError, overlap,
+use crate::collision::{Collision, overlap};
+use crate::contact::{
+    BONE_STICK_STIFFNESS, BoneSite, CONTACT_MARGIN, ContactObject, ObjectAt, ObjectError, Obstacle,
 };
 use crate::skeleton::BonePose;
 
 use super::constraint::NodeConstraint;
 use super::system::TissueSystem;
-
-/// Marks a node resting on no object.
-const NO_OBJECT: u32 = u32::MAX;
 
 /// Depth (m) below which a node on an object's surface touches it rather than penetrates: the
 /// object is queried in f32 (parry), about 1e-8 m at hand scale.
@@ -71,11 +68,13 @@ impl TissueSystem {
         }
         for (surface, part) in self.collision.surfaces.iter_mut().zip(&mut self.parts) {
             for with in &mut surface.on_objects.with {
-                if *with == k as u32 {
-                    *with = NO_OBJECT;
-                    part.sleeping = false;
-                } else if *with != NO_OBJECT && *with < BONE_OBJECT && *with > k as u32 {
-                    *with -= 1;
+                match *with {
+                    Some(Obstacle::Object(j)) if j == k => {
+                        *with = None;
+                        part.sleeping = false;
+                    }
+                    Some(Obstacle::Object(j)) if j > k => *with = Some(Obstacle::Object(j - 1)),
+                    _ => {}
                 }
             }
         }
@@ -195,25 +194,28 @@ impl TissueSystem {
             for i in 0..count {
                 let w = pose.translation + pose.rotation * part.mesh.positions[i];
                 let on = surface.on_objects.with[i];
-                let scene = objects.iter().enumerate();
+                let scene = objects
+                    .iter()
+                    .enumerate()
+                    .map(|(k, o)| (Obstacle::Object(k), o));
                 let bones_here: &[(usize, ContactObject)] = if part.free { bones } else { &[] };
                 let skeleton = bones_here
                     .iter()
                     .enumerate()
                     .filter(|(j, _)| {
                         let bit = 1u64.checked_shl(*j as u32).unwrap_or(u64::MAX);
-                        near_bones & bit != 0 || on == BONE_OBJECT + *j as u32
+                        near_bones & bit != 0 || on == Some(Obstacle::Bone(*j))
                     })
-                    .map(|(j, (_, o))| (BONE_OBJECT as usize + j, o));
+                    .map(|(j, (_, o))| (Obstacle::Bone(j), o));
                 for (k, object) in scene.chain(skeleton) {
                     // A node rests on one object at a time.
-                    if on != NO_OBJECT && on as usize != k {
+                    if on.is_some_and(|o| o != k) {
                         continue;
                     }
-                    let resting = on as usize == k;
-                    let slot = match k.checked_sub(BONE_OBJECT as usize) {
-                        Some(j) => objects.len() + j,
-                        None => k,
+                    let resting = on == Some(k);
+                    let slot = match k {
+                        Obstacle::Bone(j) => objects.len() + j,
+                        Obstacle::Object(k) => k,
                     };
                     let ObjectAt { at, ahead, swept } = seen[slot];
                     if !resting && !overlap(swept, own_box) {
@@ -238,7 +240,7 @@ impl TissueSystem {
                     }
                     let Some(touch) = found else {
                         if resting {
-                            surface.on_objects.with[i] = NO_OBJECT;
+                            surface.on_objects.with[i] = None;
                             part.sleeping = false;
                         }
                         continue;
@@ -257,7 +259,7 @@ impl TissueSystem {
                         if resting {
                             surface.on_objects.plane[i] = (anchor, n_object);
                         } else {
-                            surface.on_objects.start(i, k, anchor, n_object);
+                            surface.on_objects.start(i, Some(k), anchor, n_object);
                         }
                         if let Some((_, h)) = hold {
                             let target = ahead_local(anchor);
@@ -281,9 +283,9 @@ impl TissueSystem {
                         // fingers close on in the palm sinks 2.6 mm into the palm's tissue
                         // (`tests/soft_body.rs`).
                         let force = part.contact_forces.get(i).copied().unwrap_or_default();
-                        let freed = part.was_freed(i) && k < BONE_OBJECT as usize;
+                        let freed = part.was_freed(i) && matches!(k, Obstacle::Object(_));
                         if force.dot(n_own) < 0.0 || freed {
-                            surface.on_objects.with[i] = NO_OBJECT;
+                            surface.on_objects.with[i] = None;
                             part.sleeping = false;
                             break;
                         }
@@ -390,9 +392,11 @@ impl TissueSystem {
         }
         for (surface, part) in surfaces.iter().zip(&self.parts) {
             let pose = surface.pose(poses);
-            for (i, &k) in surface.on_objects.with.iter().enumerate() {
-                let (Some(object), Some(f)) =
-                    (objects.get_mut(k as usize), part.contact_forces.get(i))
+            for (i, &on) in surface.on_objects.with.iter().enumerate() {
+                let Some(Obstacle::Object(k)) = on else {
+                    continue;
+                };
+                let (Some(object), Some(f)) = (objects.get_mut(k), part.contact_forces.get(i))
                 else {
                     continue;
                 };

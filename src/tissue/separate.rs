@@ -63,14 +63,14 @@ impl TissueSystem {
                 let mut restored = false;
                 for (part, surface) in self.parts.iter_mut().zip(&self.collision.surfaces) {
                     let on_object =
-                        (0..part.mesh.node_count()).any(|i| surface.resting_object(i).is_some());
+                        (0..part.mesh.node_count()).any(|i| surface.resting_obstacle(i).is_some());
                     if on_object
                         && !part.sleeping
                         && part.mesh.volume_error() >= options.volume_tolerance
                     {
                         part.restore_volume_holding(
                             options,
-                            |i| surface.resting_object(i).is_some(),
+                            |i| surface.resting_obstacle(i).is_some(),
                             &mut self.scratch.volume,
                         );
                         restored = true;

@@ -12,7 +12,8 @@ use super::mesh::{EllipsoidSpec, TissueMaterial, TissueMesh};
 use super::part::TissuePart;
 use super::system::TissueSystem;
 use super::validate::TissueError;
-use crate::collision::{ContactSurface, NO_CONTACT};
+use crate::collision::ContactSurface;
+use crate::contact::NO_CONTACT;
 
 /// A soft ball to add to a hand's tissue.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -5,7 +5,8 @@ use bevy_platform::time::Instant;
 use glam::DVec3;
 
 use crate::anatomy::{HandModel, Side};
-use crate::collision::{Collision, ContactSurface, ObjectAt, bone_capsules};
+use crate::collision::{Collision, ContactSurface, bone_capsules};
+use crate::contact::ObjectAt;
 use crate::geometry::{mirror_points_z, reverse_winding};
 use crate::skeleton::{BoneId, BonePose, interpolate_poses, parent_index};
 

@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 
-use crate::collision::Hold;
+use crate::contact::Hold;
 use crate::skeleton::BonePose;
 
 use super::config::ContactModel;

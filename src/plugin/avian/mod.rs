@@ -70,7 +70,7 @@ use avian3d::prelude::{
 
 use bevy::prelude::*;
 
-use crate::collision::Friction;
+use crate::contact::Friction;
 use crate::simulation::reaction::BONE_CLEARANCE;
 use crate::skeleton::BoneId;
 

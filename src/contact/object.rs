@@ -5,10 +5,9 @@ use glam::DVec3;
 use parry3d::math::Vector;
 use parry3d::shape::{SharedShape, TypedShape};
 
-use crate::skeleton::BonePose;
+use crate::skeleton::{BonePose, posed_box};
 
 use super::friction::Friction;
-use super::surface::posed_box;
 
 /// An object that cannot be simulated.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -104,7 +103,7 @@ pub struct ContactObject {
     /// active set let go for one integration still rests while it stays on the surface).
     pub resting: usize,
     /// Where the bones stick to it through the pulp (`bone_friction`).
-    pub(crate) bone_anchors: Vec<super::BoneAnchor>,
+    pub(crate) bone_anchors: Vec<super::bone_friction::BoneAnchor>,
 }
 
 fn check_length(field: &'static str, value: f32) -> Result<(), ObjectError> {

@@ -100,7 +100,7 @@ impl ContactObject {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::collision::Friction;
+    use crate::contact::Friction;
     use crate::skeleton::BonePose;
     use parry3d::shape::SharedShape;
 
