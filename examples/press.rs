@@ -188,7 +188,7 @@ fn run(settings: &Settings, inner_on_bone: bool) -> (usize, Vec<Reading>) {
         let (_, stats) = sim.step(dt, &options);
         let us = start.elapsed().as_secs_f64() * 1e6;
         let tissue = sim.tissue.as_ref().expect("tissue");
-        let object = &tissue.objects()[k];
+        let object = &tissue.object_loads()[k];
         if object.contacts > 0 && touched.is_none() {
             touched = Some(travel);
         }

@@ -424,7 +424,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         }
         times.objects.push(stats.objects_us);
         if let Some(tissue) = &sim.tissue {
-            for o in tissue.objects() {
+            for o in tissue.object_loads() {
                 max_object_force = max_object_force.max(o.force.length());
                 max_object_contacts = max_object_contacts.max(o.contacts);
             }

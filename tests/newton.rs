@@ -2,7 +2,7 @@
 //! tip pinch of a cube and a press of a plane into the palm and fingers:
 //!
 //! - **object–tissue**: the force and torque the hand reports on an object from its tissue
-//!   (`ContactObject::force` less the bones' share `bone_force`, and the same for the torque)
+//!   (`ObjectLoad::force` less the bones' share `bone_force`, and the same for the torque)
 //!   are, to 1e-9 relative, minus the sum of the contact forces the object's nodes took in
 //!   their integration, recomputed here node by node from the tissue's own state;
 //! - **tissue–bone at rest**: once the scene has settled, what the object feels from the
@@ -58,7 +58,7 @@ fn tissue_on_object(sim: &HandSimulation, k: usize, quasi_static: bool) -> (DVec
 
 /// The hand's reported tissue load on object `k` (N, N·m): its whole load less the bones'.
 fn reported(sim: &HandSimulation, k: usize) -> (DVec3, DVec3) {
-    let o = &sim.tissue.as_ref().unwrap().objects()[k];
+    let o = &sim.tissue.as_ref().unwrap().object_loads()[k];
     (o.force - o.bone_force, o.torque - o.bone_torque)
 }
 

@@ -150,7 +150,7 @@ fn a_plate_pressed_into_the_pad_leaves_no_node_inside_and_lets_go_when_withdrawn
         println!(
             "{model:?}: up to {most_contacts} nodes on the plate, deepest left {:.4} mm, {} after withdrawal",
             deepest * 1e3,
-            t.objects()[k].contacts
+            t.object_loads()[k].contacts
         );
         // The paper's resolution has about 40 nodes a pulp: 2 mm in reaches several.
         assert!(
@@ -159,7 +159,7 @@ fn a_plate_pressed_into_the_pad_leaves_no_node_inside_and_lets_go_when_withdrawn
         );
         assert!(deepest <= 0.05e-3, "penetration {deepest} m");
         assert_eq!(
-            t.objects()[k].contacts,
+            t.object_loads()[k].contacts,
             0,
             "a withdrawn plate holds nothing"
         );
@@ -238,7 +238,7 @@ fn a_ball_pushed_into_the_open_palm_at_half_a_metre_per_second_does_not_tunnel()
             "no NaN"
         );
     }
-    let load = sim.tissue.as_ref().unwrap().objects()[k].force;
+    let load = sim.tissue.as_ref().unwrap().object_loads()[k].force;
     println!(
         "ball at 0.5 m/s: {substeps} collision substeps at most, {most} nodes holding force, \
          deepest left {:.4} mm, load at rest {load:?} N",

@@ -88,7 +88,7 @@ fn pinch((found, cube): (Opposition, BonePose)) -> Pinch {
         penetration = penetration.max(stats.max_penetration_after);
         volume_error = volume_error.max(stats.max_volume_error);
     }
-    let load = &sim.tissue.as_ref().unwrap().objects()[0];
+    let load = &sim.tissue.as_ref().unwrap().object_loads()[0];
     Pinch {
         penetration,
         volume_error,

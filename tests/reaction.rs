@@ -474,7 +474,7 @@ fn a_power_grasp_of_a_fixed_ball_stops_short_of_the_limits_with_the_tissue_whole
         }
     }
     assert!(touching > 0, "the fingers close on the ball");
-    let ball_load = &sim.tissue.as_ref().unwrap().objects()[0];
+    let ball_load = &sim.tissue.as_ref().unwrap().object_loads()[0];
     println!(
         "grasp: the hand pushes the ball with {:.3} N ({:.3} N·m about its centre), {} pulp \
          nodes holding force; reaction residual {:.1e} N·m",
@@ -509,7 +509,7 @@ fn a_power_grasp_of_a_fixed_ball_stops_short_of_the_limits_with_the_tissue_whole
 fn a_wrap_of_a_fixed_30_mm_cylinder_keeps_the_tissue_within_its_bounds() {
     let cylinder = wrap_cylinder();
     let (dent, pen, vol, sim) = grasp_object(cylinder, true);
-    let load = &sim.tissue.as_ref().unwrap().objects()[0];
+    let load = &sim.tissue.as_ref().unwrap().object_loads()[0];
     println!(
         "wrap: dent {:.2} mm, penetration {:.4} mm, volume error {vol:.1e}, {:.3} N on the \
          cylinder",
@@ -648,7 +648,7 @@ fn a_ball_slid_along_the_bone_that_presses_it_is_held_back_by_friction_within_th
         let pose = at(1e-4 * step as f64, 8e-3);
         sim.tissue.as_mut().unwrap().move_object(k, pose).unwrap();
         sim.step(0.01, &options);
-        let object = &sim.tissue.as_ref().unwrap().objects()[k];
+        let object = &sim.tissue.as_ref().unwrap().object_loads()[k];
         let (f, push) = (object.bone_friction, object.bone_push);
         assert!(
             push > 0.0,
@@ -657,7 +657,7 @@ fn a_ball_slid_along_the_bone_that_presses_it_is_held_back_by_friction_within_th
         along.push(f.x);
         largest_ratio = largest_ratio.max(f.length() / push);
     }
-    let object = &sim.tissue.as_ref().unwrap().objects()[k];
+    let object = &sim.tissue.as_ref().unwrap().object_loads()[k];
     let sliding = object.bone_friction.length() / object.bone_push;
     println!(
         "ball slid 3 mm along the pressing phalanx: the bones' friction along the slide {} N; at most {largest_ratio:.3} of their push (μs {}), at the end {sliding:.3} (μk {})",

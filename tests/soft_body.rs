@@ -92,7 +92,7 @@ fn a_soft_ball_squeezed_to_half_its_diameter_and_released_keeps_its_volume() {
         worst_volume = worst_volume.max((mesh.volume() / rest_volume - 1.0).abs());
         flattest = flattest.min(height(&sim, ball));
         if (0.6..0.8).contains(&t) {
-            let objects = tissue.objects();
+            let objects = tissue.object_loads();
             let (a, b) = (objects[top].force, objects[bottom].force);
             balance = Some(((a + b).length(), a.length().max(b.length())));
         }
@@ -277,7 +277,7 @@ fn a_soft_ball_dropped_on_a_plate_comes_to_rest_carried_by_its_weight() {
         .map(|p| p.y)
         .fold(f64::INFINITY, f64::min);
     let weight = mass * 9.81;
-    let carried = tissue.objects()[plate].force;
+    let carried = tissue.object_loads()[plate].force;
     let volume = mesh.volume() / rest_volume - 1.0;
     println!(
         "dropped soft ball ({:.1} g): asleep from step {slept_at:?}, lowest node {:.3} mm \

@@ -21,7 +21,7 @@ mod sweep;
 
 use glam::DVec3;
 
-use crate::contact::ContactObject;
+use crate::contact::{ContactObject, ObjectLoad};
 
 pub(crate) use bone_capsules::bone_capsules;
 pub use contact::Contact;
@@ -60,6 +60,8 @@ pub struct Collision {
     relative: Vec<crate::skeleton::BonePose>,
     /// Rigid objects of the scene the tissue touches.
     pub objects: Vec<ContactObject>,
+    /// The hand's load on each object, in the same order.
+    pub object_loads: Vec<ObjectLoad>,
     /// The bones as rigid capsules with the index of their pose, for free soft bodies only
     /// (the tissue's `bone_obstacles`): a free body has no attached nodes, and without them a
     /// ball on the palm pad sank through it and the hand.

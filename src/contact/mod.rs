@@ -21,11 +21,13 @@
 
 mod bone_friction;
 mod friction;
+mod load;
 mod object;
 mod resting;
 
 pub use bone_friction::{BONE_STICK_STIFFNESS, BoneSite};
 pub use friction::Friction;
+pub use load::ObjectLoad;
 pub(crate) use object::ObjectAt;
 pub use object::{BONE_CLEARANCE, ContactObject, ObjectError, Touch, validate_pose};
 pub use resting::{CONTACT_MARGIN, CONTACT_SLIP, Hold, Obstacle};

@@ -57,7 +57,8 @@ pub struct Touch {
 /// bones too (`tissue::bone_obstacles`).
 pub const BONE_CLEARANCE: f64 = 1.5e-3;
 
-/// A rigid shape the tissue cannot enter, posed in the hand frame.
+/// A rigid shape the tissue cannot enter, posed in the hand frame. The hand's load on it is an
+/// [`ObjectLoad`](super::ObjectLoad), kept beside it.
 #[derive(Clone)]
 pub struct ContactObject {
     shape: SharedShape,
@@ -69,39 +70,6 @@ pub struct ContactObject {
     pub(crate) previous: BonePose,
     /// Its Coulomb friction against skin.
     pub friction: Friction,
-    /// Force the hand exerted on it over the last step (N, hand frame).
-    pub force: DVec3,
-    /// Torque the hand exerted on it about its origin over the last step (N·m, hand frame).
-    pub torque: DVec3,
-    /// Of that force, the bones' push through the pulp where they rest on it (N, hand frame;
-    /// [`crate::skeleton::Barrier`]).
-    pub bone_force: DVec3,
-    /// Of that torque, the bones' (N·m, hand frame, about its origin).
-    pub bone_torque: DVec3,
-    /// Of the bones' force, their friction (N, hand frame; `bone_friction`): each pushing
-    /// bone's at most μₛ times its push.
-    pub bone_friction: DVec3,
-    /// The bones' pushes on it, summed as magnitudes (N): what their friction cone is taken
-    /// on.
-    pub bone_push: f64,
-    /// How fast that force grows as the object moves into the hand (N/m): the summed
-    /// stiffness bounds of the tissue's contacts and the bones' barriers that carry it, an
-    /// upper bound of the load's stiffness along any direction. An engine that applies the
-    /// force to a free body divides by it to stay stable (`plugin::avian`'s linearly
-    /// implicit step).
-    pub stiffness: f64,
-    /// The same for turning the object about its origin (N·m/rad): Σ kᵢ |rᵢ|², rᵢ each
-    /// contact's lever from the origin.
-    pub rotational_stiffness: f64,
-    /// How much the tissue's contacts resist the object's motion against them (N·s/m): the
-    /// summed damping of the springs at the contact nodes (the tissue's viscosity: what
-    /// stops a ball rolling in a cupped hand).
-    pub damping: f64,
-    /// Tissue nodes whose contact with it held force in their last integration.
-    pub contacts: usize,
-    /// Tissue nodes resting on it after the last step, holding force or not (a contact the
-    /// active set let go for one integration still rests while it stays on the surface).
-    pub resting: usize,
     /// Where the bones stick to it through the pulp (`bone_friction`).
     pub(crate) bone_anchors: Vec<super::bone_friction::BoneAnchor>,
 }
@@ -214,18 +182,7 @@ impl ContactObject {
             pose,
             previous: pose,
             friction: Friction::default(),
-            force: DVec3::ZERO,
-            torque: DVec3::ZERO,
-            bone_force: DVec3::ZERO,
             bone_anchors: Vec::new(),
-            bone_torque: DVec3::ZERO,
-            bone_friction: DVec3::ZERO,
-            bone_push: 0.0,
-            stiffness: 0.0,
-            rotational_stiffness: 0.0,
-            damping: 0.0,
-            contacts: 0,
-            resting: 0,
         })
     }
 

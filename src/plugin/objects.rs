@@ -311,7 +311,7 @@ pub(crate) fn report_object_loads(
             .to_scale_rotation_translation()
             .1;
         let links = &mut *links;
-        for (k, object) in tissue.objects().iter().enumerate() {
+        for (k, object) in tissue.object_loads().iter().enumerate() {
             let (Some(&entity), Some(touching)) =
                 (links.entities.get(k), links.touching.get_mut(k))
             else {

@@ -65,9 +65,9 @@ impl TissueSystem {
             part.last_displacement = 0.0;
         }
         // Summed afresh: the bones' push is added on top after each step.
-        self.object_loads(poses);
+        self.sum_object_loads(poses);
         TissueStepStats {
-            object_contacts: self.collision.objects.iter().map(|o| o.contacts).sum(),
+            object_contacts: self.collision.object_loads.iter().map(|o| o.contacts).sum(),
             held_contacts: self.held_contacts(),
             max_contact_force: self
                 .parts

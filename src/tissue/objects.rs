@@ -7,7 +7,8 @@ use glam::DVec3;
 
 use crate::collision::{Collision, overlap};
 use crate::contact::{
-    BONE_STICK_STIFFNESS, BoneSite, CONTACT_MARGIN, ContactObject, ObjectAt, ObjectError, Obstacle,
+    BONE_STICK_STIFFNESS, BoneSite, CONTACT_MARGIN, ContactObject, ObjectAt, ObjectError,
+    ObjectLoad, Obstacle,
 };
 use crate::skeleton::BonePose;
 
@@ -31,6 +32,7 @@ impl TissueSystem {
     /// Adds a rigid object for the tissue to touch; returns its index.
     pub fn add_object(&mut self, object: ContactObject) -> usize {
         self.collision.objects.push(object);
+        self.collision.object_loads.push(ObjectLoad::default());
         self.objects_changed = true;
         self.collision.objects.len() - 1
     }
@@ -38,6 +40,12 @@ impl TissueSystem {
     /// The objects, in the order they were added.
     pub fn objects(&self) -> &[ContactObject] {
         &self.collision.objects
+    }
+
+    /// The hand's load on each object over the last step, in the order of
+    /// [`objects`](Self::objects).
+    pub fn object_loads(&self) -> &[ObjectLoad] {
+        &self.collision.object_loads
     }
 
     /// Moves object `k` to `pose` (hand frame) by the end of the next step. An unknown index
@@ -79,6 +87,9 @@ impl TissueSystem {
             }
         }
         self.objects_changed = true;
+        if k < self.collision.object_loads.len() {
+            self.collision.object_loads.remove(k);
+        }
         Some(self.collision.objects.remove(k))
     }
 
@@ -323,27 +334,26 @@ impl TissueSystem {
         deepest
     }
 
-    /// Stage, at the end of the step at `poses`: the force and torque on each object, from the
-    /// forces its resting nodes took in their last integration; the objects' start poses for
-    /// the next step.
     /// Adds to object `k`'s load a force `force` (N) the hand exerts on it through `at` (m),
     /// both in the hand frame: the bones' push where they rest on it through the pulp (see
     /// [`crate::skeleton::Barrier`]). Counted until the next step's loads replace it.
     /// `stiffness` (N/m) is how fast that push grows as the object moves into the bone.
     pub fn add_object_load(&mut self, k: usize, force: DVec3, at: DVec3, stiffness: f64) {
-        if let Some(object) = self.collision.objects.get_mut(k)
-            && force.is_finite()
+        if let (Some(object), Some(load)) = (
+            self.collision.objects.get(k),
+            self.collision.object_loads.get_mut(k),
+        ) && force.is_finite()
             && at.is_finite()
             && stiffness.is_finite()
         {
             let lever = at - object.pose.translation;
             let torque = lever.cross(force);
-            object.force += force;
-            object.torque += torque;
-            object.bone_force += force;
-            object.bone_torque += torque;
-            object.stiffness += stiffness.max(0.0);
-            object.rotational_stiffness += stiffness.max(0.0) * lever.length_squared();
+            load.force += force;
+            load.torque += torque;
+            load.bone_force += force;
+            load.bone_torque += torque;
+            load.stiffness += stiffness.max(0.0);
+            load.rotational_stiffness += stiffness.max(0.0) * lever.length_squared();
         }
     }
 
@@ -362,9 +372,12 @@ impl TissueSystem {
             return DVec3::ZERO;
         };
         let friction = object.bone_friction(site, surface, normal, push);
-        if push.is_finite() && push > 0.0 {
-            object.bone_push += push;
-            object.bone_friction += friction;
+        if push.is_finite()
+            && push > 0.0
+            && let Some(load) = self.collision.object_loads.get_mut(k)
+        {
+            load.bone_push += push;
+            load.bone_friction += friction;
         }
         if friction != DVec3::ZERO {
             self.add_object_load(k, friction, surface, BONE_STICK_STIFFNESS);
@@ -372,23 +385,20 @@ impl TissueSystem {
         friction
     }
 
-    pub(crate) fn object_loads(&mut self, poses: &[BonePose]) {
+    /// Stage, at the end of the step at `poses`: the force and torque on each object, from the
+    /// forces its resting nodes took in their last integration; the objects' start poses for
+    /// the next step.
+    pub(crate) fn sum_object_loads(&mut self, poses: &[BonePose]) {
         let Collision {
-            surfaces, objects, ..
+            surfaces,
+            objects,
+            object_loads,
+            ..
         } = &mut self.collision;
-        for object in objects.iter_mut() {
+        object_loads.resize(objects.len(), ObjectLoad::default());
+        for (object, load) in objects.iter_mut().zip(object_loads.iter_mut()) {
             object.prune_bone_anchors();
-            object.force = DVec3::ZERO;
-            object.torque = DVec3::ZERO;
-            object.bone_force = DVec3::ZERO;
-            object.bone_torque = DVec3::ZERO;
-            object.bone_friction = DVec3::ZERO;
-            object.bone_push = 0.0;
-            object.stiffness = 0.0;
-            object.rotational_stiffness = 0.0;
-            object.damping = 0.0;
-            object.contacts = 0;
-            object.resting = 0;
+            *load = ObjectLoad::default();
         }
         for (surface, part) in surfaces.iter().zip(&self.parts) {
             let pose = surface.pose(poses);
@@ -396,11 +406,14 @@ impl TissueSystem {
                 let Some(Obstacle::Object(k)) = on else {
                     continue;
                 };
-                let (Some(object), Some(f)) = (objects.get_mut(k), part.contact_forces.get(i))
-                else {
+                let (Some(object), Some(load), Some(f)) = (
+                    objects.get(k),
+                    object_loads.get_mut(k),
+                    part.contact_forces.get(i),
+                ) else {
                     continue;
                 };
-                object.resting += 1;
+                load.resting += 1;
                 // Only contacts that held in the integration carry force.
                 if !part
                     .constraints
@@ -414,12 +427,12 @@ impl TissueSystem {
                 let w = pose.translation + pose.rotation * part.mesh.positions[i];
                 let lever = w - object.pose.translation;
                 let k = part.node_stiffness.get(i).copied().unwrap_or(0.0);
-                object.force += on_object;
-                object.torque += lever.cross(on_object);
-                object.stiffness += k;
-                object.rotational_stiffness += k * lever.length_squared();
-                object.damping += part.node_damping.get(i).copied().unwrap_or(0.0);
-                object.contacts += 1;
+                load.force += on_object;
+                load.torque += lever.cross(on_object);
+                load.stiffness += k;
+                load.rotational_stiffness += k * lever.length_squared();
+                load.damping += part.node_damping.get(i).copied().unwrap_or(0.0);
+                load.contacts += 1;
             }
         }
         for object in objects.iter_mut() {

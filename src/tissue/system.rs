@@ -306,8 +306,8 @@ impl TissueSystem {
                 part.mesh.velocities.fill(DVec3::ZERO);
             }
         }
-        self.object_loads(poses);
-        stats.object_contacts = self.collision.objects.iter().map(|o| o.contacts).sum();
+        self.sum_object_loads(poses);
+        stats.object_contacts = self.collision.object_loads.iter().map(|o| o.contacts).sum();
         stats.held_contacts = self.held_contacts();
         stats.max_contact_force = self
             .parts
