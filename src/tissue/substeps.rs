@@ -11,7 +11,7 @@ const SWEEP_SAMPLES: usize = 4;
 
 impl TissueSystem {
     /// Collision substeps for a step from `previous` to `poses`, from the sweep of the surface
-    /// pairs ([`Collision::sweep`]): so that no surface node moves more than a layer thickness
+    /// pairs ([`Collision::sweep`](crate::collision::Collision::sweep)): so that no surface node moves more than a layer thickness
     /// relative to a surface it can reach in one, counting the bones' motion and, for an
     /// awake mesh, the last step's deformation.
     pub fn collision_substeps(&mut self, previous: &[BonePose], poses: &[BonePose]) -> u32 {
@@ -37,7 +37,7 @@ impl TissueSystem {
         substeps
     }
 
-    /// Collision substeps of the [`CollisionSchedule::Global`] schedule: so that no surface
+    /// Collision substeps of the [`CollisionSchedule::Global`](super::CollisionSchedule::Global) schedule: so that no surface
     /// node moves more than its layer thickness in one, counting its bone's rigid motion and,
     /// for an awake mesh, the last step's deformation.
     pub fn rigid_substeps(&self, previous: &[BonePose], poses: &[BonePose]) -> u32 {

@@ -4,7 +4,7 @@
 use avian3d::prelude::{Physics, PhysicsTime};
 use bevy::prelude::*;
 
-/// Marks a [`HandObject`] made from an avian `Collider`, so it follows the collider.
+/// Marks a [`HandObject`](crate::plugin::HandObject) made from an avian `Collider`, so it follows the collider.
 #[derive(Component, Clone, Copy, Debug, Default, Reflect)]
 #[reflect(Component)]
 pub struct FromAvianCollider;
