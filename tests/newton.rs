@@ -5,6 +5,10 @@
 //!   (`ObjectLoad::force` less the bones' share `bone_force`, and the same for the torque)
 //!   are, to 1e-9 relative, minus the sum of the contact forces the object's nodes took in
 //!   their integration, recomputed here node by node from the tissue's own state;
+//! - **bone–object**: the bones' share of that load (`bone_force` less its friction, and
+//!   `bone_push`) is, to 1e-9 relative, the sum of the barrier pushes of the bones on the
+//!   object at the angles the step solved — the forces whose negatives the equilibrium
+//!   balanced on the bones;
 //! - **tissue–bone at rest**: once the scene has settled, what the object feels from the
 //!   tissue and what the bones feel through it (the quasi-static contact force, minus the
 //!   elastic force at each contact node, which the reaction on the joints is made of) agree
@@ -15,7 +19,7 @@ use bevy_hand::contact::ContactObject;
 use bevy_hand::simulation::HandSimulation;
 use bevy_hand::skeleton::{
     AngleTable, BonePose, OppositionGoal, OppositionSite, PINCH_ROLL, Preset, SolverOptions,
-    opposition_at,
+    digit_angles, opposition_at,
 };
 use bevy_hand::tissue::{TissueConfig, TissueStepOptions, elastic_forces};
 use glam::{DQuat, DVec3};
@@ -62,6 +66,21 @@ fn reported(sim: &HandSimulation, k: usize) -> (DVec3, DVec3) {
     (o.force - o.bone_force, o.torque - o.bone_torque)
 }
 
+/// The bones' barrier pushes on object `k` at the angles of the last equilibrium, from the
+/// loads it balanced: their sum (N, hand frame) and the sum of their magnitudes (N).
+fn bone_pushes(sim: &HandSimulation, k: usize) -> (DVec3, f64) {
+    let (mut force, mut push) = (DVec3::ZERO, 0.0);
+    for (digit, load) in sim.model.digits.iter().zip(&sim.loads) {
+        for p in load.barrier_forces(&digit_angles(digit, &sim.angles)) {
+            if p.push > 0.0 && p.object == k {
+                force += sim.model.side.mirror(p.force);
+                push += p.push;
+            }
+        }
+    }
+    (force, push)
+}
+
 /// Steps `sim` for `steps` steps, calling `drive(step, sim)` before each, and checks the
 /// object–tissue balance of object 0 every step; then the tissue–bone balance at rest.
 /// Returns the largest tissue force on the object (N).
@@ -73,10 +92,27 @@ fn run(
 ) -> f64 {
     let options = TissueStepOptions::default();
     let mut largest: f64 = 0.0;
-    let mut worst: f64 = 0.0;
+    let (mut worst, mut worst_bones, mut largest_push): (f64, f64, f64) = (0.0, 0.0, 0.0);
     for step in 0..steps {
         drive(step, sim);
-        sim.step(DT, &options);
+        // The stages one by one, as `step` runs them, to read the pushes the reaction applies.
+        sim.drive(DT);
+        sim.equilibrium();
+        sim.tissue(DT, &options);
+        let (pushes, push) = bone_pushes(sim, 0);
+        sim.contact_reaction();
+        sim.skin();
+        let load = sim.tissue.as_ref().unwrap().object_loads()[0];
+        let bones = load.bone_force - load.bone_friction;
+        let gap = ((bones - pushes).length() / bones.length().max(pushes.length()).max(1e-6))
+            .max((load.bone_push - push).abs() / push.max(1e-6));
+        worst_bones = worst_bones.max(gap);
+        largest_push = largest_push.max(push);
+        assert!(
+            gap <= 1e-9,
+            "{label}, step {step}: the bones' share {bones} N ({} N pushed), their barriers {pushes} N ({push} N)",
+            load.bone_push
+        );
         let (f, t) = tissue_on_object(sim, 0, false);
         let (rf, rt) = reported(sim, 0);
         let scale_f = f.length().max(rf.length()).max(1e-6);
@@ -94,8 +130,9 @@ fn run(
     let rest_gap = (f - q).length() / f.length().max(1e-6);
     println!(
         "{label}: object–tissue balance to {worst:.1e} relative over {steps} steps; largest \
-         tissue force {largest:.3} N; at rest the object feels {:.4} N, the bones {:.4} N \
-         through the tissue ({rest_gap:.1e} relative)",
+         tissue force {largest:.3} N; bone–object balance to {worst_bones:.1e}, largest push \
+         {largest_push:.3} N; at rest the object feels {:.4} N, the bones {:.4} N through the \
+         tissue ({rest_gap:.1e} relative)",
         f.length(),
         q.length()
     );
