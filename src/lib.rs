@@ -39,7 +39,8 @@
 //! | [`anatomy`] | what a hand is: digits, bones, joints, limits, tendons, moment arms; [`anatomy::HandModel`], its RON form, scaling and mirroring |
 //! | [`skeleton`] | forward kinematics, the tendon-to-torque map, the equilibrium solver, force transitions, the inverse (joint targets), the wrist, named poses, thumb opposition |
 //! | [`tissue`] | mass-spring meshes, integrators, incompressibility, and the tissue step's pipeline |
-//! | [`collision`] | prism layers and their trees, detection, resting contacts, separating-plane resolution |
+//! | [`collision`] | prism layers and their trees, detection, whether resting contacts still hold, separating-plane resolution |
+//! | [`contact`] | what a contact is: rigid objects ([`contact::ContactObject`]) and the hand's load on each ([`contact::ObjectLoad`]), Coulomb friction, resting contacts and their verdicts, what a node rests on ([`contact::Obstacle`]) |
 //! | [`skin`] | the skin surface: built once per model, placed each step over bones and tissue |
 //! | [`geometry`] | bone meshes and the mesh helpers the layers share |
 //! | [`simulation`] | [`simulation::HandSimulation`]: **the** stepping code of one hand, as stage methods |
