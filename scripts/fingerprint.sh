@@ -23,6 +23,8 @@ for s in assets/scenarios/*.ron assets/scenarios/objects/*.ron assets/scenarios/
     run "$s" "$s"
 done
 run "swept fist_release" assets/scenarios/fist_release.ron --schedule swept
+run "global fist_release" assets/scenarios/fist_release.ron --schedule global
+run "global power_grasp" assets/scenarios/objects/power_grasp_ball.ron --schedule global
 run "swept power_grasp" assets/scenarios/objects/power_grasp_ball.ron --schedule swept
 run "frictional tip_pinch" assets/scenarios/objects/tip_pinch_cube.ron --contacts frictional
 run "reaction off ball_push" assets/scenarios/objects/ball_push_palm.ron --reaction off

@@ -53,15 +53,15 @@ impl Default for TissueConfig {
 pub enum CollisionSchedule {
     /// Every surface pair at every substep, substeps from each bone's own rigid motion, each
     /// bone interpolated on its own, every awake mesh integrated at every substep: the
-    /// paper's schedule, and the default until the swept one kept the bounds. Its cost grows
-    /// with finger speed (2–12× the swept schedule's mean step on the scenario suite).
+    /// paper's schedule. Its cost grows with finger speed (2–12× the swept schedule's mean
+    /// step on the scenario suite).
     Global,
     /// Only the pairs whose swept boxes meet, each at substeps from the nodes' motion
     /// *relative* to the other surface, bones interpolated joint by joint, and a mesh
     /// integrated once a step unless contact projections dent it by more than its layer
     /// thickness first. The default: its cost follows contact, not finger speed, and it
     /// keeps the penetration and volume bounds on the suite, its hard variants and the
-    /// object scenarios (see the README).
+    /// object scenarios (`docs/accuracy.md`).
     #[default]
     Swept,
 }

@@ -25,6 +25,7 @@ mod measures;
 mod mesh;
 mod objects;
 mod part;
+mod schedule;
 mod separate;
 mod shapes;
 mod soft_body;

@@ -14,13 +14,10 @@ use super::config::{CollisionSchedule, TissueConfig, TissueStepOptions, TissueSt
 use super::deform::{DeformScratch, integrate};
 use super::mesh::TissueMesh;
 use super::part::TissuePart;
+use super::schedule::Deformation;
 use super::shapes::tissue_shapes;
 
 pub use crate::collision::MAX_COLLISION_SUBSTEPS;
-
-/// Pushes out of the other surface's prisms per projection under the swept schedule: one
-/// left single nodes 0.03–0.25 mm deep in sheared layers beside a joint on the suite.
-const SWEPT_PUSH_OUT_TRIES: usize = 8;
 
 /// Every soft-tissue mesh of a hand, and their collision surfaces.
 pub struct TissueSystem {
@@ -184,13 +181,11 @@ impl TissueSystem {
             part.dent = 0.0;
             part.hold_forces_fresh = false;
         }
-        let swept = options.schedule == CollisionSchedule::Swept;
-        self.collision.push_out_tries = if swept { SWEPT_PUSH_OUT_TRIES } else { 1 };
+        self.collision.push_out_tries = options.schedule.push_out_tries();
         let start = Instant::now();
-        let substeps = if swept {
-            self.collision_substeps(previous, poses)
-        } else {
-            self.rigid_substeps(previous, poses)
+        let substeps = match options.schedule {
+            CollisionSchedule::Swept => self.collision_substeps(previous, poses),
+            CollisionSchedule::Global => self.rigid_substeps(previous, poses),
         };
         let substeps = substeps.max(self.object_substeps());
         stats.collision_substeps = substeps;
@@ -213,21 +208,16 @@ impl TissueSystem {
         let Some(mut run) = self.running.take() else {
             return;
         };
-        let swept = run.options.schedule == CollisionSchedule::Swept;
+        let schedule = run.options.schedule;
         let t = s as f64 / run.substeps as f64;
         let mut interpolated = std::mem::take(&mut self.interpolated);
-        self.interpolate(previous, poses, t, swept, &mut interpolated);
+        self.interpolate(previous, poses, t, schedule.by_joint(), &mut interpolated);
         let start = Instant::now();
-        if swept {
-            self.collision.select_due(s, run.substeps);
-        } else {
-            self.collision.select_all();
-        }
+        schedule.select(&mut self.collision, s, run.substeps);
         self.collide(
             &interpolated,
             (t, run.dt, run.substeps),
             &run.options,
-            swept,
             &mut run.stats,
         );
         run.stats.collision_us += start.elapsed().as_secs_f64() * 1e6;
@@ -247,13 +237,13 @@ impl TissueSystem {
         };
         let t = s as f64 / run.substeps as f64;
         let start = Instant::now();
-        if run.options.schedule != CollisionSchedule::Swept {
-            let h = run.dt / run.substeps as f64;
-            self.deform(t, run.dt, Some(h), &run.options, &mut run.stats);
-        } else if s < run.substeps {
-            self.deform_dented(t, run.dt, &run.options, &mut run.stats);
-        } else {
-            self.deform(1.0, run.dt, None, &run.options, &mut run.stats);
+        match run.options.schedule.deformation(s, run.substeps) {
+            Deformation::Substep => {
+                let h = run.dt / run.substeps as f64;
+                self.deform(t, run.dt, Some(h), &run.options, &mut run.stats);
+            }
+            Deformation::Dented => self.deform_dented(t, run.dt, &run.options, &mut run.stats),
+            Deformation::ToEnd => self.deform(1.0, run.dt, None, &run.options, &mut run.stats),
         }
         run.stats.deformation_us += start.elapsed().as_secs_f64() * 1e6;
         self.running = Some(run);
@@ -378,31 +368,25 @@ impl TissueSystem {
     /// Stage: collision at one substep's `poses`, of the selected pairs. Pins the attached
     /// nodes, keeps the resting contacts that still hold, then detects and projects until
     /// nothing penetrates.
-    #[allow(clippy::too_many_arguments)]
     pub(super) fn collide(
         &mut self,
         poses: &[BonePose],
         (t, dt, substeps): (f64, f64, u32),
         options: &TissueStepOptions,
-        swept: bool,
         stats: &mut TissueStepStats,
     ) {
         for part in &mut self.parts {
             part.attach_only();
         }
-        // The swept schedule syncs only the surfaces it tests and reuses spring forces.
-        self.sync(poses, !swept);
-        self.hold_contacts(poses, swept, options.contact_model);
+        let lazy = options.schedule.lazy();
+        self.sync(poses, !lazy);
+        self.hold_contacts(poses, lazy, options.contact_model);
         if self.collision.any_selected() {
             self.collide_tissue(poses, options, stats);
         }
-        // Objects last: a rigid object does not give, so its contacts win. The next
-        // integration ends a substep on (global schedule) or at the step's end (swept).
-        let ahead = if swept {
-            (1.0, (1.0 - t).max(1.0 / substeps as f64) * dt)
-        } else {
-            (t + 1.0 / substeps as f64, dt / substeps as f64)
-        };
+        // Objects last: a rigid object does not give, so its contacts win; they hold their
+        // nodes to where they will be when the next integration ends.
+        let ahead = options.schedule.next_integration(t, dt, substeps);
         if self.touches_objects() {
             let start = Instant::now();
             let deepest = self.touch_objects(poses, t, Some(ahead));
