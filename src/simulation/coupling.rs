@@ -21,7 +21,7 @@ impl HandSimulation {
             // are measured afresh; each push carries its friction, whose reaction the bone
             // feels in the next equilibrium.
             let to_hand = |v: DVec3| self.model.side.mirror(v);
-            self.friction_reactions.clear();
+            self.coupling.friction_reactions.clear();
             for (d, (digit, load)) in self.model.digits.iter().zip(&self.loads).enumerate() {
                 for push in load.barrier_forces(&digit_angles(digit, &self.angles)) {
                     if push.push <= 0.0 {
@@ -38,7 +38,7 @@ impl HandSimulation {
                     let surface = (to_hand(push.surface), to_hand(push.normal));
                     let friction = tissue.add_bone_push(k, site, surface, push.push);
                     if friction != DVec3::ZERO {
-                        self.friction_reactions.push(FrictionReaction {
+                        self.coupling.friction_reactions.push(FrictionReaction {
                             digit: d,
                             segment: push.site.0,
                             point: push.surface,
@@ -51,11 +51,11 @@ impl HandSimulation {
         let Some(tissue) = self.tissue.as_ref().filter(|_| self.reaction) else {
             // Off, nothing is gathered: the step is the paper's, bit for bit.
             self.loads.clear();
-            self.measured.clear();
+            self.coupling.measured.clear();
             self.reaction_residual = 0.0;
             return;
         };
-        if tissue.last_step_rested() && self.measured.len() == self.model.digits.len() {
+        if tissue.last_step_rested() && self.coupling.measured.len() == self.model.digits.len() {
             // Nothing moved: the tissue would measure the same loads at the same angles.
             return;
         }
@@ -64,34 +64,35 @@ impl HandSimulation {
             tissue,
             &self.poses,
             &self.angles,
-            &mut self.reaction_scratch,
-            &mut self.measured,
+            &mut self.coupling.scratch,
+            &mut self.coupling.measured,
         );
         add_friction_reactions(
-            &self.reaction_scratch,
-            &self.friction_reactions,
-            &mut self.measured,
+            &self.coupling.scratch,
+            &self.coupling.friction_reactions,
+            &mut self.coupling.measured,
         );
         let mut residual: f64 = 0.0;
-        for (k, load) in self.measured.iter().enumerate() {
-            let balanced = self.balanced.get(k).copied().unwrap_or_default();
+        for (k, load) in self.coupling.measured.iter().enumerate() {
+            let balanced = self.coupling.balanced.get(k).copied().unwrap_or_default();
             for (measured, used) in load.torque.iter().zip(balanced) {
                 residual = residual.max((measured - used).abs());
             }
         }
         self.reaction_residual = residual;
         // Each digit's load moves toward its measurement by its relaxation factor.
-        if self.loads.len() != self.measured.len() {
-            self.loads.clone_from(&self.measured);
-            self.relaxation.clear();
-            self.relaxation
+        if self.loads.len() != self.coupling.measured.len() {
+            self.loads.clone_from(&self.coupling.measured);
+            self.coupling.relaxation.clear();
+            self.coupling
+                .relaxation
                 .resize(self.loads.len(), CouplingRelaxation::default());
         } else {
             for ((load, measured), relaxation) in self
                 .loads
                 .iter_mut()
-                .zip(&self.measured)
-                .zip(&mut self.relaxation)
+                .zip(&self.coupling.measured)
+                .zip(&mut self.coupling.relaxation)
             {
                 relaxation.update(load, measured);
             }

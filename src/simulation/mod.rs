@@ -30,6 +30,7 @@
 //! ```
 
 mod coupling;
+mod coupling_state;
 pub mod reaction;
 mod relaxation;
 mod rest;
@@ -44,18 +45,18 @@ use bevy_platform::time::Instant;
 
 use glam::DVec3;
 
-use crate::anatomy::{Digit, HandModel};
+use crate::anatomy::HandModel;
 use crate::skeleton::{
-    AngleTable, BonePose, DigitLoad, ForceTable, ForceTransition, HandSolution, MAX_DOFS,
-    SolverOptions, TargetAngles, TargetError, TargetForces, TargetTransition, WristSolution,
-    WristTargetForces, bone_layout, digit_angles, forces_for_targets, palm_pose, pose_hand,
-    pose_hand_at, solve_loaded_hand, solve_wrist, wrist_forces_for_targets,
+    AngleTable, BonePose, DigitLoad, ForceTable, ForceTransition, HandSolution, SolverOptions,
+    TargetAngles, TargetError, TargetForces, TargetTransition, WristSolution, WristTargetForces,
+    bone_layout, digit_angles, forces_for_targets, palm_pose, pose_hand, pose_hand_at,
+    solve_loaded_hand, solve_wrist, wrist_forces_for_targets,
 };
 use crate::skin::{SkinConfig, SkinError, SkinSurface, SkinTemplate};
 use crate::tissue::{TissueConfig, TissueError, TissueStepOptions, TissueStepStats, TissueSystem};
-use reaction::{FrictionReaction, ReactionScratch, refresh_barriers};
-use relaxation::CouplingRelaxation;
-use rest::{DigitRest, settle_digits};
+use coupling_state::Coupling;
+use reaction::refresh_barriers;
+use rest::settle_digits;
 use timings::micros_since;
 
 /// One hand's state between steps.
@@ -100,12 +101,6 @@ pub struct HandSimulation {
     /// then measured at the solved angles. It falls to zero as a contact comes to rest; a step
     /// in which the tissue was at rest measures nothing and keeps it.
     pub reaction_residual: f64,
-    /// The tissue's contact torque the last equilibrium balanced, per digit in DOF order
-    /// (N·m), to measure the residual against.
-    pub(super) balanced: Vec<[f64; MAX_DOFS]>,
-    pub(super) reaction_scratch: ReactionScratch,
-    /// The bones' friction on the objects this step, as reactions on the digits.
-    pub(super) friction_reactions: Vec<FrictionReaction>,
     /// Joint targets the drive stage turns into tendon forces, if set.
     targets: Option<TargetTransition>,
     /// What the last drive stage found for the targets.
@@ -115,11 +110,8 @@ pub struct HandSimulation {
     /// The largest distance of the last equilibrium's angles from the targets it held (rad,
     /// the moving ones during a transition), over the targeted DOFs; zero without targets.
     pub target_residual: f64,
-    /// The loads the tissue measured after the last tissue stage, before relaxation.
-    pub(super) measured: Vec<DigitLoad>,
-    pub(super) relaxation: Vec<CouplingRelaxation>,
-    /// Each digit's rest state ([`rest`]).
-    rest: [DigitRest; Digit::COUNT],
+    /// The staggered tissue–skeleton coupling's own state and buffers.
+    coupling: Coupling,
 }
 
 /// `true` for a step length the simulation can take: finite and positive (s).
@@ -151,12 +143,7 @@ impl HandSimulation {
             reaction: true,
             loads: Vec::new(),
             reaction_residual: 0.0,
-            balanced: Vec::new(),
-            reaction_scratch: ReactionScratch::default(),
-            friction_reactions: Vec::new(),
-            measured: Vec::new(),
-            relaxation: Vec::new(),
-            rest: Default::default(),
+            coupling: Coupling::default(),
             targets: None,
             target_forces: TargetForces::default(),
             wrist_target_forces: WristTargetForces::default(),
@@ -338,7 +325,7 @@ impl HandSimulation {
         if !self.reaction {
             self.loads.clear();
         } else if let Some(tissue) = &self.tissue {
-            refresh_barriers(&self.model, tissue, &self.reaction_scratch, &mut self.loads);
+            refresh_barriers(&self.model, tissue, &self.coupling.scratch, &mut self.loads);
         }
         let mut solution = solve_loaded_hand(
             &self.model,
@@ -360,13 +347,14 @@ impl HandSimulation {
                 &self.angles,
                 &self.loads,
                 still,
-                &mut self.rest,
+                &mut self.coupling.rest,
             );
         }
         // The tissue's part of the contact torque (the barriers' is exact, not measured).
-        self.balanced.clear();
+        self.coupling.balanced.clear();
         for (digit, load) in self.model.digits.iter().zip(&self.loads) {
-            self.balanced
+            self.coupling
+                .balanced
                 .push(load.torque_at(&digit_angles(digit, &solution.angles)));
         }
         self.angles = solution.angles;
