@@ -15,6 +15,7 @@
 
 use glam::DVec3;
 
+use super::bone_anchor::{BoneAnchor, BoneSite};
 use super::object::ContactObject;
 
 /// Tangential stiffness of a bone's stick on an object (N/m): a fifth of the barrier's
@@ -26,27 +27,6 @@ pub const BONE_STICK_STIFFNESS: f64 = 2e3;
 /// Steps an anchor outlives its last push: a bone that hovers at the object's surface pushes
 /// one step and not the next, and a fresh anchor each time would forget the stick.
 pub const IDLE_STEPS: u8 = 10;
-
-/// Which barrier of a hand pushes: the digit, its phalanx and the sample along it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct BoneSite {
-    /// `Digit::index`.
-    pub digit: u8,
-    /// The phalanx (0 = proximal).
-    pub segment: u8,
-    /// The sample along the phalanx's axis.
-    pub sample: u8,
-}
-
-/// A bone's stick on an object.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct BoneAnchor {
-    site: BoneSite,
-    /// The anchor in the object's frame (m).
-    local: DVec3,
-    /// Prunes since the bone last pushed.
-    idle: u8,
-}
 
 impl ContactObject {
     /// The friction force (N, hand frame) on this object where the bone at `site` pushes it

@@ -19,13 +19,15 @@
 //! hold; [`tissue`](crate::tissue) constrains its nodes by them and sums the loads on the
 //! objects; [`simulation`](crate::simulation) carries them to the joints.
 
+mod bone_anchor;
 mod bone_friction;
 mod friction;
 mod load;
 mod object;
 mod resting;
 
-pub use bone_friction::{BONE_STICK_STIFFNESS, BoneSite};
+pub use bone_anchor::BoneSite;
+pub use bone_friction::BONE_STICK_STIFFNESS;
 pub use friction::Friction;
 pub use load::ObjectLoad;
 pub(crate) use object::ObjectAt;

@@ -71,7 +71,7 @@ pub struct ContactObject {
     /// Its Coulomb friction against skin.
     pub friction: Friction,
     /// Where the bones stick to it through the pulp (`bone_friction`).
-    pub(crate) bone_anchors: Vec<super::bone_friction::BoneAnchor>,
+    pub(crate) bone_anchors: Vec<super::bone_anchor::BoneAnchor>,
 }
 
 fn check_length(field: &'static str, value: f32) -> Result<(), ObjectError> {
