@@ -79,17 +79,18 @@ pub(crate) fn run_tissue_substeps(world: &mut World) {
     world.resource_mut::<HandSubstep>().current = 0;
 }
 
-/// [`HandSystems::Collision`]: each hand's collision at this substep, hands in parallel (see
+/// Runs `stage` on every hand that has substep `substep.current`, hands in parallel (see
 /// [`HandSettings::parallel`]).
-pub(crate) fn collision_substep(
-    settings: Res<HandSettings>,
-    substep: Res<HandSubstep>,
-    mut hands: Query<&mut HandRig>,
+fn each_hand_at_substep(
+    settings: &HandSettings,
+    substep: &HandSubstep,
+    hands: &mut Query<&mut HandRig>,
+    stage: impl Fn(&mut HandRig, u32) + Send + Sync,
 ) {
     let s = substep.current;
     let run = |mut rig: Mut<HandRig>| {
         if s <= rig.substeps {
-            rig.sim.collision_substep(s);
+            stage(&mut rig, s);
         }
     };
     if settings.parallel {
@@ -99,24 +100,27 @@ pub(crate) fn collision_substep(
     }
 }
 
+/// [`HandSystems::Collision`]: each hand's collision at this substep.
+pub(crate) fn collision_substep(
+    settings: Res<HandSettings>,
+    substep: Res<HandSubstep>,
+    mut hands: Query<&mut HandRig>,
+) {
+    each_hand_at_substep(&settings, &substep, &mut hands, |rig, s| {
+        rig.sim.collision_substep(s)
+    });
+}
+
 /// [`HandSystems::Deformation`]: each hand's deformation at this substep, after its
-/// collision, hands in parallel.
+/// collision.
 pub(crate) fn deformation_substep(
     settings: Res<HandSettings>,
     substep: Res<HandSubstep>,
     mut hands: Query<&mut HandRig>,
 ) {
-    let s = substep.current;
-    let run = |mut rig: Mut<HandRig>| {
-        if s <= rig.substeps {
-            rig.sim.deformation_substep(s);
-        }
-    };
-    if settings.parallel {
-        hands.par_iter_mut().for_each(run);
-    } else {
-        hands.iter_mut().for_each(run);
-    }
+    each_hand_at_substep(&settings, &substep, &mut hands, |rig, s| {
+        rig.sim.deformation_substep(s)
+    });
 }
 
 /// Ends every hand's tissue step: separation, sleep, the loads on the objects, the step's
