@@ -12,6 +12,8 @@ use bevy_hand::tissue::{ContactModel, TissueConfig, TissueStepOptions, TissueSte
 use glam::{DQuat, DVec3};
 use parry3d::shape::SharedShape;
 
+mod common;
+
 const DT: f64 = 0.01;
 
 fn at(p: DVec3) -> BonePose {
@@ -103,21 +105,7 @@ fn sweep_rod(speed: f64, remove: bool, model: ContactModel) {
         s.drive.retarget(&Preset::Rest.forces(), 0.0).unwrap();
     }
     // The palmar surface of the fingers beyond the knuckles.
-    let palmar = sim
-        .tissue
-        .as_ref()
-        .unwrap()
-        .parts
-        .iter()
-        .flat_map(|p| {
-            let pose = p.bone.map_or(BonePose::default(), |b| sim.poses[b]);
-            p.mesh.positions[..p.mesh.surface_count]
-                .iter()
-                .map(move |x| pose.transform_point(*x))
-        })
-        .filter(|x| x.x > 0.11)
-        .map(|x| x.y)
-        .fold(f64::INFINITY, f64::min);
+    let palmar = common::lowest_surface_y(&sim, 0.11);
     let radius = 0.008;
     let y = palmar - radius + 0.002;
     let shape = SharedShape::capsule_z(0.06, radius as f32);

@@ -25,6 +25,8 @@ use bevy_hand::tissue::{TissueConfig, TissueStepOptions, elastic_forces};
 use glam::{DQuat, DVec3};
 use parry3d::shape::SharedShape;
 
+mod common;
+
 const DT: f64 = 0.01;
 
 /// The tissue's force and torque (about the object's origin) on object `k`, summed node by
@@ -204,21 +206,7 @@ fn a_plate_pressed_into_the_fingers_is_balanced_at_every_interface() {
     let mut sim = hand();
     // The palmar surface of the fingers beyond the thumb's reach at rest, lowest point (m,
     // hand frame).
-    let lowest = sim
-        .tissue
-        .as_ref()
-        .unwrap()
-        .parts
-        .iter()
-        .flat_map(|p| {
-            let pose = p.bone.map_or(BonePose::default(), |b| sim.poses[b]);
-            p.mesh.positions[..p.mesh.surface_count]
-                .iter()
-                .map(move |x| pose.transform_point(*x))
-        })
-        .filter(|x| x.x > 0.13)
-        .map(|x| x.y)
-        .fold(f64::INFINITY, f64::min);
+    let lowest = common::lowest_surface_y(&sim, 0.13);
     // A flat plate under the fingers (100 mm by 100 mm, 20 mm thick), raised 3 mm into their
     // tissue over 0.3 s, then held.
     let plate = SharedShape::cuboid(0.05, 0.01, 0.05);

@@ -42,3 +42,22 @@ impl Rng {
         lo + (hi - lo) * u
     }
 }
+
+/// The lowest point (hand frame, m along Y) of the tissue surface of `sim` beyond `x` (m along
+/// X): where an object brought up from the palmar side first meets it.
+pub fn lowest_surface_y(sim: &bevy_hand::simulation::HandSimulation, x: f64) -> f64 {
+    sim.tissue.as_ref().map_or(f64::INFINITY, |tissue| {
+        tissue
+            .parts
+            .iter()
+            .flat_map(|p| {
+                let pose = p.bone.map_or(Default::default(), |b| sim.poses[b]);
+                p.mesh.positions[..p.mesh.surface_count]
+                    .iter()
+                    .map(move |q| bevy_hand::skeleton::BonePose::transform_point(&pose, *q))
+            })
+            .filter(|q| q.x > x)
+            .map(|q| q.y)
+            .fold(f64::INFINITY, f64::min)
+    })
+}
