@@ -9,6 +9,10 @@
 //!   `bone_push`) is, to 1e-9 relative, the sum of the barrier pushes of the bones on the
 //!   object at the angles the step solved — the forces whose negatives the equilibrium
 //!   balanced on the bones;
+//! - **each push**: the pushes the hand reports one by one on the object
+//!   (`TissueSystem::object_pushes`: each tissue contact and bone barrier, at its point) sum
+//!   to its load's force and torque to 1e-9 relative, so a body the object stands for can take
+//!   them where they act;
 //! - **tissue–bone at rest**: once the scene has settled, what the object feels from the
 //!   tissue and what the bones feel through it (the quasi-static contact force, minus the
 //!   elastic force at each contact node, which the reaction on the joints is made of) agree
@@ -95,6 +99,7 @@ fn run(
     let options = TissueStepOptions::default();
     let mut largest: f64 = 0.0;
     let (mut worst, mut worst_bones, mut largest_push): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let mut worst_pushes: f64 = 0.0;
     for step in 0..steps {
         drive(step, sim);
         // The stages one by one, as `step` runs them, to read the pushes the reaction applies.
@@ -115,6 +120,25 @@ fn run(
             "{label}, step {step}: the bones' share {bones} N ({} N pushed), their barriers {pushes} N ({push} N)",
             load.bone_push
         );
+        // The pushes the load sums, each at its point, give its force and torque.
+        let tissue = sim.tissue.as_ref().unwrap();
+        let origin = tissue.objects()[0].pose().translation;
+        let (pf, pt) = tissue
+            .object_pushes()
+            .iter()
+            .filter(|p| p.object == 0)
+            .fold((DVec3::ZERO, DVec3::ZERO), |(f, t), p| {
+                (f + p.force, t + (p.point - origin).cross(p.force))
+            });
+        let sums = ((pf - load.force).length() / load.force.length().max(1e-6))
+            .max((pt - load.torque).length() / load.torque.length().max(1e-9));
+        worst_pushes = worst_pushes.max(sums);
+        assert!(
+            sums <= 1e-9,
+            "{label}, step {step}: pushes sum to {pf} N, {pt} N·m; the load is {} N, {} N·m",
+            load.force,
+            load.torque
+        );
         let (f, t) = tissue_on_object(sim, 0, false);
         let (rf, rt) = reported(sim, 0);
         let scale_f = f.length().max(rf.length()).max(1e-6);
@@ -132,7 +156,8 @@ fn run(
     let rest_gap = (f - q).length() / f.length().max(1e-6);
     println!(
         "{label}: object–tissue balance to {worst:.1e} relative over {steps} steps; largest \
-         tissue force {largest:.3} N; bone–object balance to {worst_bones:.1e}, largest push \
+         tissue force {largest:.3} N; bone–object balance to {worst_bones:.1e}, pushes sum to the load to \
+         {worst_pushes:.1e}, largest push \
          {largest_push:.3} N; at rest the object feels {:.4} N, the bones {:.4} N through the \
          tissue ({rest_gap:.1e} relative)",
         f.length(),

@@ -21,7 +21,7 @@ mod sweep;
 
 use glam::DVec3;
 
-use crate::contact::{ContactObject, ObjectLoad};
+use crate::contact::{ContactObject, ObjectLoad, ObjectPush};
 
 pub(crate) use bone_capsules::bone_capsules;
 pub use contact::Contact;
@@ -62,6 +62,8 @@ pub struct Collision {
     pub objects: Vec<ContactObject>,
     /// The hand's load on each object, in the same order.
     pub object_loads: Vec<ObjectLoad>,
+    /// The pushes those loads sum, one per tissue contact and bone barrier.
+    pub object_pushes: Vec<ObjectPush>,
     /// The bones as rigid capsules with the index of their pose, for free soft bodies only
     /// (the tissue's `bone_obstacles`): a free body has no attached nodes, and without them a
     /// ball on the palm pad sank through it and the hand.

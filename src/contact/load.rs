@@ -42,3 +42,19 @@ pub struct ObjectLoad {
     /// active set let go for one integration still rests while it stays on the surface).
     pub resting: usize,
 }
+
+/// One push of the hand on an object over the last step: a tissue node's contact force or a
+/// bone's barrier push, where it acts. The pushes on an object sum to its [`ObjectLoad`]'s
+/// force; a body the object stands for (another hand's pulp, an engine's rigid body) takes
+/// each at its own point.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ObjectPush {
+    /// The object ([`crate::tissue::TissueSystem::objects`] index).
+    pub object: usize,
+    /// Where the force acts (m, hand frame).
+    pub point: DVec3,
+    /// The force on the object (N, hand frame).
+    pub force: DVec3,
+    /// How fast it grows as the object moves into the hand there (N/m).
+    pub stiffness: f64,
+}

@@ -29,7 +29,7 @@ mod resting;
 pub use bone_anchor::BoneSite;
 pub use bone_friction::BONE_STICK_STIFFNESS;
 pub use friction::Friction;
-pub use load::ObjectLoad;
+pub use load::{ObjectLoad, ObjectPush};
 pub(crate) use object::ObjectAt;
 pub use object::{BONE_CLEARANCE, ContactObject, ObjectError, Touch, validate_pose};
 pub use resting::{CONTACT_MARGIN, CONTACT_SLIP, Hold, Obstacle};

@@ -3,11 +3,11 @@
 
 use glam::DVec3;
 
-use crate::contact::BoneSite;
+use crate::contact::{BONE_STICK_STIFFNESS, BoneSite};
 use crate::skeleton::{BARRIER_STIFFNESS, digit_angles};
 
 use super::HandSimulation;
-use super::reaction::{FrictionReaction, add_friction_reactions, gather_contact_loads};
+use super::reaction::{BoneReaction, add_bone_reactions, gather_contact_loads};
 use super::relaxation::CouplingRelaxation;
 
 impl HandSimulation {
@@ -16,12 +16,12 @@ impl HandSimulation {
     /// the torque the last one balanced ([`reaction_residual`](Self::reaction_residual)). The
     /// bones' own pushes on the objects (the barriers) are added to the objects' loads first.
     pub fn contact_reaction(&mut self) {
+        self.coupling.bone_reactions.clear();
         if let Some(tissue) = self.tissue.as_mut().filter(|_| self.reaction) {
             // The bones' push on the objects at the angles this step solved, before the loads
             // are measured afresh; each push carries its friction, whose reaction the bone
             // feels in the next equilibrium.
             let to_hand = |v: DVec3| self.model.side.mirror(v);
-            self.coupling.friction_reactions.clear();
             for (d, (digit, load)) in self.model.digits.iter().zip(&self.loads).enumerate() {
                 for push in load.barrier_forces(&digit_angles(digit, &self.angles)) {
                     if push.push <= 0.0 {
@@ -38,16 +38,18 @@ impl HandSimulation {
                     let surface = (to_hand(push.surface), to_hand(push.normal));
                     let friction = tissue.add_bone_push(k, site, surface, push.push);
                     if friction != DVec3::ZERO {
-                        self.coupling.friction_reactions.push(FrictionReaction {
+                        self.coupling.bone_reactions.push(BoneReaction {
                             digit: d,
                             segment: push.site.0,
                             point: push.surface,
                             force: -to_hand(friction),
+                            stiffness: BONE_STICK_STIFFNESS,
                         });
                     }
                 }
             }
         }
+        self.push_external_reactions();
         let Some(tissue) = self.tissue.as_ref().filter(|_| self.reaction) else {
             // Off, nothing is gathered: the step is the paper's, bit for bit.
             self.loads.clear();
@@ -55,7 +57,10 @@ impl HandSimulation {
             self.reaction_residual = 0.0;
             return;
         };
-        if tissue.last_step_rested() && self.coupling.measured.len() == self.model.digits.len() {
+        if tissue.last_step_rested()
+            && !self.coupling.external_changed
+            && self.coupling.measured.len() == self.model.digits.len()
+        {
             // Nothing moved: the tissue would measure the same loads at the same angles.
             return;
         }
@@ -67,11 +72,12 @@ impl HandSimulation {
             &mut self.coupling.scratch,
             &mut self.coupling.measured,
         );
-        add_friction_reactions(
+        add_bone_reactions(
             &self.coupling.scratch,
-            &self.coupling.friction_reactions,
+            &self.coupling.bone_reactions,
             &mut self.coupling.measured,
         );
+        self.coupling.external_changed = false;
         let mut residual: f64 = 0.0;
         for (k, load) in self.coupling.measured.iter().enumerate() {
             let balanced = self.coupling.balanced.get(k).copied().unwrap_or_default();

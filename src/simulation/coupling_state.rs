@@ -4,7 +4,8 @@
 use crate::anatomy::Digit;
 use crate::skeleton::{DigitLoad, MAX_DOFS};
 
-use super::reaction::{FrictionReaction, ReactionScratch};
+use super::external::PointLoad;
+use super::reaction::{BoneReaction, ReactionScratch};
 use super::relaxation::CouplingRelaxation;
 use super::rest::DigitRest;
 
@@ -20,8 +21,13 @@ pub(super) struct Coupling {
     pub relaxation: Vec<CouplingRelaxation>,
     /// Each digit's rest state ([`rest`](super::rest)).
     pub rest: [DigitRest; Digit::COUNT],
-    /// The bones' friction on the objects this step, as reactions on the digits.
-    pub friction_reactions: Vec<FrictionReaction>,
+    /// The bones' friction on the objects this step, as reactions on the digits, then the
+    /// external loads.
+    pub bone_reactions: Vec<BoneReaction>,
+    /// Forces on the bones from outside the hand ([`PointLoad`]), hand frame.
+    pub external: Vec<PointLoad>,
+    /// The external loads changed since the last reaction stage measured them.
+    pub external_changed: bool,
     /// Buffers of the load gathering.
     pub scratch: ReactionScratch,
 }

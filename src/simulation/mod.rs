@@ -31,11 +31,13 @@
 
 mod coupling;
 mod coupling_state;
+mod external;
 pub mod reaction;
 mod relaxation;
 mod rest;
 mod timings;
 
+pub use external::{LoadError, PointLoad};
 pub use rest::{REST_BOX, REST_STEPS, STILL_ANGLE, WAKE_ANGLE};
 pub use timings::StageTimings;
 

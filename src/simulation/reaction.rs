@@ -23,7 +23,6 @@ use crate::tissue::{TissueSystem, elastic_forces};
 const SECANT_SAFETY: f64 = 2.0;
 
 pub use crate::contact::BONE_CLEARANCE;
-use crate::contact::BONE_STICK_STIFFNESS;
 
 /// How far from an object a bone gets a barrier (m, beyond the clearance): farther than a
 /// finger moves in a step, so the barrier is there before the bone arrives.
@@ -153,9 +152,10 @@ pub fn gather_contact_loads(
     }
 }
 
-/// The reaction on a bone of its friction on an object (right-hand frame).
+/// A force on a bone the tissue's own contacts do not carry (right-hand frame): the
+/// reaction of its friction on an object, or a load from outside the hand.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct FrictionReaction {
+pub(crate) struct BoneReaction {
     /// The digit (its place in the model's digits).
     pub digit: usize,
     /// The phalanx (0 = proximal).
@@ -164,15 +164,17 @@ pub(crate) struct FrictionReaction {
     pub point: DVec3,
     /// The force on the bone (N).
     pub force: DVec3,
+    /// How it grows along itself as the bone moves into it (N/m).
+    pub stiffness: f64,
 }
 
-/// Adds to each digit's load in `loads` the reactions of the bones' friction on the objects,
-/// at the angles the loads were just gathered at by [`gather_contact_loads`]: the object pulls
-/// the bone as the bone holds it. Each grows by [`BONE_STICK_STIFFNESS`] along itself as the
-/// bone moves into it.
-pub(crate) fn add_friction_reactions(
+/// Adds to each digit's load in `loads` the forces `reactions` on its bones, at the angles
+/// the loads were just gathered at by [`gather_contact_loads`]: the reactions of the bones'
+/// friction on the objects (the object pulls the bone as the bone holds it), and the loads
+/// from outside the hand.
+pub(crate) fn add_bone_reactions(
     scratch: &ReactionScratch,
-    reactions: &[FrictionReaction],
+    reactions: &[BoneReaction],
     loads: &mut [DigitLoad],
 ) {
     for r in reactions {
@@ -186,7 +188,7 @@ pub(crate) fn add_friction_reactions(
             (r.segment, None),
             r.point,
             r.force,
-            BONE_STICK_STIFFNESS,
+            r.stiffness,
         );
     }
 }

@@ -8,7 +8,7 @@ use glam::DVec3;
 use crate::collision::{Collision, overlap};
 use crate::contact::{
     BONE_STICK_STIFFNESS, BoneSite, CONTACT_MARGIN, ContactObject, ObjectAt, ObjectError,
-    ObjectLoad, Obstacle,
+    ObjectLoad, ObjectPush, Obstacle,
 };
 use crate::skeleton::BonePose;
 
@@ -46,6 +46,13 @@ impl TissueSystem {
     /// [`objects`](Self::objects).
     pub fn object_loads(&self) -> &[ObjectLoad] {
         &self.collision.object_loads
+    }
+
+    /// The pushes the hand's tissue nodes and bones put on the objects over the last step,
+    /// each where it acts: per object they sum to its [`object_loads`](Self::object_loads)
+    /// force.
+    pub fn object_pushes(&self) -> &[ObjectPush] {
+        &self.collision.object_pushes
     }
 
     /// Moves object `k` to `pose` (hand frame) by the end of the next step. An unknown index
@@ -348,6 +355,12 @@ impl TissueSystem {
         {
             let lever = at - object.pose.translation;
             let torque = lever.cross(force);
+            self.collision.object_pushes.push(ObjectPush {
+                object: k,
+                point: at,
+                force,
+                stiffness: stiffness.max(0.0),
+            });
             load.force += force;
             load.torque += torque;
             load.bone_force += force;
@@ -393,9 +406,11 @@ impl TissueSystem {
             surfaces,
             objects,
             object_loads,
+            object_pushes,
             ..
         } = &mut self.collision;
         object_loads.resize(objects.len(), ObjectLoad::default());
+        object_pushes.clear();
         for (object, load) in objects.iter_mut().zip(object_loads.iter_mut()) {
             object.prune_bone_anchors();
             *load = ObjectLoad::default();
@@ -403,12 +418,12 @@ impl TissueSystem {
         for (surface, part) in surfaces.iter().zip(&self.parts) {
             let pose = surface.pose(poses);
             for (i, &on) in surface.on_objects.with.iter().enumerate() {
-                let Some(Obstacle::Object(k)) = on else {
+                let Some(Obstacle::Object(index)) = on else {
                     continue;
                 };
                 let (Some(object), Some(load), Some(f)) = (
-                    objects.get(k),
-                    object_loads.get_mut(k),
+                    objects.get(index),
+                    object_loads.get_mut(index),
                     part.contact_forces.get(i),
                 ) else {
                     continue;
@@ -427,6 +442,12 @@ impl TissueSystem {
                 let w = pose.translation + pose.rotation * part.mesh.positions[i];
                 let lever = w - object.pose.translation;
                 let k = part.node_stiffness.get(i).copied().unwrap_or(0.0);
+                object_pushes.push(ObjectPush {
+                    object: index,
+                    point: w,
+                    force: on_object,
+                    stiffness: k,
+                });
                 load.force += on_object;
                 load.torque += lever.cross(on_object);
                 load.stiffness += k;
