@@ -286,3 +286,65 @@ fn an_object_turned_by_a_quaternion_of_either_sign_is_stepped_alike() {
     assert!(plus.0 <= 2, "a 0.001 rad turn takes {} substeps", plus.0);
     assert_eq!(plus.1, minus.1, "the tissue ends alike");
 }
+
+/// A closed triangle mesh built oriented knows its inside: a point within it reads inside
+/// (negative distance, outward normal) and one beyond reads outside; a point that is not
+/// finite touches nothing.
+#[test]
+fn an_oriented_mesh_object_tells_inside_from_outside() {
+    use parry3d::shape::TriMeshFlags;
+    let h = 0.01_f32;
+    let corners: Vec<Vector> = (0..8)
+        .map(|c| {
+            let s = |bit: u32| if c & bit == 0 { -h } else { h };
+            Vector::new(s(1), s(2), s(4))
+        })
+        .collect();
+    // Two triangles per face, counter-clockwise seen from outside.
+    let faces: [[u32; 4]; 6] = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
+    let triangles: Vec<[u32; 3]> = faces
+        .iter()
+        .flat_map(|f| [[f[0], f[1], f[2]], [f[0], f[2], f[3]]])
+        .collect();
+    let shape =
+        SharedShape::trimesh_with_flags(corners, triangles, TriMeshFlags::ORIENTED).unwrap();
+    let pose = BonePose::default();
+    let cube = ContactObject::new(shape, pose).unwrap();
+    let inside = cube
+        .touch(&pose, DVec3::new(0.0, 0.008, 0.0), 0.005, None)
+        .unwrap();
+    assert!(
+        (inside.distance + 0.002).abs() < 1e-6,
+        "{}",
+        inside.distance
+    );
+    assert!(
+        (inside.normal - DVec3::Y).length() < 1e-6,
+        "{}",
+        inside.normal
+    );
+    let outside = cube
+        .touch(&pose, DVec3::new(0.0, 0.012, 0.0), 0.005, None)
+        .unwrap();
+    assert!(
+        (outside.distance - 0.002).abs() < 1e-6,
+        "{}",
+        outside.distance
+    );
+    assert!(
+        (outside.normal - DVec3::Y).length() < 1e-6,
+        "{}",
+        outside.normal
+    );
+    assert!(
+        cube.touch(&pose, DVec3::splat(f64::NAN), 0.005, None)
+            .is_none()
+    );
+}

@@ -57,4 +57,6 @@ pub struct ObjectPush {
     pub force: DVec3,
     /// How fast it grows as the object moves into the hand there (N/m).
     pub stiffness: f64,
+    /// Whether a bone's barrier pushes (through the pulp) rather than a tissue node.
+    pub bone: bool,
 }

@@ -3,6 +3,7 @@
 
 use glam::DVec3;
 use parry3d::math::Vector;
+use parry3d::query::PointQueryWithLocation;
 use parry3d::shape::{SharedShape, TypedShape};
 
 use crate::skeleton::{BonePose, posed_box};
@@ -191,6 +192,16 @@ impl ContactObject {
         &self.shape
     }
 
+    /// Replaces its shape (a body that deforms). A degenerate shape is an error that names the
+    /// field, and the shape stays as it was.
+    pub fn set_shape(&mut self, shape: SharedShape) -> Result<(), ObjectError> {
+        validate_shape(&shape)?;
+        let b = shape.compute_local_aabb();
+        self.local_box = (to_f64(b.mins), to_f64(b.maxs));
+        self.shape = shape;
+        Ok(())
+    }
+
     /// Its pose at the end of the current step (hand frame).
     pub fn pose(&self) -> BonePose {
         self.pose
@@ -291,10 +302,28 @@ impl ContactObject {
         let q = at.rotation.inverse() * (p - at.translation);
         let (lo, hi) = self.local_box;
         let slack = DVec3::splat(margin);
-        if q.cmplt(lo - slack).any() || q.cmpgt(hi + slack).any() {
+        // A point that is not finite is outside every box (parry's queries panic on it).
+        if !q.is_finite() || q.cmplt(lo - slack).any() || q.cmpgt(hi + slack).any() {
             return None;
         }
-        let projection = self.shape.project_local_point(to_f32(q), false);
+        let projection = match self.shape.as_trimesh() {
+            // A closed, oriented mesh knows its inside only through its pseudo-normals,
+            // which the plain projection does not consult. A point within the box grown by
+            // the margin is nearer the surface than the box's diagonal; one farther from
+            // every triangle touches nothing.
+            Some(mesh) if mesh.pseudo_normals_if_oriented().is_some() => {
+                let reach = ((hi - lo).length() + 2.0 * margin) as f32;
+                match mesh.project_local_point_and_get_location_with_max_dist(
+                    to_f32(q),
+                    false,
+                    reach,
+                ) {
+                    Some((projection, _)) => projection,
+                    None => return None,
+                }
+            }
+            _ => self.shape.project_local_point(to_f32(q), false),
+        };
         let surface = to_f64(projection.point);
         let offset = q - surface;
         let gap = offset.length();

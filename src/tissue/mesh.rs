@@ -114,6 +114,9 @@ pub struct TissueMesh {
     /// A uniform acceleration (m/s², mesh frame) that acts on every node as the force m·a:
     /// gravity on a free soft body. Zero on the hand's tissue (its weight is the bones').
     pub body_acceleration: DVec3,
+    /// Forces from outside on single nodes (N, mesh frame), one per node or none
+    /// ([`TissueSystem::set_node_forces`](super::TissueSystem::set_node_forces)).
+    pub node_forces: Vec<DVec3>,
 }
 
 fn shell(spec: &EllipsoidSpec, scale: f64) -> Vec<DVec3> {
@@ -241,6 +244,7 @@ impl TissueMesh {
             volume_stiffness: material.bulk_modulus / volume,
             septum_stiffness: material.septum_stiffness * node_mass,
             body_acceleration: DVec3::ZERO,
+            node_forces: Vec::new(),
         }
     }
 

@@ -23,6 +23,7 @@ mod deform;
 mod integrate;
 mod measures;
 mod mesh;
+mod node_forces;
 mod objects;
 mod part;
 mod schedule;
@@ -44,6 +45,7 @@ pub use integrate::{Integrator, IntegratorWorkspace, substep};
 pub use mesh::{
     EllipsoidSpec, INNER_SHELL_SCALE, Spring, TissueMaterial, TissueMesh, enclosed_volume,
 };
+pub use node_forces::NodeForceError;
 pub use part::TissuePart;
 pub use shapes::{TissueShape, tissue_shapes};
 pub use soft_body::SoftBodySpec;

@@ -4,6 +4,7 @@
 //! the hand puts on each object.
 
 use glam::DVec3;
+use parry3d::shape::SharedShape;
 
 use crate::collision::{Collision, overlap};
 use crate::contact::{
@@ -73,6 +74,22 @@ impl TissueSystem {
                 value: k as f64,
             }),
         }
+    }
+
+    /// Gives object `k` a new shape by the next step (a body that deforms). An unknown index
+    /// or a degenerate shape is an error and the object keeps its shape.
+    pub fn reshape_object(&mut self, k: usize, shape: SharedShape) -> Result<(), ObjectError> {
+        let Some(object) = self.collision.objects.get_mut(k) else {
+            return Err(ObjectError::Pose {
+                field: "object index",
+                value: k as f64,
+            });
+        };
+        object.set_shape(shape)?;
+        if Self::can_reach(self.reach, object) {
+            self.objects_changed = true;
+        }
+        Ok(())
     }
 
     /// Removes object `k` (later objects move down one index) and lets go of every contact
@@ -360,6 +377,7 @@ impl TissueSystem {
                 point: at,
                 force,
                 stiffness: stiffness.max(0.0),
+                bone: true,
             });
             load.force += force;
             load.torque += torque;
@@ -447,6 +465,7 @@ impl TissueSystem {
                     point: w,
                     force: on_object,
                     stiffness: k,
+                    bone: false,
                 });
                 load.force += on_object;
                 load.torque += lever.cross(on_object);

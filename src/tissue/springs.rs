@@ -5,13 +5,15 @@ use glam::DVec3;
 use super::mesh::{TissueMesh, enclosed_volume};
 use super::volume::volume_gradient;
 
-/// Adds the spring and damping forces (N) at `x`, `v` into `f` (which is zeroed first).
+/// Adds the spring and damping forces and the forces from outside (N) at `x`, `v` into `f`
+/// (which is zeroed first).
 pub fn spring_forces(mesh: &TissueMesh, x: &[DVec3], v: &[DVec3], f: &mut [DVec3]) {
     forces(mesh, x, Some(v), f);
 }
 
 /// The springs' elastic forces alone (N) at `x`, into `f` (zeroed first): what a node at rest
-/// must be held against, without the damping of its motion.
+/// must be held against, without the damping of its motion or the forces from outside
+/// ([`TissueMesh::node_forces`]).
 pub fn elastic_forces(mesh: &TissueMesh, x: &[DVec3], f: &mut [DVec3]) {
     forces(mesh, x, None, f);
 }
@@ -37,6 +39,13 @@ fn forces(mesh: &TissueMesh, x: &[DVec3], v: Option<&[DVec3]>, f: &mut [DVec3]) 
     if mesh.body_acceleration != DVec3::ZERO {
         for (f, m) in f.iter_mut().zip(&mesh.masses) {
             *f += mesh.body_acceleration * *m;
+        }
+    }
+    // Forces from outside move the nodes but are not the springs' push: what a node presses
+    // another body with is its springs' force alone, or a push passed across would echo back.
+    if v.is_some() {
+        for (f, outside) in f.iter_mut().zip(&mesh.node_forces) {
+            *f += *outside;
         }
     }
     if mesh.septum_stiffness > 0.0 {
