@@ -1181,3 +1181,45 @@ fn with_the_feature_but_without_avian_s_plugins_the_hand_still_steps() {
     let stats = app.world().get::<HandStats>(hand).unwrap();
     assert!(stats.steps >= 25, "{} steps", stats.steps);
 }
+
+/// A sensor (avian's trigger volume, which bodies pass through) is no object for the hands:
+/// a collider that becomes one loses its object, and gets it back when it stops being one.
+#[test]
+fn a_sensor_collider_is_not_an_object_for_the_hands() {
+    let mut app = avian_app(Duration::from_millis(16), 60.0);
+    let solid = app
+        .world_mut()
+        .spawn((
+            RigidBody::Static,
+            Collider::sphere(0.03),
+            Transform::default(),
+        ))
+        .id();
+    let sensor = app
+        .world_mut()
+        .spawn((
+            RigidBody::Static,
+            Collider::sphere(0.03),
+            Sensor,
+            Transform::from_xyz(0.2, 0.0, 0.0),
+        ))
+        .id();
+    for _ in 0..3 {
+        app.update();
+    }
+    let has = |app: &App, e: Entity| app.world().get::<HandObject>(e).is_some();
+    assert!(has(&app, solid), "a plain collider is an object");
+    assert!(!has(&app, sensor), "a sensor is not");
+    app.world_mut().entity_mut(solid).insert(Sensor);
+    app.update();
+    assert!(
+        !has(&app, solid),
+        "a collider that became a sensor lost its object"
+    );
+    app.world_mut().entity_mut(solid).remove::<Sensor>();
+    app.update();
+    assert!(
+        has(&app, solid),
+        "and got it back when it stopped being one"
+    );
+}

@@ -1,5 +1,5 @@
-//! avian3d 0.7 in the same App (feature `avian`): every avian `Collider` is an object for the
-//! hands, the hands' bones are kinematic bodies for avian, and the tissue's contact force acts
+//! avian3d 0.7 in the same App (feature `avian`): every avian `Collider` but a `Sensor` is an
+//! object for the hands, the hands' bones are kinematic bodies for avian, and the tissue's contact force acts
 //! on dynamic bodies.
 //!
 //! ```no_run
@@ -29,7 +29,8 @@
 //! No component to add. In `PreUpdate`:
 //! - `colliders_to_objects`: each `Collider` gets a [`HandObject`] of its scaled shape and
 //!   its avian `Friction` (or the `DefaultFriction`), kept in step when either changes and
-//!   removed with the collider.
+//!   removed with the collider. A `Sensor` (a trigger volume) gets none: the hand passes
+//!   through it, as avian's bodies do.
 //! - `bone_colliders`: each metacarpal and phalanx gets a kinematic capsule along it
 //!   ([`BoneCollider`]), [`CAPSULE_INSET`] inside the clearance the bones keep from
 //!   objects. The rigid contact between a body and the bones is avian's, solved implicitly in
@@ -65,7 +66,7 @@
 
 use avian3d::prelude::{
     AngularVelocity, Collider, ColliderOf, ComputedCenterOfMass, DefaultFriction,
-    Friction as AvianFriction, LinearVelocity, Physics, Position, RigidBody, Rotation,
+    Friction as AvianFriction, LinearVelocity, Physics, Position, RigidBody, Rotation, Sensor,
 };
 
 use bevy::prelude::*;
@@ -281,9 +282,10 @@ type ColliderItem = (
 );
 
 /// The colliders [`colliders_to_objects`] looks at: new to the hands, or changed; never the
-/// hand's own bones.
+/// hand's own bones, nor a sensor (avian's trigger volume, which nothing collides with).
 type ColliderToSync = (
     Without<BoneCollider>,
+    Without<Sensor>,
     Or<(
         Changed<Collider>,
         Changed<AvianFriction>,
@@ -291,16 +293,22 @@ type ColliderToSync = (
     )>,
 );
 
+/// The objects made from a collider that has gone or become a sensor.
+type OrphanObject = (
+    With<FromAvianCollider>,
+    Or<(Without<Collider>, With<Sensor>)>,
+);
+
 /// Root bodies the hands read: avian's pose, and the transform it goes into.
-/// Gives each avian `Collider` a [`HandObject`] and keeps it in step with the collider's shape
-/// and friction; removes it when the collider goes. A `HandObject` the user put on the entity
-/// is left alone.
+/// Gives each avian `Collider` but a sensor a [`HandObject`] and keeps it in step with the
+/// collider's shape and friction; removes it when the collider goes or becomes a sensor. A
+/// `HandObject` the user put on the entity is left alone.
 pub(crate) fn colliders_to_objects(
     mut commands: Commands,
     default_friction: Option<Res<DefaultFriction>>,
     mut colliders: Query<ColliderItem, ColliderToSync>,
     body_friction: Query<&AvianFriction, With<RigidBody>>,
-    orphans: Query<Entity, (With<FromAvianCollider>, Without<Collider>)>,
+    orphans: Query<Entity, OrphanObject>,
 ) {
     let fallback = default_friction.map_or(AvianFriction::default(), |f| f.0);
     for (entity, collider, friction, body, object, ours) in &mut colliders {
