@@ -38,6 +38,7 @@ use bevy::render::view::screenshot::{Screenshot, save_to_disk};
 use bevy::window::WindowResolution;
 use bevy_egui::EguiPlugin;
 use bevy_hand::debug::HandDebugPlugin;
+use bevy_hand::plugin::avian::HandAvianSettings;
 use bevy_hand::prelude::*;
 
 #[path = "../tests/common/grasp_forces.rs"]
@@ -181,6 +182,10 @@ fn main() {
     if weightless {
         app.insert_resource(HandSettings {
             gravity: Vec3::ZERO,
+            ..default()
+        })
+        .insert_resource(HandAvianSettings {
+            follow_gravity: false,
             ..default()
         });
     }

@@ -1223,3 +1223,32 @@ fn a_sensor_collider_is_not_an_object_for_the_hands() {
         "and got it back when it stopped being one"
     );
 }
+
+/// The hands fall under avian's gravity: their `HandSettings::gravity` takes avian's `Gravity`
+/// when the App starts and whenever it changes.
+#[test]
+fn the_hands_gravity_follows_avians() {
+    let mut app = avian_app(Duration::from_millis(16), 60.0);
+    app.insert_resource(Gravity(Vec3::new(0.0, 0.0, -5.0)));
+    app.update();
+    let gravity = |app: &App| app.world().resource::<HandSettings>().gravity;
+    assert_eq!(gravity(&app), Vec3::new(0.0, 0.0, -5.0));
+    app.world_mut().resource_mut::<Gravity>().0 = Vec3::new(1.0, -3.0, 0.0);
+    app.update();
+    assert_eq!(gravity(&app), Vec3::new(1.0, -3.0, 0.0));
+}
+
+/// With `HandAvianSettings::follow_gravity` off the hands keep the gravity they were given
+/// (weightless soft bodies under a world that falls).
+#[test]
+fn the_hands_keep_their_own_gravity_when_told() {
+    let mut app = avian_app(Duration::from_millis(16), 60.0);
+    app.insert_resource(bevy_hand::plugin::avian::HandAvianSettings {
+        follow_gravity: false,
+        ..default()
+    });
+    app.world_mut().resource_mut::<HandSettings>().gravity = Vec3::ZERO;
+    app.insert_resource(Gravity(Vec3::new(0.0, 0.0, -5.0)));
+    app.update();
+    assert_eq!(app.world().resource::<HandSettings>().gravity, Vec3::ZERO);
+}

@@ -280,7 +280,11 @@ impl Plugin for HandPlugin {
                 .register_type::<avian::HandAvianFrame>()
                 .add_systems(
                     PreUpdate,
-                    (avian::colliders_to_objects, avian::bone_colliders)
+                    (
+                        avian::gravity_from_avian,
+                        avian::colliders_to_objects,
+                        avian::bone_colliders,
+                    )
                         .after(rig::rebuild_changed_hands),
                 )
                 .add_systems(

@@ -13,7 +13,8 @@ pub struct HandSettings {
     /// Whether the equilibrium includes the gravity potential of the segment masses. Off by
     /// default, as in the paper.
     pub gravity_enabled: bool,
-    /// Gravitational acceleration in world coordinates (m/s²).
+    /// Gravitational acceleration in world coordinates (m/s²). With the `avian` feature it
+    /// follows avian's `Gravity` whenever that changes (`HandAvianSettings::follow_gravity`).
     pub gravity: Vec3,
     /// Equilibrium convergence tolerance, as an angle (rad).
     pub solver_tolerance: f64,

@@ -11,7 +11,7 @@ use bevy::prelude::*;
 use super::super::objects::HandObjectLoad;
 use super::shared::{HandAvianFrame, physics_step};
 
-/// How the hands act on avian's dynamic bodies.
+/// How the hands and avian's world act on each other.
 #[derive(Resource, Clone, Copy, Debug, Reflect)]
 #[reflect(Resource)]
 pub struct HandAvianSettings {
@@ -22,12 +22,17 @@ pub struct HandAvianSettings {
     /// clearance) barely touch, and what makes a ball dropped into the cupped hand stop
     /// rolling. Off, bodies meet only the capsules; the load is reported, not applied.
     pub apply_tissue_loads: bool,
+    /// [`HandSettings::gravity`](crate::plugin::HandSettings::gravity) follows avian's
+    /// `Gravity` whenever that changes (the module's `gravity_from_avian`). On by default; off,
+    /// the hands keep their own gravity (weightless soft bodies in a falling world).
+    pub follow_gravity: bool,
 }
 
 impl Default for HandAvianSettings {
     fn default() -> Self {
         Self {
             apply_tissue_loads: true,
+            follow_gravity: true,
         }
     }
 }

@@ -27,6 +27,7 @@
 //! stays in the palm.
 //!
 //! No component to add. In `PreUpdate`:
+//! - `gravity_from_avian`: the hands' `HandSettings::gravity` follows avian's `Gravity`.
 //! - `colliders_to_objects`: each `Collider` gets a [`HandObject`] of its scaled shape and
 //!   its avian `Friction` (or the `DefaultFriction`), kept in step when either changes and
 //!   removed with the collider. A `Sensor` (a trigger volume) gets none: the hand passes
@@ -66,7 +67,8 @@
 
 use avian3d::prelude::{
     AngularVelocity, Collider, ColliderOf, ComputedCenterOfMass, DefaultFriction,
-    Friction as AvianFriction, LinearVelocity, Physics, Position, RigidBody, Rotation, Sensor,
+    Friction as AvianFriction, Gravity, LinearVelocity, Physics, Position, RigidBody, Rotation,
+    Sensor,
 };
 
 use bevy::prelude::*;
@@ -267,6 +269,22 @@ fn friction_of(friction: AvianFriction) -> Friction {
     Friction {
         static_coefficient: f64::from(friction.static_coefficient).max(dynamic),
         dynamic_coefficient: dynamic,
+    }
+}
+
+/// The hands' gravity is avian's: [`HandSettings::gravity`](crate::plugin::HandSettings::gravity)
+/// follows avian's `Gravity` whenever that changes, so one setting moves both, unless
+/// [`HandAvianSettings::follow_gravity`] is off.
+pub(crate) fn gravity_from_avian(
+    gravity: Option<Res<Gravity>>,
+    avian: Res<HandAvianSettings>,
+    mut settings: ResMut<crate::plugin::HandSettings>,
+) {
+    if let Some(g) = gravity.filter(|g| g.is_changed())
+        && avian.follow_gravity
+        && settings.gravity != g.0
+    {
+        settings.gravity = g.0;
     }
 }
 
