@@ -1252,3 +1252,58 @@ fn the_hands_keep_their_own_gravity_when_told() {
     app.update();
     assert_eq!(app.world().resource::<HandSettings>().gravity, Vec3::ZERO);
 }
+
+/// The hands meet only the colliders their layers interact with (avian's rule), and their
+/// bones' capsules carry those layers, so avian's bodies on other layers pass them too; a
+/// change of the hands' layers takes and lets go of objects to match.
+#[test]
+fn the_hands_meet_only_the_colliders_their_layers_interact_with() {
+    use bevy_hand::plugin::avian::{BoneCollider, HandAvianSettings};
+    let mut app = avian_app(Duration::from_millis(16), 60.0);
+    palm_up_hand(&mut app, TendonForces::default(), 2);
+    let other_layer = CollisionLayers::new(LayerMask(0b10), LayerMask(0b10));
+    let plain = app
+        .world_mut()
+        .spawn((
+            RigidBody::Static,
+            Collider::sphere(0.03),
+            Transform::from_xyz(0.3, 0.0, 0.0),
+        ))
+        .id();
+    let apart = app
+        .world_mut()
+        .spawn((
+            RigidBody::Static,
+            Collider::sphere(0.03),
+            other_layer,
+            Transform::from_xyz(0.5, 0.0, 0.0),
+        ))
+        .id();
+    for _ in 0..2 {
+        app.update();
+    }
+    let has = |app: &App, e: Entity| app.world().get::<HandObject>(e).is_some();
+    assert!(
+        has(&app, plain),
+        "a collider on the default layer is an object"
+    );
+    assert!(
+        !has(&app, apart),
+        "one on a layer the hands do not meet is not"
+    );
+    app.world_mut().resource_mut::<HandAvianSettings>().layers = other_layer;
+    for _ in 0..2 {
+        app.update();
+    }
+    assert!(!has(&app, plain), "the hands moved off the default layer");
+    assert!(has(&app, apart), "and onto the other one");
+    let mut capsules = app
+        .world_mut()
+        .query_filtered::<&CollisionLayers, With<BoneCollider>>();
+    let layers: Vec<CollisionLayers> = capsules.iter(app.world()).copied().collect();
+    assert!(!layers.is_empty(), "the bones have capsules");
+    assert!(
+        layers.iter().all(|l| *l == other_layer),
+        "every capsule is on the hands' layers"
+    );
+}

@@ -2,8 +2,8 @@
 //! the load's stiffness and damping.
 
 use avian3d::prelude::{
-    ColliderOf, ComputedAngularInertia, ComputedMass, Forces, Gravity, GravityScale, Physics,
-    Position, ReadRigidBodyForces, RigidBody, WriteRigidBodyForces,
+    ColliderOf, CollisionLayers, ComputedAngularInertia, ComputedMass, Forces, Gravity,
+    GravityScale, Physics, Position, ReadRigidBodyForces, RigidBody, WriteRigidBodyForces,
 };
 
 use bevy::prelude::*;
@@ -26,6 +26,11 @@ pub struct HandAvianSettings {
     /// `Gravity` whenever that changes (the module's `gravity_from_avian`). On by default; off,
     /// the hands keep their own gravity (weightless soft bodies in a falling world).
     pub follow_gravity: bool,
+    /// The hands' collision layers (avian's `CollisionLayers`): a collider is an object for the
+    /// hands only if its layers interact with these (one without any has avian's default),
+    /// and the bones' capsules carry them. Avian's default, which meets every collider that
+    /// has not been filtered away from its default layer.
+    pub layers: CollisionLayers,
 }
 
 impl Default for HandAvianSettings {
@@ -33,6 +38,7 @@ impl Default for HandAvianSettings {
         Self {
             apply_tissue_loads: true,
             follow_gravity: true,
+            layers: CollisionLayers::DEFAULT,
         }
     }
 }

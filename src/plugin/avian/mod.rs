@@ -31,7 +31,8 @@
 //! - `colliders_to_objects`: each `Collider` gets a [`HandObject`] of its scaled shape and
 //!   its avian `Friction` (or the `DefaultFriction`), kept in step when either changes and
 //!   removed with the collider. A `Sensor` (a trigger volume) gets none: the hand passes
-//!   through it, as avian's bodies do.
+//!   through it, as avian's bodies do; nor does a collider whose `CollisionLayers` do not
+//!   interact with [`HandAvianSettings::layers`], which the bones' capsules carry.
 //! - `bone_colliders`: each metacarpal and phalanx gets a kinematic capsule along it
 //!   ([`BoneCollider`]), [`CAPSULE_INSET`] inside the clearance the bones keep from
 //!   objects. The rigid contact between a body and the bones is avian's, solved implicitly in
@@ -66,7 +67,7 @@
 //! and hold).
 
 use avian3d::prelude::{
-    AngularVelocity, Collider, ColliderOf, ComputedCenterOfMass, DefaultFriction,
+    AngularVelocity, Collider, ColliderOf, CollisionLayers, ComputedCenterOfMass, DefaultFriction,
     Friction as AvianFriction, Gravity, LinearVelocity, Physics, Position, RigidBody, Rotation,
     Sensor,
 };
@@ -167,12 +168,20 @@ pub(crate) fn track_hand_frames(
 
 /// Gives each metacarpal and phalanx bone entity a kinematic capsule collider along it
 /// (radius: the bone's plus [`BONE_CLEARANCE`] less [`CAPSULE_INSET`], m), placed where the
-/// bone is. A rebuilt rig respawns its bones, and with them these.
+/// bone is, on the hands' [`HandAvianSettings::layers`]. A rebuilt rig respawns its bones,
+/// and with them these.
 pub(crate) fn bone_colliders(
     mut commands: Commands,
+    avian: Res<HandAvianSettings>,
     bones: Query<(Entity, &Bone), Without<BoneColliders>>,
+    capsules: Query<Entity, With<BoneCollider>>,
     rigs: Query<(&HandRig, &GlobalTransform)>,
 ) {
+    if avian.is_changed() {
+        for capsule in &capsules {
+            commands.entity(capsule).insert(avian.layers);
+        }
+    }
     for (entity, bone) in &bones {
         let Ok((rig, forearm)) = rigs.get(bone.hand) else {
             continue;
@@ -199,6 +208,7 @@ pub(crate) fn bone_colliders(
             Name::new("bone collider"),
             RigidBody::Kinematic,
             Collider::capsule_endpoints(radius, Vec3::ZERO, Vec3::X * length),
+            avian.layers,
             frame * local,
         ));
     }
@@ -297,6 +307,7 @@ type ColliderItem = (
     Option<&'static ColliderOf>,
     Option<&'static mut HandObject>,
     Has<FromAvianCollider>,
+    Option<&'static CollisionLayers>,
 );
 
 /// The colliders [`colliders_to_objects`] looks at: new to the hands, or changed; never the
@@ -307,6 +318,7 @@ type ColliderToSync = (
     Or<(
         Changed<Collider>,
         Changed<AvianFriction>,
+        Changed<CollisionLayers>,
         Without<HandObject>,
     )>,
 );
@@ -318,18 +330,46 @@ type OrphanObject = (
 );
 
 /// Root bodies the hands read: avian's pose, and the transform it goes into.
-/// Gives each avian `Collider` but a sensor a [`HandObject`] and keeps it in step with the
-/// collider's shape and friction; removes it when the collider goes or becomes a sensor. A
-/// `HandObject` the user put on the entity is left alone.
+/// Gives each avian `Collider` but a sensor, whose `CollisionLayers` meet the hands'
+/// ([`HandAvianSettings::layers`]), a [`HandObject`] and keeps it in step with the collider's
+/// shape and friction; removes it when the collider goes, becomes a sensor or stops meeting
+/// the hands' layers. A `HandObject` the user put on the entity is left alone.
 pub(crate) fn colliders_to_objects(
     mut commands: Commands,
     default_friction: Option<Res<DefaultFriction>>,
+    avian: Res<HandAvianSettings>,
     mut colliders: Query<ColliderItem, ColliderToSync>,
     body_friction: Query<&AvianFriction, With<RigidBody>>,
     orphans: Query<Entity, OrphanObject>,
+    ours_with_layers: Query<(Entity, Option<&CollisionLayers>), With<FromAvianCollider>>,
 ) {
     let fallback = default_friction.map_or(AvianFriction::default(), |f| f.0);
-    for (entity, collider, friction, body, object, ours) in &mut colliders {
+    let meets = |layers: Option<&CollisionLayers>| {
+        avian
+            .layers
+            .interacts_with(layers.copied().unwrap_or_default())
+    };
+    let forget = |commands: &mut Commands, entity: Entity| {
+        commands
+            .entity(entity)
+            .remove::<(HandObject, HandObjectLoad, FromAvianCollider)>();
+    };
+    if avian.is_changed() {
+        // New hand layers: let go of the colliders they do not meet (those they meet without
+        // an object are picked up below).
+        for (entity, layers) in &ours_with_layers {
+            if !meets(layers) {
+                forget(&mut commands, entity);
+            }
+        }
+    }
+    for (entity, collider, friction, body, object, ours, layers) in &mut colliders {
+        if !meets(layers) {
+            if ours {
+                forget(&mut commands, entity);
+            }
+            continue;
+        }
         // avian looks a collider's material up on the collider, then on its body.
         let friction_changed = friction.as_ref().is_some_and(|f| f.is_changed());
         let material = friction
@@ -350,8 +390,6 @@ pub(crate) fn colliders_to_objects(
         }
     }
     for entity in &orphans {
-        commands
-            .entity(entity)
-            .remove::<(HandObject, HandObjectLoad, FromAvianCollider)>();
+        forget(&mut commands, entity);
     }
 }
