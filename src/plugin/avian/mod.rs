@@ -1,6 +1,6 @@
 //! avian3d 0.7 in the same App (feature `avian`): every avian `Collider` but a `Sensor` is an
-//! object for the hands, the hands' bones are kinematic bodies for avian, and the tissue's contact force acts
-//! on dynamic bodies.
+//! object for the hands, the hands' bones are kinematic bodies for avian, and the tissue's
+//! contact force acts on dynamic bodies.
 //!
 //! ```no_run
 //! use avian3d::prelude::*;
@@ -329,7 +329,6 @@ type OrphanObject = (
     Or<(Without<Collider>, With<Sensor>)>,
 );
 
-/// Root bodies the hands read: avian's pose, and the transform it goes into.
 /// Gives each avian `Collider` but a sensor, whose `CollisionLayers` meet the hands'
 /// ([`HandAvianSettings::layers`]), a [`HandObject`] and keeps it in step with the collider's
 /// shape and friction; removes it when the collider goes, becomes a sensor or stops meeting
