@@ -95,7 +95,7 @@ fn run(scene: Scene) -> (Times, u64, usize) {
     ));
     let hand_only = matches!(scene, Scene::HandOnly | Scene::HandOnlyMultiThreaded);
     if !hand_only {
-        app.add_plugins(PhysicsPlugins::default());
+        app.add_plugins((PhysicsPlugins::default(), HandAvianPlugin));
     }
     app.add_plugins(HandPlugin::default())
         .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(

@@ -174,6 +174,7 @@ fn main() {
             EguiPlugin::default(),
             PhysicsPlugins::default(),
             HandPlugin::default(),
+            HandAvianPlugin,
             HandPanelPlugin,
             HandDebugPlugin,
         ))

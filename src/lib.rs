@@ -58,7 +58,7 @@
 //! | `egui` | `HandPanelPlugin`: tendon sliders, presets, joint angles, stage timings |
 //! | `viewer` | all of the above plus a window, keyboard and mouse (the `hand` example) |
 //! | `wayland` | a native Wayland window besides X11 |
-//! | `avian` | avian3d 0.7 in the same App: colliders are objects for the hands, bones are kinematic capsules for avian (`plugin::avian`) |
+//! | `avian` | avian3d 0.7 in the same App with `plugin::avian::HandAvianPlugin`: colliders are objects for the hands, bones are kinematic capsules for avian |
 //!
 //! # Plugins and phases
 //!
@@ -97,6 +97,8 @@ pub mod prelude {
     pub use crate::anatomy::{Digit, DofKind, HandModel, Side, TendonKind, WristDof, WristTendon};
     pub use crate::contact::Friction;
     pub use crate::plugin::PoseLibraryAsset;
+    #[cfg(feature = "avian")]
+    pub use crate::plugin::avian::HandAvianPlugin;
     pub use crate::plugin::{
         Bone, Hand, HandClock, HandDrive, HandInputError, HandModelAsset, HandModelHandle,
         HandObject, HandObjectLoad, HandPlugin, HandSettings, HandSkin, HandStats, HandStep,

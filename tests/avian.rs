@@ -29,6 +29,7 @@ fn avian_app(frame: Duration, physics_hz: f64) -> App {
         bevy::asset::AssetPlugin::default(),
         PhysicsPlugins::default(),
         HandPlugin::default(),
+        HandAvianPlugin,
     ))
     .insert_resource(Time::<Fixed>::from_hz(physics_hz))
     .insert_resource(TimeUpdateStrategy::ManualDuration(frame));
@@ -1167,6 +1168,7 @@ fn with_the_feature_but_without_avian_s_plugins_the_hand_still_steps() {
         TransformPlugin,
         bevy::asset::AssetPlugin::default(),
         HandPlugin::default(),
+        HandAvianPlugin,
     ))
     .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
         10,
@@ -1305,5 +1307,50 @@ fn the_hands_meet_only_the_colliders_their_layers_interact_with() {
     assert!(
         layers.iter().all(|l| *l == other_layer),
         "every capsule is on the hands' layers"
+    );
+}
+
+/// The coupling is a plugin of its own: with the feature on, avian's and the hands' plugins
+/// in the App but no `HandAvianPlugin`, a collider is no object for the hands and the bones
+/// get no capsules; adding the plugin to the same kind of App gives both.
+#[test]
+fn without_the_avian_plugin_the_hands_and_avian_do_not_meet() {
+    let build = |coupled: bool| {
+        let mut app = App::new();
+        app.add_plugins((
+            MinimalPlugins,
+            TransformPlugin,
+            bevy::asset::AssetPlugin::default(),
+            PhysicsPlugins::default(),
+            HandPlugin::default(),
+        ))
+        .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
+            10,
+        )));
+        if coupled {
+            app.add_plugins(HandAvianPlugin);
+        }
+        app.finish();
+        app.cleanup();
+        app.world_mut().spawn(Hand::default());
+        let ball = app
+            .world_mut()
+            .spawn((Collider::sphere(0.02), Transform::from_xyz(0.05, 0.1, 0.0)))
+            .id();
+        for _ in 0..3 {
+            app.update();
+        }
+        let world = app.world_mut();
+        let capsules = world
+            .query::<&bevy_hand::plugin::avian::BoneCollider>()
+            .iter(world)
+            .count();
+        (world.get::<HandObject>(ball).is_some(), capsules)
+    };
+    assert_eq!(build(false), (false, 0), "without the plugin");
+    let (object, capsules) = build(true);
+    assert!(
+        object && capsules >= 15,
+        "with it: object {object}, {capsules} capsules"
     );
 }

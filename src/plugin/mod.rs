@@ -140,10 +140,16 @@ impl HandPlugin {
     }
 }
 
+/// The schedule [`HandPlugin`] runs the stages in, for the plugins that add systems to its
+/// sets.
+#[derive(Resource, Clone, Copy, Debug)]
+pub(crate) struct HandStepSchedule(pub(crate) Interned<dyn ScheduleLabel>);
+
 impl Plugin for HandPlugin {
     fn build(&self, app: &mut App) {
         substeps::add_substep_schedule(app);
-        app.init_resource::<HandSettings>()
+        app.insert_resource(HandStepSchedule(self.schedule))
+            .init_resource::<HandSettings>()
             .add_message::<HandInputError>()
             .add_message::<TissueContactStarted>()
             .add_message::<TissueContactEnded>()
@@ -266,49 +272,6 @@ impl Plugin for HandPlugin {
         )
         .add_systems(PreUpdate, rig::rebuild_changed_hands)
         .add_observer(rig::on_hand_inserted);
-
-        #[cfg(feature = "avian")]
-        {
-            use avian3d::prelude::PhysicsSystems;
-            app.init_resource::<avian::HandAvianSettings>()
-                .init_resource::<avian::AvianStepTime>()
-                .register_type::<avian::HandAvianSettings>()
-                .register_type::<avian::AvianStepTime>()
-                .register_type::<avian::FromAvianCollider>()
-                .register_type::<avian::BoneCollider>()
-                .register_type::<avian::BoneColliders>()
-                .register_type::<avian::HandAvianFrame>()
-                .add_systems(
-                    PreUpdate,
-                    (
-                        avian::gravity_from_avian,
-                        avian::colliders_to_objects,
-                        avian::bone_colliders,
-                    )
-                        .after(rig::rebuild_changed_hands),
-                )
-                .add_systems(
-                    self.schedule,
-                    avian::bodies_to_global_transforms
-                        .before(objects::sync_objects)
-                        .in_set(HandSystems::Equilibrium),
-                )
-                .add_systems(
-                    FixedPostUpdate,
-                    (
-                        avian::bodies_back_to_avian_poses,
-                        motion::place_hands_at_fixed_time,
-                        avian::track_hand_frames,
-                        (avian::drive_bone_colliders, avian::apply_hand_loads),
-                    )
-                        .chain()
-                        .in_set(PhysicsSystems::First),
-                )
-                .add_systems(
-                    FixedPostUpdate,
-                    avian::note_avian_step.in_set(PhysicsSystems::Last),
-                );
-        }
 
         #[cfg(feature = "render")]
         app.init_resource::<render::HandView>()

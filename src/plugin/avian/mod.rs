@@ -1,6 +1,6 @@
-//! avian3d 0.7 in the same App (feature `avian`): every avian `Collider` but a `Sensor` is an
-//! object for the hands, the hands' bones are kinematic bodies for avian, and the tissue's
-//! contact force acts on dynamic bodies.
+//! avian3d 0.7 in the same App (feature `avian`, plugin [`HandAvianPlugin`]): every avian
+//! `Collider` but a `Sensor` is an object for the hands, the hands' bones are kinematic bodies
+//! for avian, and the tissue's contact force acts on dynamic bodies.
 //!
 //! ```no_run
 //! use avian3d::prelude::*;
@@ -8,7 +8,8 @@
 //! use bevy_hand::prelude::*;
 //!
 //! App::new()
-//!     .add_plugins((DefaultPlugins, PhysicsPlugins::default(), HandPlugin::default()))
+//!     .add_plugins((DefaultPlugins, PhysicsPlugins::default()))
+//!     .add_plugins((HandPlugin::default(), HandAvianPlugin))
 //!     .add_systems(Startup, |mut commands: Commands| {
 //!         // Palm up (the hand frame's −Y to the sky), and a 40 mm ball dropped onto the palm:
 //!         // the bones and the tissue stop it, and the hand's force acts on it.
@@ -26,7 +27,7 @@
 //! The README's avian example is the same scene run headless, with a check that the ball
 //! stays in the palm.
 //!
-//! No component to add. In `PreUpdate`:
+//! No component to add: the plugin is all. In `PreUpdate`:
 //! - `gravity_from_avian`: the hands' `HandSettings::gravity` follows avian's `Gravity`.
 //! - `colliders_to_objects`: each `Collider` gets a [`HandObject`] of its scaled shape and
 //!   its avian `Friction` (or the `DefaultFriction`), kept in step when either changes and
@@ -84,11 +85,13 @@ use super::rig::HandRig;
 use super::objects::{HandObject, HandObjectLoad, ObjectShape};
 
 mod loads;
+mod plugin;
 mod shared;
 mod sync;
 
 pub use loads::HandAvianSettings;
 pub(crate) use loads::apply_hand_loads;
+pub use plugin::HandAvianPlugin;
 pub use shared::{FromAvianCollider, HandAvianFrame};
 use shared::{angular_velocity, physics_step};
 pub use sync::AvianStepTime;
