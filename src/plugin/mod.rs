@@ -140,10 +140,11 @@ impl HandPlugin {
     }
 }
 
-/// The schedule [`HandPlugin`] runs the stages in, for the plugins that add systems to its
-/// sets.
-#[derive(Resource, Clone, Copy, Debug)]
-pub(crate) struct HandStepSchedule(pub(crate) Interned<dyn ScheduleLabel>);
+/// The schedule [`HandPlugin`] runs the [`HandSystems`] stages in ([`HandStep`] unless set
+/// with [`HandPlugin::new`]): a plugin of yours that orders systems among the stages adds them
+/// to this schedule, read in its `finish`, when every plugin is built.
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Eq)]
+pub struct HandStepSchedule(pub Interned<dyn ScheduleLabel>);
 
 impl Plugin for HandPlugin {
     fn build(&self, app: &mut App) {
