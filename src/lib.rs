@@ -92,6 +92,10 @@ pub mod skeleton;
 pub mod skin;
 pub mod tissue;
 
+/// parry3d, the shape library behind [`contact::ContactObject`] and
+/// [`plugin::HandObject::new`], at the version this crate (and avian3d 0.7) uses.
+pub use parry3d;
+
 /// The types most users need.
 pub mod prelude {
     pub use crate::anatomy::{Digit, DofKind, HandModel, Side, TendonKind, WristDof, WristTendon};

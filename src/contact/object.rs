@@ -4,7 +4,8 @@
 use glam::DVec3;
 use parry3d::math::Vector;
 use parry3d::query::PointQueryWithLocation;
-use parry3d::shape::{SharedShape, TypedShape};
+use parry3d::shape::{SharedShape, TriMeshFlags, TypedShape};
+use parry3d::transformation::convex_hull;
 
 use crate::skeleton::{BonePose, posed_box};
 
@@ -63,6 +64,9 @@ pub const BONE_CLEARANCE: f64 = 1.5e-3;
 #[derive(Clone)]
 pub struct ContactObject {
     shape: SharedShape,
+    /// The shape points are projected on: `shape`, or for a convex hull the same solid as a
+    /// closed triangle mesh ([`query_shape`]).
+    queried: SharedShape,
     /// Local box of the shape (m), for a quick rejection.
     local_box: (DVec3, DVec3),
     /// Pose at the end of the current step (hand frame).
@@ -179,6 +183,7 @@ impl ContactObject {
         let b = shape.compute_local_aabb();
         Ok(Self {
             local_box: (to_f64(b.mins), to_f64(b.maxs)),
+            queried: query_shape(&shape),
             shape,
             pose,
             previous: pose,
@@ -198,6 +203,7 @@ impl ContactObject {
         validate_shape(&shape)?;
         let b = shape.compute_local_aabb();
         self.local_box = (to_f64(b.mins), to_f64(b.maxs));
+        self.queried = query_shape(&shape);
         self.shape = shape;
         Ok(())
     }
@@ -306,7 +312,7 @@ impl ContactObject {
         if !q.is_finite() || q.cmplt(lo - slack).any() || q.cmpgt(hi + slack).any() {
             return None;
         }
-        let projection = match self.shape.as_trimesh() {
+        let projection = match self.queried.as_trimesh() {
             // A closed, oriented mesh knows its inside only through its pseudo-normals,
             // which the plain projection does not consult. A point within the box grown by
             // the margin is nearer the surface than the box's diagonal; one farther from
@@ -322,7 +328,7 @@ impl ContactObject {
                     None => return None,
                 }
             }
-            _ => self.shape.project_local_point(to_f32(q), false),
+            _ => self.queried.project_local_point(to_f32(q), false),
         };
         let surface = to_f64(projection.point);
         let offset = q - surface;
@@ -349,6 +355,20 @@ impl ContactObject {
             normal: at.rotation * normal,
         })
     }
+}
+
+/// The shape [`ContactObject::touch`] projects on for `shape`. parry projects a point onto
+/// a convex hull by GJK and EPA, whose tolerances are absolute: for a hull of a few
+/// centimetres they stop at a vertex millimetres from the nearest face, or give up inside
+/// and return the point itself. The same hull as a closed, oriented triangle mesh is
+/// projected exactly, triangle by triangle.
+fn query_shape(shape: &SharedShape) -> SharedShape {
+    let Some(hull) = shape.as_convex_polyhedron() else {
+        return shape.clone();
+    };
+    let (points, triangles) = convex_hull(hull.points());
+    SharedShape::trimesh_with_flags(points, triangles, TriMeshFlags::ORIENTED)
+        .unwrap_or_else(|_| shape.clone())
 }
 
 /// A scene object as one collision substep of the tissue sees it.

@@ -38,6 +38,7 @@ mod diagnostics;
 mod error;
 mod mesh;
 mod motion;
+mod object_shapes;
 mod objects;
 mod pose_asset;
 #[cfg(feature = "render")]
@@ -67,6 +68,7 @@ pub use contacts::{TissueContactEnded, TissueContactStarted};
 pub use diagnostics::HandDiagnostics;
 pub use error::{HandError, HandInputError};
 pub use mesh::{to_bevy_mesh, write_vertices};
+pub use object_shapes::{MeshShape, MeshShapeError};
 pub use objects::{
     HandObject, HandObjectLoad, ObjectContactEnded, ObjectContactStarted, ObjectShape,
 };

@@ -33,8 +33,11 @@ impl std::fmt::Debug for ObjectShape {
 /// cannot enter. A degenerate shape is reported once as a warning and the object is left out.
 ///
 /// Kinematic: it goes where its transform puts it, and after each step its
-/// [`HandObjectLoad`] holds the hands' force on it. With the `avian` feature every avian
-/// `Collider` gets one by itself.
+/// [`HandObjectLoad`] holds the hands' force on it. Make one of a parry shape
+/// ([`HandObject::new`], parry re-exported as [`crate::parry3d`]), of a Bevy primitive
+/// (`HandObject::from(Sphere::new(0.02))`: `Sphere`, `Cuboid`, `Cylinder`, `Capsule3d`,
+/// `Cone`) or of a `Mesh` ([`HandObject::from_mesh`]). With `HandAvianPlugin` (feature
+/// `avian`) every avian `Collider` gets one by itself.
 ///
 /// ```
 /// use bevy::prelude::*;
