@@ -104,9 +104,10 @@ pub mod prelude {
     #[cfg(feature = "avian")]
     pub use crate::plugin::avian::HandAvianPlugin;
     pub use crate::plugin::{
-        Bone, Hand, HandClock, HandDrive, HandInputError, HandModelAsset, HandModelHandle,
-        HandObject, HandObjectLoad, HandPlugin, HandSettings, HandSkin, HandStats, HandStep,
-        HandSystems, HandTimings, HandTissue, JointAngles, JointTargets, ObjectContactEnded,
+        Bone, Hand, HandClock, HandContact, HandContactEnd, HandContactEvents, HandContactStart,
+        HandContacts, HandDrive, HandInputError, HandModelAsset, HandModelHandle, HandObject,
+        HandObjectLoad, HandPlugin, HandSettings, HandSkin, HandStats, HandStep, HandSystems,
+        HandTimings, HandTissue, JointAngles, JointTargets, ObjectContactEnded,
         ObjectContactStarted, Palm, Phalanx, Skin, SoftBall, SoftTissue, TendonForces,
         TissueContactEnded, TissueContactStarted,
     };

@@ -3,6 +3,8 @@
 
 use glam::DVec3;
 
+use crate::skeleton::BoneId;
+
 /// The hand's load on one [`ContactObject`](super::ContactObject) over the last step, the
 /// other side of its contacts: what the tissue's nodes and the bones' barriers took from it,
 /// with opposite sign.
@@ -59,4 +61,7 @@ pub struct ObjectPush {
     pub stiffness: f64,
     /// Whether a bone's barrier pushes (through the pulp) rather than a tissue node.
     pub bone: bool,
+    /// The bone that pushes: the one its tissue rides on, or the barrier's own; `None` for
+    /// tissue on no single bone (the palm pad).
+    pub by: Option<BoneId>,
 }

@@ -9,7 +9,9 @@
 //! | [`JointAngles`], [`HandStats`], [`HandTimings`] | the hand | what it did: angles and limit torques, residuals, µs per stage |
 //! | [`HandTissue`], [`HandSkin`] | the hand | soft tissue and skin, each a child entity per mesh ([`SoftTissue`], [`Skin`]) |
 //! | [`HandObject`], [`HandObjectLoad`] | any entity with a transform | a rigid object the hands touch, and their force on it |
-//! | [`ObjectContactStarted`] / [`ObjectContactEnded`], [`TissueContactStarted`] / [`TissueContactEnded`] | messages | contact begins and ends |
+//! | [`HandContacts`] | the hand | this step's contacts, per bone and object: point, normal, force (N) |
+//! | [`HandContactStart`] / [`HandContactEnd`] | messages, and events on entities with [`HandContactEvents`] | a bone begins or stops pushing an object |
+//! | [`ObjectContactStarted`] / [`ObjectContactEnded`], [`TissueContactStarted`] / [`TissueContactEnded`] | messages | tissue resting on an object, tissue meeting tissue, begins and ends |
 //! | [`HandInputError`] | message | bad input, naming the field and value |
 //!
 //! ```
@@ -36,6 +38,7 @@ mod components;
 mod contacts;
 mod diagnostics;
 mod error;
+mod hand_contacts;
 mod mesh;
 mod motion;
 mod object_shapes;
@@ -67,6 +70,9 @@ pub use components::{
 pub use contacts::{TissueContactEnded, TissueContactStarted};
 pub use diagnostics::HandDiagnostics;
 pub use error::{HandError, HandInputError};
+pub use hand_contacts::{
+    HandContact, HandContactEnd, HandContactEvents, HandContactStart, HandContacts,
+};
 pub use mesh::{to_bevy_mesh, write_vertices};
 pub use object_shapes::{MeshShape, MeshShapeError};
 pub use objects::{
@@ -158,6 +164,10 @@ impl Plugin for HandPlugin {
             .add_message::<TissueContactEnded>()
             .add_message::<ObjectContactStarted>()
             .add_message::<ObjectContactEnded>()
+            .add_message::<HandContactStart>()
+            .add_message::<HandContactEnd>()
+            .register_type::<HandContacts>()
+            .register_type::<HandContactEvents>()
             .register_type::<HandObject>()
             .register_type::<HandObjectLoad>()
             .register_type::<HandSettings>()
@@ -249,7 +259,11 @@ impl Plugin for HandPlugin {
                 )
                     .chain()
                     .in_set(HandSystems::Tissue),
-                (substeps::contact_reaction, objects::report_object_loads)
+                (
+                    substeps::contact_reaction,
+                    objects::report_object_loads,
+                    hand_contacts::report_hand_contacts,
+                )
                     .chain()
                     .in_set(HandSystems::ContactReaction),
                 skin::update_skin.in_set(HandSystems::Skin),

@@ -196,6 +196,18 @@ pub(crate) struct ObjectLinks {
     rejected: Vec<Entity>,
 }
 
+impl ObjectLinks {
+    /// The entity of the hand's object `k`.
+    pub(crate) fn entity(&self, k: usize) -> Option<Entity> {
+        self.entities.get(k).copied()
+    }
+
+    /// The index among the hand's objects of `entity`.
+    pub(crate) fn index_of(&self, entity: Entity) -> Option<usize> {
+        self.entities.iter().position(|&e| e == entity)
+    }
+}
+
 /// `child` (world frame) in `parent`'s frame, as a pose.
 fn relative_pose(parent: &GlobalTransform, child: &GlobalTransform) -> BonePose {
     let (_, pr, pt) = parent.to_scale_rotation_translation();

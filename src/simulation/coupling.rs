@@ -4,7 +4,7 @@
 use glam::DVec3;
 
 use crate::contact::{BONE_STICK_STIFFNESS, BoneSite};
-use crate::skeleton::{BARRIER_STIFFNESS, digit_angles};
+use crate::skeleton::{BARRIER_STIFFNESS, BoneId, digit_angles};
 
 use super::HandSimulation;
 use super::reaction::{BoneReaction, add_bone_reactions, gather_contact_loads};
@@ -29,7 +29,8 @@ impl HandSimulation {
                     }
                     let k = push.object;
                     let at = to_hand(push.point);
-                    tissue.add_object_load(k, to_hand(push.force), at, BARRIER_STIFFNESS);
+                    let bone = BoneId::Phalanx(digit.digit, push.site.0);
+                    tissue.add_object_load(k, bone, to_hand(push.force), at, BARRIER_STIFFNESS);
                     let site = BoneSite {
                         digit: digit.digit.index() as u8,
                         segment: push.site.0 as u8,

@@ -197,7 +197,7 @@ pub fn digit_kinematics(model: &DigitModel, angles: &[f64; MAX_DOFS]) -> DigitKi
 }
 
 /// What one bone of a hand is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, bevy_reflect::Reflect)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, bevy_reflect::Reflect)]
 pub enum BoneId {
     /// `HandModel::fixed_bones[i]`.
     Fixed(usize),

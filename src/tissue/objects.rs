@@ -6,12 +6,13 @@
 use glam::DVec3;
 use parry3d::shape::SharedShape;
 
+use crate::anatomy::Digit;
 use crate::collision::{Collision, overlap};
 use crate::contact::{
     BONE_STICK_STIFFNESS, BoneSite, CONTACT_MARGIN, ContactObject, ObjectAt, ObjectError,
     ObjectLoad, ObjectPush, Obstacle,
 };
-use crate::skeleton::BonePose;
+use crate::skeleton::{BoneId, BonePose};
 
 use super::constraint::NodeConstraint;
 use super::system::TissueSystem;
@@ -360,9 +361,16 @@ impl TissueSystem {
 
     /// Adds to object `k`'s load a force `force` (N) the hand exerts on it through `at` (m),
     /// both in the hand frame: the bones' push where they rest on it through the pulp (see
-    /// [`crate::skeleton::Barrier`]). Counted until the next step's loads replace it.
-    /// `stiffness` (N/m) is how fast that push grows as the object moves into the bone.
-    pub fn add_object_load(&mut self, k: usize, force: DVec3, at: DVec3, stiffness: f64) {
+    /// [`crate::skeleton::Barrier`]), by `bone`. Counted until the next step's loads replace
+    /// it. `stiffness` (N/m) is how fast that push grows as the object moves into the bone.
+    pub fn add_object_load(
+        &mut self,
+        k: usize,
+        bone: BoneId,
+        force: DVec3,
+        at: DVec3,
+        stiffness: f64,
+    ) {
         if let (Some(object), Some(load)) = (
             self.collision.objects.get(k),
             self.collision.object_loads.get_mut(k),
@@ -378,6 +386,7 @@ impl TissueSystem {
                 force,
                 stiffness: stiffness.max(0.0),
                 bone: true,
+                by: Some(bone),
             });
             load.force += force;
             load.torque += torque;
@@ -410,8 +419,11 @@ impl TissueSystem {
             load.bone_push += push;
             load.bone_friction += friction;
         }
-        if friction != DVec3::ZERO {
-            self.add_object_load(k, friction, surface, BONE_STICK_STIFFNESS);
+        if friction != DVec3::ZERO
+            && let Some(&digit) = Digit::ALL.get(usize::from(site.digit))
+        {
+            let bone = BoneId::Phalanx(digit, site.segment.into());
+            self.add_object_load(k, bone, friction, surface, BONE_STICK_STIFFNESS);
         }
         friction
     }
@@ -466,6 +478,7 @@ impl TissueSystem {
                     force: on_object,
                     stiffness: k,
                     bone: false,
+                    by: part.id,
                 });
                 load.force += on_object;
                 load.torque += lever.cross(on_object);
