@@ -8,7 +8,7 @@ use avian3d::prelude::Friction;
 use avian3d::prelude::*;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
-use bevy_hand::plugin::avian::AvianStepTime;
+use bevy_hand::plugin::avian::{AvianStepTime, HandAvianSettings};
 use bevy_hand::plugin::{HandClock, HandObject, HandObjectLoad, HandStep};
 use bevy_hand::prelude::*;
 
@@ -370,9 +370,14 @@ fn a_ball_dropped_into_the_cupped_hand_comes_to_rest_in_it() {
     // Up to 10 s; at rest once it has moved under 0.01 mm a step (1 mm/s) for 1 s. (Under
     // 0.1 mm a step, as this test first asked, it was "at rest" at 0.16 s while the palm pad,
     // dented by the fall, still lifted it by 2–3 mm/s; it comes to rest at 7.6 s.)
+    // Its height over the palm (m; the hand frame's −Y is up), the lowest so far, and how far
+    // it has risen above that: the bounce.
+    let (mut lowest, mut bounce) = (f32::INFINITY, 0.0f32);
     while steps < 1000 && settled.is_none_or(|s| steps - s < 100) {
         app.update();
         let p = in_hand_frame(&app, hand, ball);
+        lowest = lowest.min(-p.y);
+        bounce = bounce.max(-p.y - lowest);
         if p.distance(last) > 1e-5 {
             settled = None;
         } else if settled.is_none() {
@@ -384,12 +389,17 @@ fn a_ball_dropped_into_the_cupped_hand_comes_to_rest_in_it() {
     let speed = app.world().get::<LinearVelocity>(ball).unwrap().length();
     let place = in_hand_frame(&app, hand, ball);
     println!(
-        "40 mm, 50 g ball dropped 10 cm into the cupped hand: after {} ms at {:?} mm in the hand frame, {:.2} mm/s, still since {:?} ms",
+        "40 mm, 50 g ball dropped 10 cm into the cupped hand: bounced {:.2} mm; after {} ms at {:?} mm in the hand frame, {:.2} mm/s, still since {:?} ms",
+        bounce * 1e3,
         steps * 10,
         place * 1e3,
         speed * 1e3,
         settled.map(|s| s * 10)
     );
+    // The tissue's load acts on the ball (`HandAvianSettings::apply_tissue_loads`, on by
+    // default): it must damp the fall, not throw the ball back up.
+    assert!(app.world().resource::<HandAvianSettings>().apply_tissue_loads);
+    assert!(bounce <= 5e-3, "bounced {bounce} m");
     assert!(place.is_finite());
     assert!(speed < 1e-3, "still moving at {speed} m/s");
     assert!(settled.is_some_and(|s| steps - s >= 100), "it kept moving");
