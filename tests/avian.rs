@@ -398,7 +398,11 @@ fn a_ball_dropped_into_the_cupped_hand_comes_to_rest_in_it() {
     );
     // The tissue's load acts on the ball (`HandAvianSettings::apply_tissue_loads`, on by
     // default): it must damp the fall, not throw the ball back up.
-    assert!(app.world().resource::<HandAvianSettings>().apply_tissue_loads);
+    assert!(
+        app.world()
+            .resource::<HandAvianSettings>()
+            .apply_tissue_loads
+    );
     assert!(bounce <= 5e-3, "bounced {bounce} m");
     assert!(place.is_finite());
     assert!(speed < 1e-3, "still moving at {speed} m/s");

@@ -1,0 +1,349 @@
+//! A grasp you can ask for: a grasp type of the pose library, closed on one object until each
+//! of its digits pushes the object with a target force, then held there.
+//!
+//! [`GraspControl`] drives the tendons digit by digit between two sets of forces found by the
+//! inverse ([`forces_for_targets`]): those that stand the hand in an open pre-shape (the
+//! pose's flexions at [`OPEN_SHARE`] of theirs, its spreads and the thumb's carpometacarpal
+//! placing as they are) and those that stand it in the pose. A digit's closure `c` blends
+//! them, `F = F_open + c (F_pose − F_open)` (each tendon ≥ 0) up to the pose (`c = 1`), and
+//! past it adds [`PRESS_FORCE`] per unit to the digit's flexors. It grows while the digit
+//! touches nothing, up to [`MAX_CLOSURE`], and once the digit pushes the
+//! object it follows the push's error, deeper while it pushes less than its target and back
+//! while it pushes more (an integral controller at [`CLOSURE_GAIN`]). A blocked digit pushes
+//! harder as its flexors pull harder, a monotone answer the controller settles on; joint
+//! targets inside the object would instead be chased by the inverse against a contact load
+//! that comes and goes, and the digits flicker on and off it. A digit that closes all the
+//! way, or curls to its joint limits, without pushing the object has missed it: the grasp
+//! fails, naming the digits.
+
+use glam::DVec3;
+
+use crate::anatomy::{Digit, DofKind, HandModel, TendonKind};
+use crate::skeleton::{
+    AngleTable, BoneId, ForceTable, PoseError, PoseLibrary, SolverOptions, TargetAngles,
+    forces_for_targets,
+};
+
+use super::HandSimulation;
+
+/// How far the pre-shape is flexed: this share of the pose's flexion.
+pub const OPEN_SHARE: f64 = 0.25;
+/// How far a digit closes looking for the object or pressing it: up to 1 it moves from the
+/// pre-shape to the pose, beyond it its flexors pull [`PRESS_FORCE`] harder per unit.
+pub const MAX_CLOSURE: f64 = 4.0;
+/// The pull added to each flexor per unit of closure past the pose (N): the fingers' FDP and
+/// FDS, the thumb's FPL.
+pub const PRESS_FORCE: f64 = 3.0;
+/// How fast a digit that touches nothing closes (closure per s; 1 is the pose).
+pub const FREE_CLOSING_RATE: f64 = 2.0;
+/// How fast the closure follows the force error (per s, at an error of the whole target).
+pub const CLOSURE_GAIN: f64 = 3.0;
+/// The share of its target force a digit must reach for the grasp to hold.
+pub const HOLD_SHARE: f64 = 0.7;
+
+/// The grasp types, each a pose of the built-in library and the digits that press.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, bevy_reflect::Reflect)]
+pub enum GraspKind {
+    /// All five digits around a ball ("power sphere").
+    PowerSphere,
+    /// The fingertips and the thumb around a ball ("precision sphere").
+    PrecisionSphere,
+    /// All five round a thick cylinder ("large diameter wrap").
+    LargeDiameter,
+    /// All five round a thin cylinder ("small diameter wrap").
+    SmallDiameter,
+    /// Thumb and index pads ("tip pinch").
+    TipPinch,
+    /// The thumb pad on the side of the index ("lateral pinch").
+    LateralPinch,
+    /// Thumb, index and middle tips ("tripod").
+    Tripod,
+    /// The four fingers curled under a handle, no thumb ("hook").
+    Hook,
+}
+
+impl GraspKind {
+    /// Every type.
+    pub const ALL: [GraspKind; 8] = [
+        GraspKind::PowerSphere,
+        GraspKind::PrecisionSphere,
+        GraspKind::LargeDiameter,
+        GraspKind::SmallDiameter,
+        GraspKind::TipPinch,
+        GraspKind::LateralPinch,
+        GraspKind::Tripod,
+        GraspKind::Hook,
+    ];
+
+    /// Its pose's name in [`PoseLibrary::builtin`].
+    pub fn pose_name(self) -> &'static str {
+        match self {
+            GraspKind::PowerSphere => "power sphere",
+            GraspKind::PrecisionSphere => "precision sphere",
+            GraspKind::LargeDiameter => "large diameter wrap",
+            GraspKind::SmallDiameter => "small diameter wrap",
+            GraspKind::TipPinch => "tip pinch",
+            GraspKind::LateralPinch => "lateral pinch",
+            GraspKind::Tripod => "tripod",
+            GraspKind::Hook => "hook",
+        }
+    }
+
+    /// The digits that press the object; the others hold the pose, out of the way.
+    pub fn digits(self) -> &'static [Digit] {
+        use Digit::*;
+        match self {
+            GraspKind::PowerSphere
+            | GraspKind::PrecisionSphere
+            | GraspKind::LargeDiameter
+            | GraspKind::SmallDiameter => &[Thumb, Index, Middle, Ring, Little],
+            GraspKind::TipPinch | GraspKind::LateralPinch => &[Thumb, Index],
+            GraspKind::Tripod => &[Thumb, Index, Middle],
+            GraspKind::Hook => &[Index, Middle, Ring, Little],
+        }
+    }
+
+    /// The type for an object of box `size` (m, its full extents along its own axes), by
+    /// these rules, first match: thinner than 8 mm with a side over 30 mm is a card (lateral
+    /// pinch); no side over 25 mm is small (tip pinch); one side over twice the others is a
+    /// bar, wrapped small up to 40 mm across and large above; otherwise a ball, held with the
+    /// whole hand from 45 mm and by three digits below. A hook is never chosen: it is asked
+    /// for.
+    pub fn auto(size: DVec3) -> GraspKind {
+        let mut s = [size.x.abs(), size.y.abs(), size.z.abs()];
+        s.sort_by(f64::total_cmp);
+        let [small, middle, large] = s;
+        if small < 0.008 && large > 0.03 {
+            GraspKind::LateralPinch
+        } else if large <= 0.025 {
+            GraspKind::TipPinch
+        } else if large > 2.0 * middle {
+            if middle <= 0.04 {
+                GraspKind::SmallDiameter
+            } else {
+                GraspKind::LargeDiameter
+            }
+        } else if small >= 0.045 {
+            GraspKind::PowerSphere
+        } else {
+            GraspKind::Tripod
+        }
+    }
+}
+
+/// Where a grasp stands.
+#[derive(Clone, Debug, PartialEq, bevy_reflect::Reflect)]
+pub enum GraspPhase {
+    /// Its digits close on the object.
+    Closing,
+    /// Every pressing digit pushes at least [`HOLD_SHARE`] of its target.
+    Holding,
+    /// These digits closed all the way, or curled to their joint limits, without pushing
+    /// the object; the others have found it.
+    Failed(Vec<Digit>),
+}
+
+/// Why a grasp cannot be made, naming the field.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum GraspError {
+    /// A target force is negative or not finite.
+    #[error("grasp: force[{digit:?}] = {value} N must be finite and ≥ 0")]
+    Force {
+        /// The digit.
+        digit: Digit,
+        /// The value (N).
+        value: f64,
+    },
+    /// The type's pose is not in the library.
+    #[error("grasp: {0}")]
+    Pose(#[from] PoseError),
+}
+
+/// One grasp under way on the object of index `object` in the hand's tissue.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GraspControl {
+    /// The type.
+    pub kind: GraspKind,
+    /// The object ([`crate::tissue::TissueSystem::objects`] index).
+    pub object: usize,
+    /// Each digit's target push on the object (N, by [`Digit::index`]; 0 for a digit that
+    /// does not press).
+    pub target: [f64; Digit::COUNT],
+    /// Each digit's push on the object at the last update (N).
+    pub force: [f64; Digit::COUNT],
+    /// Each digit's closure: 0 is the pre-shape, 1 the pose, then pressing, up to
+    /// [`MAX_CLOSURE`].
+    pub closure: [f64; Digit::COUNT],
+    /// Where it stands.
+    pub phase: GraspPhase,
+    /// The digits that closed all the way without pushing the object.
+    missed: [bool; Digit::COUNT],
+    /// The open pre-shape's targets (rad).
+    open: TargetAngles,
+    /// The tendon forces that stand the hand in the pre-shape and in the pose (N).
+    open_forces: ForceTable,
+    pose_forces: ForceTable,
+}
+
+impl GraspControl {
+    /// A grasp of `kind` by a hand of `model` on object `object`, each pressing digit aiming
+    /// at `force` (N, by [`Digit::index`]; the others' are ignored).
+    pub fn new(
+        model: &HandModel,
+        kind: GraspKind,
+        object: usize,
+        force: [f64; Digit::COUNT],
+    ) -> Result<Self, GraspError> {
+        let pose = PoseLibrary::builtin().targets(kind.pose_name())?;
+        let mut target = [0.0; Digit::COUNT];
+        for &digit in kind.digits() {
+            let value = force[digit.index()];
+            if !value.is_finite() || value < 0.0 {
+                return Err(GraspError::Force { digit, value });
+            }
+            target[digit.index()] = value;
+        }
+        let mut open = pose;
+        for &digit in kind.digits() {
+            for dof in FLEXIONS {
+                if let Some(a) = pose.get(digit, dof) {
+                    open.set(digit, dof, Some(OPEN_SHARE * a));
+                }
+            }
+        }
+        let stand = |targets: &TargetAngles| {
+            forces_for_targets(
+                model,
+                targets,
+                &[],
+                &AngleTable::default(),
+                &SolverOptions::default(),
+            )
+            .forces
+        };
+        Ok(Self {
+            kind,
+            object,
+            target,
+            force: [0.0; Digit::COUNT],
+            closure: [0.0; Digit::COUNT],
+            phase: GraspPhase::Closing,
+            missed: [false; Digit::COUNT],
+            open,
+            open_forces: stand(&open),
+            pose_forces: stand(&pose),
+        })
+    }
+
+    /// The tendon forces (N) for the closures now: each pressing digit's blend of the
+    /// pre-shape's and the pose's and its press past the pose, the other digits' the pose's.
+    pub fn forces(&self) -> ForceTable {
+        let mut f = self.pose_forces;
+        for &digit in self.kind.digits() {
+            let i = digit.index();
+            let c = self.closure[i];
+            for (out, (open, pose)) in f[i]
+                .iter_mut()
+                .zip(self.open_forces[i].iter().zip(&self.pose_forces[i]))
+            {
+                *out = (open + c.min(1.0) * (pose - open)).max(0.0);
+            }
+            let press = PRESS_FORCE * (c - 1.0).max(0.0);
+            let flexors: &[TendonKind] = if digit == Digit::Thumb {
+                &[TendonKind::Fpl]
+            } else {
+                &[TendonKind::Fdp, TendonKind::Fds]
+            };
+            for t in flexors {
+                f[i][t.index()] += press;
+            }
+        }
+        f
+    }
+
+    /// The tendon forces (N) of the open pre-shape: where the hand opens to on release.
+    pub fn open_forces(&self) -> ForceTable {
+        self.open_forces
+    }
+
+    /// The open pre-shape's joint targets (rad).
+    pub fn open_targets(&self) -> TargetAngles {
+        self.open
+    }
+
+    /// After a step of `dt` (s) of `sim`: each digit's push on the object, its closure moved
+    /// on, and the phase.
+    pub fn update(&mut self, sim: &HandSimulation, dt: f64) {
+        let mut sums = [DVec3::ZERO; Digit::COUNT];
+        if let Some(tissue) = &sim.tissue {
+            for push in tissue.object_pushes() {
+                if push.object != self.object {
+                    continue;
+                }
+                let digit = match push.by {
+                    Some(BoneId::Metacarpal(d) | BoneId::Phalanx(d, _)) => d,
+                    _ => continue,
+                };
+                sums[digit.index()] += push.force;
+            }
+        }
+        for (f, s) in self.force.iter_mut().zip(sums) {
+            *f = s.length();
+        }
+        if !(dt.is_finite() && dt > 0.0) || matches!(self.phase, GraspPhase::Failed(_)) {
+            return;
+        }
+        let mut holding = true;
+        let mut searching = false;
+        for &digit in self.kind.digits() {
+            let i = digit.index();
+            let (force, target) = (self.force[i], self.target[i]);
+            let rate = if force <= 0.0 {
+                FREE_CLOSING_RATE
+            } else {
+                (CLOSURE_GAIN * (target - force) / target.max(1e-3))
+                    .clamp(-FREE_CLOSING_RATE, FREE_CLOSING_RATE)
+            };
+            if force <= 0.0 && (self.closure[i] >= MAX_CLOSURE || curled(sim, digit)) {
+                self.missed[i] = true;
+            }
+            if !self.missed[i] {
+                self.closure[i] = (self.closure[i] + rate * dt).clamp(0.0, MAX_CLOSURE);
+            }
+            searching |= force <= 0.0 && !self.missed[i];
+            holding &= force >= HOLD_SHARE * target;
+        }
+        let missed: Vec<Digit> = Digit::ALL
+            .into_iter()
+            .filter(|d| self.missed[d.index()])
+            .collect();
+        // Failed once every digit has found the object or missed it, so the caller hears
+        // every digit that missed at once.
+        self.phase = if !missed.is_empty() && !searching {
+            GraspPhase::Failed(missed)
+        } else if holding || self.phase == GraspPhase::Holding {
+            GraspPhase::Holding
+        } else {
+            GraspPhase::Closing
+        };
+    }
+}
+
+/// Whether every flexion joint of `digit` stands within 1° of its upper limit: curled as far
+/// as it goes.
+fn curled(sim: &HandSimulation, digit: Digit) -> bool {
+    let model = sim.model.digit(digit);
+    let mut flexions = model
+        .dofs
+        .iter()
+        .filter(|dof| FLEXIONS.contains(&dof.kind))
+        .peekable();
+    flexions.peek().is_some()
+        && flexions.all(|dof| {
+            sim.angles[digit.index()][dof.kind.index()] >= dof.limits.max - 1f64.to_radians()
+        })
+}
+
+/// The flexion DOFs a grasp closes; the spreads and the thumb's carpometacarpal placing stay
+/// at the pose.
+const FLEXIONS: [DofKind; 4] = [DofKind::McpFlexion, DofKind::Pip, DofKind::Dip, DofKind::Ip];

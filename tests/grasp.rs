@@ -1,0 +1,161 @@
+//! A grasp you can ask for, in the core: a power sphere closed on a fixed 60 mm ball in the
+//! palm holds it with every digit pushing near its target force; a grasp of a ball out of
+//! reach fails and names the digits that missed; bad forces are errors naming the digit; and
+//! the automatic choice picks the type for each of the pick-and-place objects by its size.
+
+use bevy_hand::anatomy::{Digit, HandModel};
+use bevy_hand::contact::ContactObject;
+use bevy_hand::simulation::{GraspControl, GraspError, GraspKind, GraspPhase, HandSimulation};
+use bevy_hand::skeleton::BonePose;
+use bevy_hand::tissue::{TissueConfig, TissueStepOptions};
+use glam::{DQuat, DVec3};
+use parry3d::shape::SharedShape;
+
+/// A hand with tissue and a fixed ball of `radius` (m) at `centre` (m, hand frame), grasped
+/// with `kind` at `force` (N) per digit for `steps` 10 ms steps. Returns the control after
+/// each step.
+fn grasp_ball(
+    kind: GraspKind,
+    radius: f32,
+    centre: DVec3,
+    force: f64,
+    steps: usize,
+) -> Vec<GraspControl> {
+    let mut sim = HandSimulation::new(HandModel::generic(), Some(&TissueConfig::default()));
+    let pose = BonePose {
+        rotation: DQuat::IDENTITY,
+        translation: centre,
+    };
+    let ball = sim
+        .tissue
+        .as_mut()
+        .unwrap()
+        .add_object(ContactObject::new(SharedShape::ball(radius), pose).unwrap());
+    let mut control = GraspControl::new(&sim.model, kind, ball, [force; Digit::COUNT]).unwrap();
+    let options = TissueStepOptions::default();
+    let mut history = Vec::new();
+    for _ in 0..steps {
+        sim.drive.retarget(&control.forces(), 0.0).unwrap();
+        let (solution, stats) = sim.step(0.01, &options);
+        assert!(solution.angles.iter().flatten().all(|a| a.is_finite()));
+        assert!(
+            stats.max_penetration_after <= 5e-5,
+            "{} m",
+            stats.max_penetration_after
+        );
+        control.update(&sim, 0.01);
+        history.push(control.clone());
+    }
+    history
+}
+
+#[test]
+fn a_power_sphere_closes_on_a_ball_in_the_palm_and_holds_it_near_the_target_forces() {
+    let target = 1.0;
+    let history = grasp_ball(
+        GraspKind::PowerSphere,
+        0.03,
+        DVec3::new(0.08, -0.055, 0.005),
+        target,
+        200,
+    );
+    let held_at = history
+        .iter()
+        .position(|c| c.phase == GraspPhase::Holding)
+        .expect("the grasp holds");
+    let last = history.last().unwrap();
+    println!(
+        "power sphere, 60 mm ball, {target} N a digit: holding from {} ms; after 2 s the digits push {:?} N at closures {:?}",
+        (held_at + 1) * 10,
+        last.force.map(|f| (f * 1000.0).round() / 1000.0),
+        last.closure.map(|c| (c * 100.0).round() / 100.0)
+    );
+    assert_eq!(last.phase, GraspPhase::Holding);
+    for digit in Digit::ALL {
+        let f = last.force[digit.index()];
+        assert!(
+            (0.5 * target..=1.5 * target).contains(&f),
+            "{digit:?} pushes {f} N for {target} N"
+        );
+    }
+}
+
+#[test]
+fn a_grasp_of_a_ball_out_of_reach_fails_naming_the_digits_that_missed() {
+    let history = grasp_ball(
+        GraspKind::PowerSphere,
+        0.03,
+        DVec3::new(0.08, -0.25, 0.0),
+        1.0,
+        250,
+    );
+    let failed_at = history
+        .iter()
+        .position(|c| matches!(c.phase, GraspPhase::Failed(_)));
+    println!(
+        "power sphere on a ball 25 cm off the palm: failed at {:?} ms",
+        failed_at.map(|s| (s + 1) * 10)
+    );
+    let last = history.last().unwrap();
+    match &last.phase {
+        GraspPhase::Failed(digits) => assert_eq!(digits.len(), 5, "{digits:?}"),
+        other => panic!("the grasp of nothing {other:?}"),
+    }
+    assert!(last.force.iter().all(|&f| f == 0.0));
+}
+
+#[test]
+fn a_negative_or_non_finite_force_is_an_error_naming_the_digit() {
+    let model = HandModel::generic();
+    let mut force = [1.0; Digit::COUNT];
+    force[Digit::Index.index()] = -0.5;
+    let e = GraspControl::new(&model, GraspKind::TipPinch, 0, force).unwrap_err();
+    assert_eq!(
+        e,
+        GraspError::Force {
+            digit: Digit::Index,
+            value: -0.5
+        }
+    );
+    assert!(e.to_string().contains("Index"), "{e}");
+    force[Digit::Index.index()] = f64::NAN;
+    assert!(GraspControl::new(&model, GraspKind::TipPinch, 0, force).is_err());
+    // A digit that does not press in a tip pinch may have any force: it is not used.
+    force[Digit::Index.index()] = 1.0;
+    force[Digit::Little.index()] = f64::NAN;
+    assert!(GraspControl::new(&model, GraspKind::TipPinch, 0, force).is_ok());
+}
+
+#[test]
+fn the_automatic_choice_picks_each_pick_and_place_object_s_grasp_by_its_size() {
+    let cases = [
+        (DVec3::splat(0.06), GraspKind::PowerSphere, "60 mm ball"),
+        (
+            DVec3::new(0.03, 0.1, 0.03),
+            GraspKind::SmallDiameter,
+            "30 mm cylinder",
+        ),
+        (
+            DVec3::new(0.07, 0.2, 0.07),
+            GraspKind::LargeDiameter,
+            "70 mm bottle",
+        ),
+        (DVec3::splat(0.02), GraspKind::TipPinch, "20 mm cube"),
+        (
+            DVec3::new(0.002, 0.05, 0.08),
+            GraspKind::LateralPinch,
+            "card",
+        ),
+        (DVec3::splat(0.035), GraspKind::Tripod, "35 mm ball"),
+    ];
+    for (size, kind, what) in cases {
+        assert_eq!(GraspKind::auto(size), kind, "{what}");
+    }
+    let model = HandModel::generic();
+    for kind in GraspKind::ALL {
+        assert!(
+            GraspControl::new(&model, kind, 0, [1.0; 5]).is_ok(),
+            "{kind:?}'s pose is in the library"
+        );
+    }
+}
