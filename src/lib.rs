@@ -104,13 +104,14 @@ pub mod prelude {
     #[cfg(feature = "avian")]
     pub use crate::plugin::avian::HandAvianPlugin;
     pub use crate::plugin::{
-        Bone, Hand, HandClock, HandContact, HandContactEnd, HandContactEvents, HandContactStart,
-        HandContacts, HandDrive, HandInputError, HandModelAsset, HandModelHandle, HandObject,
-        HandObjectLoad, HandPlugin, HandSettings, HandSkin, HandStats, HandStep, HandSystems,
-        HandTimings, HandTissue, JointAngles, JointTargets, ObjectContactEnded,
-        ObjectContactStarted, Palm, Phalanx, Skin, SoftBall, SoftTissue, TendonForces,
-        TissueContactEnded, TissueContactStarted,
+        Bone, Grasp, GraspFailed, GraspHeld, GraspReleased, GraspState, Hand, HandClock,
+        HandContact, HandContactEnd, HandContactEvents, HandContactStart, HandContacts, HandDrive,
+        HandInputError, HandModelAsset, HandModelHandle, HandObject, HandObjectLoad, HandPlugin,
+        HandSettings, HandSkin, HandStats, HandStep, HandSystems, HandTimings, HandTissue,
+        JointAngles, JointTargets, ObjectContactEnded, ObjectContactStarted, Palm, Phalanx, Skin,
+        SoftBall, SoftTissue, TendonForces, TissueContactEnded, TissueContactStarted,
     };
+    pub use crate::simulation::{GraspKind, GraspPhase};
     pub use crate::skeleton::{PoseError, PoseLibrary, Preset};
     pub use crate::skin::SkinConfig;
     pub use crate::tissue::{ContactModel, Integrator, TissueConfig};

@@ -36,4 +36,7 @@ pub enum HandError {
     /// A skin setting that cannot be built.
     #[error(transparent)]
     Skin(#[from] SkinError),
+    /// A grasp that cannot be made (a bad force).
+    #[error(transparent)]
+    Grasp(#[from] crate::simulation::GraspError),
 }

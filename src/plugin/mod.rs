@@ -12,6 +12,8 @@
 //! | [`HandContacts`] | the hand | this step's contacts, per bone and object: point, normal, force (N) |
 //! | [`HandContactStart`] / [`HandContactEnd`] | messages, and events on entities with [`HandContactEvents`] | a bone begins or stops pushing an object |
 //! | [`ObjectContactStarted`] / [`ObjectContactEnded`], [`TissueContactStarted`] / [`TissueContactEnded`] | messages | tissue resting on an object, tissue meeting tissue, begins and ends |
+//! | [`Grasp`], [`GraspState`] | the hand | close on an object until each digit pushes its force, hold, let go when removed |
+//! | [`GraspHeld`], [`GraspFailed`], [`GraspReleased`] | messages | a grasp holds, misses (naming the digits), lets go |
 //! | [`HandInputError`] | message | bad input, naming the field and value |
 //!
 //! ```
@@ -38,6 +40,7 @@ mod components;
 mod contacts;
 mod diagnostics;
 mod error;
+mod grasp;
 mod hand_contacts;
 mod mesh;
 mod motion;
@@ -70,6 +73,7 @@ pub use components::{
 pub use contacts::{TissueContactEnded, TissueContactStarted};
 pub use diagnostics::HandDiagnostics;
 pub use error::{HandError, HandInputError};
+pub use grasp::{Grasp, GraspFailed, GraspHeld, GraspReleased, GraspState, RELEASE_TIME};
 pub use hand_contacts::{
     HandContact, HandContactEnd, HandContactEvents, HandContactStart, HandContacts,
 };
@@ -164,6 +168,11 @@ impl Plugin for HandPlugin {
             .add_message::<TissueContactEnded>()
             .add_message::<ObjectContactStarted>()
             .add_message::<ObjectContactEnded>()
+            .add_message::<GraspHeld>()
+            .add_message::<GraspFailed>()
+            .add_message::<GraspReleased>()
+            .register_type::<Grasp>()
+            .register_type::<GraspState>()
             .add_message::<HandContactStart>()
             .add_message::<HandContactEnd>()
             .register_type::<HandContacts>()
@@ -236,7 +245,11 @@ impl Plugin for HandPlugin {
         .add_systems(
             self.schedule,
             (
-                (motion::place_hands_at_step_time, systems::drive)
+                (
+                    motion::place_hands_at_step_time,
+                    grasp::run_grasps,
+                    systems::drive,
+                )
                     .chain()
                     .in_set(HandSystems::Drive),
                 // Objects first: the bones' barriers and the tissue both take them where
