@@ -35,7 +35,10 @@ fn grasp_ball(
     let options = TissueStepOptions::default();
     let mut history = Vec::new();
     for _ in 0..steps {
-        sim.drive.retarget(&control.forces(), 0.0).unwrap();
+        match control.hold_targets() {
+            Some(hold) => sim.set_targets(Some(*hold)).unwrap(),
+            None => sim.drive.retarget(&control.forces(), 0.0).unwrap(),
+        }
         let (solution, stats) = sim.step(0.01, &options);
         assert!(solution.angles.iter().flatten().all(|a| a.is_finite()));
         assert!(

@@ -7,7 +7,7 @@ use bevy::prelude::*;
 use crate::anatomy::Digit;
 use crate::simulation::{GraspControl, GraspKind, GraspPhase};
 
-use super::components::TendonForces;
+use super::components::{JointTargets, TendonForces};
 use super::error::{HandError, HandInputError};
 use super::objects::{HandObject, ObjectLinks};
 use super::rig::HandRig;
@@ -16,10 +16,12 @@ use super::rig::HandRig;
 pub const RELEASE_TIME: f64 = 0.3;
 
 /// Close this hand on `object` (an entity with a [`HandObject`]; with avian, any collider):
-/// pre-shape, close until each pressing digit pushes the object with `force`, then hold.
-/// The grasp drives the hand's [`TendonForces`] each step (a hand's
-/// [`JointTargets`](super::JointTargets) would override them: remove those). Removing the
-/// component lets go: the hand opens to the pre-shape over [`RELEASE_TIME`].
+/// pre-shape, close until each pressing digit pushes the object with `force`, then hold the
+/// digits where they stand. The grasp drives the hand's [`TendonForces`] each step while it
+/// closes (a hand's [`JointTargets`] would override them: remove those), and puts
+/// [`JointTargets`] at the reached angles on the hand once it holds. Removing the component
+/// lets go: the targets are removed and the hand opens to the pre-shape over
+/// [`RELEASE_TIME`].
 ///
 /// ```
 /// use bevy::prelude::*;
@@ -183,7 +185,7 @@ pub(crate) fn run_grasps(
                 commands
                     .entity(hand)
                     .insert(open)
-                    .remove::<(GraspDriver, GraspState)>();
+                    .remove::<(GraspDriver, GraspState, JointTargets)>();
                 released.write(GraspReleased {
                     hand,
                     object: driver.made_for.object,
@@ -261,6 +263,15 @@ pub(crate) fn run_grasps(
                 });
             }
             _ => {}
+        }
+        if let Some(hold) = control.hold_targets()
+            && !matches!(before, GraspPhase::Holding)
+            && control.phase == GraspPhase::Holding
+        {
+            commands.entity(hand).insert(JointTargets {
+                angles: *hold,
+                transition: 0.0,
+            });
         }
         let target = control.forces();
         match forces {

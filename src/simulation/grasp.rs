@@ -14,7 +14,10 @@
 //! targets inside the object would instead be chased by the inverse against a contact load
 //! that comes and goes, and the digits flicker on and off it. A digit that closes all the
 //! way, or curls to its joint limits, without pushing the object has missed it: the grasp
-//! fails, naming the digits.
+//! fails, naming the digits. Once every digit pushes, the grasp holds the digits where they
+//! stand by joint targets ([`GraspControl::hold_targets`]): a carried object then moves with
+//! the hand, where under fixed forces (or a force controller) it rolls in the cage of the
+//! fingers as the hand accelerates.
 
 use glam::DVec3;
 
@@ -136,10 +139,12 @@ impl GraspKind {
 pub enum GraspPhase {
     /// Its digits close on the object.
     Closing,
-    /// Every pressing digit pushes at least [`HOLD_SHARE`] of its target.
+    /// Every pressing digit pushed at least [`HOLD_SHARE`] of its target, and the digits are
+    /// held where they stood then ([`GraspControl::hold_targets`]).
     Holding,
     /// These digits closed all the way, or curled to their joint limits, without pushing
-    /// the object; the others have found it.
+    /// the object, the others having found it; or, after holding, no digit pushes it any more
+    /// (it is lost) and all of them are named.
     Failed(Vec<Digit>),
 }
 
@@ -178,6 +183,8 @@ pub struct GraspControl {
     pub phase: GraspPhase,
     /// The digits that closed all the way without pushing the object.
     missed: [bool; Digit::COUNT],
+    /// Once it holds, the targets that hold the digits where they stand.
+    held: Option<TargetAngles>,
     /// The open pre-shape's targets (rad).
     open: TargetAngles,
     /// The tendon forces that stand the hand in the pre-shape and in the pose (N).
@@ -229,6 +236,7 @@ impl GraspControl {
             closure: [0.0; Digit::COUNT],
             phase: GraspPhase::Closing,
             missed: [false; Digit::COUNT],
+            held: None,
             open,
             open_forces: stand(&open),
             pose_forces: stand(&pose),
@@ -293,6 +301,19 @@ impl GraspControl {
         if !(dt.is_finite() && dt > 0.0) || matches!(self.phase, GraspPhase::Failed(_)) {
             return;
         }
+        if self.held.is_some() {
+            // Held by position: the closures stand; the grasp is lost once no pressing digit
+            // pushes the object any more.
+            if self
+                .kind
+                .digits()
+                .iter()
+                .all(|d| self.force[d.index()] <= 0.0)
+            {
+                self.phase = GraspPhase::Failed(self.kind.digits().to_vec());
+            }
+            return;
+        }
         let mut holding = true;
         let mut searching = false;
         for &digit in self.kind.digits() {
@@ -321,12 +342,32 @@ impl GraspControl {
         // every digit that missed at once.
         self.phase = if !missed.is_empty() && !searching {
             GraspPhase::Failed(missed)
-        } else if holding || self.phase == GraspPhase::Holding {
+        } else if holding {
+            self.held = Some(hold_at(&sim.angles));
             GraspPhase::Holding
         } else {
             GraspPhase::Closing
         };
     }
+
+    /// Once the grasp holds, the joint targets (rad) that hold every digit at the angles it
+    /// reached: the drive then finds each step the forces that keep them there against the
+    /// contact load, a grip far stiffer than fixed forces (under which digits that press an
+    /// object give way together wherever their pushes do not balance on it).
+    pub fn hold_targets(&self) -> Option<&TargetAngles> {
+        self.held.as_ref()
+    }
+}
+
+/// Targets that hold every DOF of every digit at `angles` (rad).
+fn hold_at(angles: &AngleTable) -> TargetAngles {
+    let mut t = TargetAngles::default();
+    for digit in Digit::ALL {
+        for dof in DofKind::ALL {
+            t.set(digit, dof, Some(angles[digit.index()][dof.index()]));
+        }
+    }
+    t
 }
 
 /// Whether every flexion joint of `digit` stands within 1° of its upper limit: curled as far
