@@ -162,3 +162,72 @@ fn the_automatic_choice_picks_each_pick_and_place_object_s_grasp_by_its_size() {
         );
     }
 }
+
+/// A held ball that shrinks to a 2 mm bead for one step (every contact lets go, as when the
+/// hand jerks it) and grows back is still held; shrunk for good, the grasp is lost within
+/// `LOST_TIME` and a step, naming every pressing digit. (Shrunk, not moved: a ball pulled
+/// out of the hand in one step sweeps through the thumb wrapped under it.)
+#[test]
+fn a_held_grasp_outlasts_a_step_without_contact_and_is_lost_when_the_object_is_gone() {
+    let mut sim = HandSimulation::new(HandModel::generic(), Some(&TissueConfig::default()));
+    let at = |translation| BonePose {
+        rotation: DQuat::IDENTITY,
+        translation,
+    };
+    let centre = DVec3::new(0.08, -0.055, 0.005);
+    let (whole, bead) = (0.03f32, 0.001f32);
+    let tissue = sim.tissue.as_mut().unwrap();
+    let ball = tissue.add_object(ContactObject::new(SharedShape::ball(0.03), at(centre)).unwrap());
+    let mut control = GraspControl::new(
+        &sim.model,
+        GraspKind::PowerSphere,
+        ball,
+        [1.0; Digit::COUNT],
+    )
+    .unwrap();
+    let options = TissueStepOptions::default();
+    let step = |sim: &mut HandSimulation, control: &mut GraspControl, radius: f32| {
+        sim.tissue
+            .as_mut()
+            .unwrap()
+            .reshape_object(ball, SharedShape::ball(radius))
+            .unwrap();
+        match control.hold_targets() {
+            Some(hold) => sim.set_targets(Some(*hold)).unwrap(),
+            None => sim.drive.retarget(&control.forces(), 0.0).unwrap(),
+        }
+        sim.step(0.01, &options);
+        control.update(sim, 0.01);
+    };
+    for _ in 0..200 {
+        step(&mut sim, &mut control, whole);
+    }
+    assert_eq!(control.phase, GraspPhase::Holding);
+    step(&mut sim, &mut control, bead);
+    assert!(
+        control.force.iter().all(|&f| f == 0.0),
+        "{:?}",
+        control.force
+    );
+    assert_eq!(
+        control.phase,
+        GraspPhase::Holding,
+        "one step without contact"
+    );
+    for _ in 0..20 {
+        step(&mut sim, &mut control, whole);
+    }
+    assert_eq!(control.phase, GraspPhase::Holding, "back in the hand");
+    let mut lost_after = None;
+    for k in 1..=30 {
+        step(&mut sim, &mut control, bead);
+        if matches!(control.phase, GraspPhase::Failed(_)) {
+            lost_after = Some(k);
+            break;
+        }
+    }
+    println!("shrunk for good: lost after {lost_after:?} steps");
+    let k = lost_after.expect("the grasp is lost");
+    assert!((10..=11).contains(&k), "lost after {k} steps");
+    assert_eq!(control.phase, GraspPhase::Failed(Digit::ALL.to_vec()));
+}

@@ -178,6 +178,12 @@ fn pick_and_place(mut app: App, hand_at: Transform, body: Entity, grasp: Grasp) 
     carry(&mut app, 0.0, 1.0, CARRY_FRAMES);
     carry(&mut app, 1.0, 1.0, 50);
     carry(&mut app, 1.0, 0.0, CARRY_FRAMES);
+    let phase = app.world().get::<GraspState>(hand).map(|s| s.phase.clone());
+    assert_eq!(
+        phase,
+        Some(GraspPhase::Holding),
+        "the grasp held all the way"
+    );
     app.world_mut().entity_mut(hand).remove::<Grasp>();
     for _ in 0..150 {
         app.update();

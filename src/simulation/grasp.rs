@@ -43,6 +43,9 @@ pub const FREE_CLOSING_RATE: f64 = 2.0;
 pub const CLOSURE_GAIN: f64 = 3.0;
 /// The share of its target force a digit must reach for the grasp to hold.
 pub const HOLD_SHARE: f64 = 0.7;
+/// How long a held object may go untouched by every pressing digit before the grasp is lost
+/// (s).
+pub const LOST_TIME: f64 = 0.1;
 
 /// The grasp types, each a pose of the built-in library and the digits that press.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, bevy_reflect::Reflect)]
@@ -143,8 +146,8 @@ pub enum GraspPhase {
     /// held where they stood then ([`GraspControl::hold_targets`]).
     Holding,
     /// These digits closed all the way, or curled to their joint limits, without pushing
-    /// the object, the others having found it; or, after holding, no digit pushes it any more
-    /// (it is lost) and all of them are named.
+    /// the object, the others having found it; or, after holding, no digit has pushed it for
+    /// [`LOST_TIME`] (it is lost) and all of them are named.
     Failed(Vec<Digit>),
 }
 
@@ -185,6 +188,8 @@ pub struct GraspControl {
     missed: [bool; Digit::COUNT],
     /// Once it holds, the targets that hold the digits where they stand.
     held: Option<TargetAngles>,
+    /// How long no pressing digit has pushed the held object (s).
+    untouched: f64,
     /// The open pre-shape's targets (rad).
     open: TargetAngles,
     /// The tendon forces that stand the hand in the pre-shape and in the pose (N).
@@ -237,6 +242,7 @@ impl GraspControl {
             phase: GraspPhase::Closing,
             missed: [false; Digit::COUNT],
             held: None,
+            untouched: 0.0,
             open,
             open_forces: stand(&open),
             pose_forces: stand(&pose),
@@ -303,13 +309,19 @@ impl GraspControl {
         }
         if self.held.is_some() {
             // Held by position: the closures stand; the grasp is lost once no pressing digit
-            // pushes the object any more.
+            // has pushed the object for LOST_TIME (a held object's contacts can all let go
+            // for a step as the hand jerks it).
             if self
                 .kind
                 .digits()
                 .iter()
                 .all(|d| self.force[d.index()] <= 0.0)
             {
+                self.untouched += dt;
+            } else {
+                self.untouched = 0.0;
+            }
+            if self.untouched >= LOST_TIME - 1e-9 {
                 self.phase = GraspPhase::Failed(self.kind.digits().to_vec());
             }
             return;

@@ -41,7 +41,7 @@ mod timings;
 pub use external::{LoadError, PointLoad};
 pub use grasp::{
     CLOSURE_GAIN, FREE_CLOSING_RATE, GraspControl, GraspError, GraspKind, GraspPhase, HOLD_SHARE,
-    MAX_CLOSURE, OPEN_SHARE, PRESS_FORCE,
+    LOST_TIME, MAX_CLOSURE, OPEN_SHARE, PRESS_FORCE,
 };
 pub use rest::{REST_BOX, REST_STEPS, STILL_ANGLE, WAKE_ANGLE};
 pub use timings::StageTimings;
