@@ -346,14 +346,15 @@ impl GraspControl {
             searching |= force <= 0.0 && !self.missed[i];
             holding &= force >= HOLD_SHARE * target;
         }
-        let missed: Vec<Digit> = Digit::ALL
-            .into_iter()
-            .filter(|d| self.missed[d.index()])
-            .collect();
         // Failed once every digit has found the object or missed it, so the caller hears
-        // every digit that missed at once.
-        self.phase = if !missed.is_empty() && !searching {
-            GraspPhase::Failed(missed)
+        // every digit that missed at once (the list is made only then: no allocation a step).
+        self.phase = if self.missed.contains(&true) && !searching {
+            GraspPhase::Failed(
+                Digit::ALL
+                    .into_iter()
+                    .filter(|d| self.missed[d.index()])
+                    .collect(),
+            )
         } else if holding {
             self.held = Some(hold_at(&sim.angles));
             GraspPhase::Holding
