@@ -43,8 +43,8 @@
 //! | [`contact`] | what a contact is: rigid objects ([`contact::ContactObject`]) and the hand's load on each ([`contact::ObjectLoad`]), Coulomb friction, resting contacts and their verdicts, what a node rests on ([`contact::Obstacle`]) |
 //! | [`skin`] | the skin surface: built once per model, placed each step over bones and tissue |
 //! | [`geometry`] | bone meshes and the mesh helpers the layers share |
-//! | [`simulation`] | [`simulation::HandSimulation`]: **the** stepping code of one hand, as stage methods |
-//! | [`plugin`] | Bevy: components (the `Hand` entity is the forearm, its [`plugin::Palm`] child the hand frame), [`plugin::HandSystems`] sets, the hands' clock, mesh upload, messages, diagnostics |
+//! | [`simulation`] | [`simulation::HandSimulation`]: **the** stepping code of one hand, as stage methods; [`simulation::GraspControl`], a grasp closed on an object |
+//! | [`plugin`] | Bevy: components (the `Hand` entity is the forearm, its [`plugin::Palm`] child the hand frame), [`plugin::HandSystems`] sets, the hands' clock, [`plugin::Grasp`], [`plugin::HandContacts`] and contact messages, mesh upload, diagnostics |
 //! | `debug` | gizmos (feature `debug`) |
 //! | `ui` | the egui panel (feature `egui`) |
 //!
