@@ -1368,3 +1368,68 @@ fn without_the_avian_plugin_the_hands_and_avian_do_not_meet() {
         "with it: object {object}, {capsules} capsules"
     );
 }
+
+/// The other half of the two-way coupling (`HandAvianSettings::capsule_reaction`): a 200 g,
+/// 20 mm ball dropped 30 cm (2.4 m/s) onto the middle phalanx of a palm-up, open index finger
+/// gets through the pulp within a step and strikes the bone's capsule, and avian's impulse on
+/// the capsule reaches the joints. The finger, pushed dorsally, gives way further than with
+/// the impulses kept from it (only the tissue's and the barriers' pushes reaching its
+/// joints, the capsule an unmoving wall), and 1.5 s later it is back within 1° of where the
+/// same fall leaves it without them. (Dropped 10 cm, the tissue and the barriers stop the
+/// ball before the capsule: nothing to take back.)
+#[test]
+fn a_ball_striking_a_finger_s_capsule_pushes_the_finger() {
+    let strike = |reaction: bool| {
+        let mut app = avian_app(Duration::from_millis(10), 100.0);
+        app.insert_resource(HandAvianSettings {
+            capsule_reaction: reaction,
+            ..default()
+        });
+        let hand = palm_up_hand(&mut app, TendonForces::default(), 10);
+        let middle = {
+            let world = app.world_mut();
+            let mut bones = world.query::<(&Bone, &GlobalTransform)>();
+            let (_, g) = bones
+                .iter(world)
+                .find(|(b, _)| {
+                    b.hand == hand && b.id == bevy_hand::skeleton::BoneId::Phalanx(Digit::Index, 1)
+                })
+                .expect("the index middle phalanx");
+            g.translation()
+        };
+        let hand_frame = *app.world().get::<GlobalTransform>(hand).unwrap();
+        let above =
+            hand_frame.affine().inverse().transform_point3(middle) + Vec3::new(0.005, -0.3, 0.0);
+        let ball = drop_ball(&mut app, hand, above, (0.01, 0.2), None);
+        let rest = app
+            .world()
+            .get::<JointAngles>(hand)
+            .unwrap()
+            .get(Digit::Index, DofKind::McpFlexion);
+        let mcp = |app: &App| {
+            app.world()
+                .get::<JointAngles>(hand)
+                .unwrap()
+                .get(Digit::Index, DofKind::McpFlexion)
+        };
+        let mut most = 0.0f64;
+        for _ in 0..60 {
+            app.update();
+            most = most.max((mcp(&app) - rest).abs());
+        }
+        for _ in 0..150 {
+            app.update();
+        }
+        let _ = ball;
+        (most.to_degrees(), mcp(&app).to_degrees())
+    };
+    let ((with, with_end), (without, without_end)) = (strike(true), strike(false));
+    println!(
+        "200 g ball dropped 30 cm onto the index: the MCP gives way at most {with:.2}° with avian's impulses on the capsule reaching the joints, {without:.2}° without; 1.5 s later at {with_end:.2}° and {without_end:.2}°"
+    );
+    assert!(with > without + 2.0, "{with}° against {without}°");
+    assert!(
+        (with_end - without_end).abs() < 1.0,
+        "{with_end}° against {without_end}°"
+    );
+}

@@ -31,6 +31,11 @@ pub struct HandAvianSettings {
     /// and the bones' capsules carry them. Avian's default, which meets every collider that
     /// has not been filtered away from its default layer.
     pub layers: CollisionLayers,
+    /// avian's contact impulses on the bones' capsules reach the joints: averaged over each
+    /// hand step, they are forces on the phalanges the next equilibrium balances (the
+    /// module's `capsule_loads_to_hands`), so a body that strikes a finger moves it. On by
+    /// default; off, the capsules push avian's bodies and take nothing back.
+    pub capsule_reaction: bool,
 }
 
 impl Default for HandAvianSettings {
@@ -39,6 +44,7 @@ impl Default for HandAvianSettings {
             apply_tissue_loads: true,
             follow_gravity: true,
             layers: CollisionLayers::DEFAULT,
+            capsule_reaction: true,
         }
     }
 }

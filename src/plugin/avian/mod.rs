@@ -45,7 +45,12 @@
 //! collider's `GlobalTransform` from avian's `Position` and `Rotation`, which avian has just
 //! stepped but Bevy propagates only in `PostUpdate` — without it the hand would touch a
 //! falling ball where it was a frame ago — moved on by its velocities from avian's last
-//! step ([`AvianStepTime`]) to the hands' step time.
+//! step ([`AvianStepTime`]) to the hands' step time. And, in `HandSystems::Drive`,
+//! `capsule_loads_to_hands`: the capsules' impulses since the last hand step, averaged over
+//! it, as forces on the phalanges ([`PointLoad`](crate::simulation::PointLoad)s, stiff as
+//! the bones' barriers) that the next equilibrium balances
+//! ([`HandAvianSettings::capsule_reaction`]): a body that gets through the pulp to a bone
+//! within a step moves the finger.
 //!
 //! In each avian step (`FixedPostUpdate`, `PhysicsSystems::First`), in order:
 //! - `bodies_back_to_avian_poses`: those `GlobalTransform`s back to avian's poses, which
@@ -59,7 +64,8 @@
 //!   torque, linearly implicit in the load's stiffness and damping
 //!   ([`HandAvianSettings::apply_tissue_loads`]);
 //! - and last (`PhysicsSystems::Last`), `note_avian_step`: the step's time
-//!   ([`AvianStepTime`]).
+//!   ([`AvianStepTime`]); and `gather_capsule_impulses`: the contact impulses avian's solver
+//!   put on each bone's capsule, summed per bone for its hand.
 //!
 //! The hands step on their own clock (`Time<HandClock>`, 10 ms), avian on `Time<Fixed>`; in
 //! each fixed step the hands first step up to the fixed clock's time (`FixedFirst`), then
@@ -84,11 +90,13 @@ use super::rig::HandRig;
 
 use super::objects::{HandObject, HandObjectLoad, ObjectShape};
 
+mod capsule_loads;
 mod loads;
 mod plugin;
 mod shared;
 mod sync;
 
+pub(crate) use capsule_loads::{capsule_loads_to_hands, gather_capsule_impulses};
 pub use loads::HandAvianSettings;
 pub(crate) use loads::apply_hand_loads;
 pub use plugin::HandAvianPlugin;

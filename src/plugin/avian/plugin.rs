@@ -10,8 +10,8 @@ use super::super::{HandStepSchedule, HandSystems, motion};
 use super::{
     AvianStepTime, BoneCollider, BoneColliders, FromAvianCollider, HandAvianFrame,
     HandAvianSettings, apply_hand_loads, bodies_back_to_avian_poses, bodies_to_global_transforms,
-    bone_colliders, colliders_to_objects, drive_bone_colliders, gravity_from_avian,
-    note_avian_step, track_hand_frames,
+    bone_colliders, capsule_loads_to_hands, colliders_to_objects, drive_bone_colliders,
+    gather_capsule_impulses, gravity_from_avian, note_avian_step, track_hand_frames,
 };
 
 /// Couples the hands to avian3d 0.7 in the same App: avian's colliders become objects for the
@@ -66,7 +66,7 @@ impl Plugin for HandAvianPlugin {
             )
             .add_systems(
                 FixedPostUpdate,
-                note_avian_step.in_set(PhysicsSystems::Last),
+                (gather_capsule_impulses, note_avian_step).in_set(PhysicsSystems::Last),
             );
     }
 
@@ -77,9 +77,12 @@ impl Plugin for HandAvianPlugin {
         };
         app.add_systems(
             schedule,
-            bodies_to_global_transforms
-                .before(sync_objects)
-                .in_set(HandSystems::Equilibrium),
+            (
+                bodies_to_global_transforms
+                    .before(sync_objects)
+                    .in_set(HandSystems::Equilibrium),
+                capsule_loads_to_hands.in_set(HandSystems::Drive),
+            ),
         );
     }
 }
