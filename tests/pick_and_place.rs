@@ -242,3 +242,41 @@ fn a_60_mm_ball_is_picked_up_in_a_power_sphere_carried_and_set_down() {
         placed.speed
     );
 }
+
+#[test]
+fn a_30_mm_cylinder_standing_on_the_table_is_picked_up_in_a_wrap_carried_and_set_down() {
+    let mut app = scene();
+    let (radius, height) = (0.015, 0.1);
+    let cylinder = app
+        .world_mut()
+        .spawn((
+            RigidBody::Dynamic,
+            Collider::cylinder(radius, height),
+            Mass(0.05),
+            Friction::new(0.8),
+            Transform::from_xyz(0.0, 0.5 * height, 0.0),
+        ))
+        .id();
+    // The palm facing it from the side (the hand frame's −Y along the world's +Z), the
+    // little finger up: its axis lies along the hand's Z, across the palm, 75 mm along the
+    // hand and 45 mm palmar of it. The type is chosen by the size: a small diameter wrap.
+    let turn = Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2);
+    let centre = Vec3::new(0.0, 0.5 * height, 0.0);
+    let hand_at = Transform::from_translation(centre - turn * Vec3::new(0.075, -0.045, 0.0))
+        .with_rotation(turn);
+    let placed = pick_and_place(app, hand_at, cylinder, Grasp::new(cylinder).with_force(3.0));
+    report("30 mm × 100 mm, 50 g cylinder, standing", &placed);
+    assert!(placed.held_after.is_some(), "the grasp held");
+    assert!(placed.slip <= 2e-3, "slipped {} mm", placed.slip * 1e3);
+    assert!(
+        placed.penetration <= 5e-5,
+        "{} m inside",
+        placed.penetration
+    );
+    assert!(
+        (placed.rest.y - 0.5 * height).abs() < 2e-3 && placed.speed < 5e-3,
+        "standing at rest on the table: {:?}, {} m/s",
+        placed.rest,
+        placed.speed
+    );
+}
