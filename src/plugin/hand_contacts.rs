@@ -139,6 +139,7 @@ pub(crate) fn report_hand_contacts(
     mut started: MessageWriter<HandContactStart>,
     mut ended: MessageWriter<HandContactEnd>,
     mut before: Local<Vec<HandContact>>,
+    mut weights: Local<Vec<f32>>,
 ) {
     for (hand, rig, forearm, links, contacts, hand_observed) in &mut hands {
         let Some(mut contacts) = contacts else {
@@ -158,12 +159,14 @@ pub(crate) fn report_hand_contacts(
         before.clone_from(&contacts.contacts);
         let now = &mut contacts.contacts;
         now.clear();
+        // Each contact's summed push magnitudes (N), its point's weight; in `now`'s order.
+        weights.clear();
         for push in pushes {
             let Some(object) = links.and_then(|l| l.entity(push.object)) else {
                 continue;
             };
             let force = push.force.as_vec3();
-            // Summed with the force's magnitude as weight, then divided out below.
+            // The point is summed with the force's magnitude as weight, divided out below.
             let weight = force.length();
             if weight == 0.0 || !weight.is_finite() {
                 continue;
@@ -171,28 +174,31 @@ pub(crate) fn report_hand_contacts(
             let barrier = if push.bone { force } else { Vec3::ZERO };
             let point = push.point.as_vec3() * weight;
             match now
-                .iter_mut()
-                .find(|c| c.object == object && c.bone == push.by)
+                .iter()
+                .position(|c| c.object == object && c.bone == push.by)
             {
-                Some(c) => {
+                Some(i) => {
+                    let c = &mut now[i];
                     c.force += force;
                     c.barrier_force += barrier;
                     c.point += point;
-                    c.normal.x += weight;
+                    weights[i] += weight;
                 }
-                None => now.push(HandContact {
-                    bone: push.by,
-                    object,
-                    point,
-                    // The summed weight, until the normal is found.
-                    normal: Vec3::new(weight, 0.0, 0.0),
-                    force,
-                    barrier_force: barrier,
-                }),
+                None => {
+                    now.push(HandContact {
+                        bone: push.by,
+                        object,
+                        point,
+                        normal: Vec3::ZERO,
+                        force,
+                        barrier_force: barrier,
+                    });
+                    weights.push(weight);
+                }
             }
         }
-        for c in now.iter_mut() {
-            let in_hand = c.point / c.normal.x;
+        for (c, weight) in now.iter_mut().zip(weights.iter()) {
+            let in_hand = c.point / *weight;
             let index = links.and_then(|l| l.index_of(c.object));
             let surface = index.and_then(|k| {
                 let o = rig.sim.tissue.as_ref()?.objects().get(k)?;
