@@ -27,7 +27,8 @@ im() { if command -v magick >/dev/null; then magick "$@"; else convert "$@"; fi;
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-/var/tmp/bevy_hand-target}"
 # The viewer run from its binary looks for assets/ beside it unless told where they are.
 export BEVY_ASSET_ROOT="$PWD"
-cargo build --release --features viewer,avian --example hand --example grasp
+cargo build --release --features viewer,avian --example hand --example grasp \
+    --example pick_and_place
 bin="$CARGO_TARGET_DIR/release/examples"
 Xvfb :97 -screen 0 1280x800x24 >/dev/null 2>&1 &
 xvfb=$!
@@ -110,6 +111,14 @@ grasp --drop soft --close-at 1 --screenshot "$img/grasp_soft_ball.png" --at 1.5
 grasp --hold --screenshot "$img/grasp_held_palm_down.png" --at 4.5
 grasp --pinch --screenshot "$img/grasp_pinch_cube.png" --at 3
 grasp --key-pinch --screenshot "$img/grasp_key_pinch_cube.png" --at 3
+# The pick and place (examples/pick_and_place.rs), its contact list shown: the power sphere
+# closing on the ball on the table, and the ball carried up and turned.
+pick() {
+    "$bin/pick_and_place" "$@"
+    crop "${@: -3:1}"
+}
+pick --screenshot "$img/pick_closing.png" --at 2.5
+pick --screenshot "$img/pick_carried.png" --at 4.2
 # The mouse drags the panel's ball from under the palm up through the middle finger and away
 # (xdotool presses on it 50 s in, when the skin is up, and moves it 240 px up and right over
 # 6 s); the screenshot is taken about 40 s later. The viewer's septa let the pulp recover;
