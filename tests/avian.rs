@@ -12,8 +12,11 @@ use bevy_hand::plugin::avian::{AvianStepTime, HandAvianSettings};
 use bevy_hand::plugin::{HandClock, HandObject, HandObjectLoad, HandStep};
 use bevy_hand::prelude::*;
 
+#[path = "common/body_now.rs"]
+mod body_now;
 #[path = "common/grasp_forces.rs"]
 mod grasp_forces;
+use body_now::body_now;
 use grasp_forces::{
     LATERAL_PINCH_CUBE, TIP_PINCH_CUBE, cup, index_bent, lateral_pinch_close, lateral_pinch_grip,
     lateral_pinch_targets, power_grasp, tip_pinch_close, tip_pinch_grip,
@@ -520,29 +523,6 @@ fn a_kinematic_avian_ball_raised_into_the_palm_pad_is_pushed_back() {
     );
     assert!(most.contacts > 0, "the tissue rested on the ball");
     assert!(most.force.y < 0.0, "the palm pushes the ball back down");
-}
-
-/// `body`'s pose (world) at this frame's time: avian's pose moved on by its velocities from
-/// its last step ([`AvianStepTime`]). The hand and its bones are where the frame's time puts
-/// them, and avian's last step can be up to one of its steps (15.6 ms) earlier: read as avian
-/// left it, a body carried at 0.1 m/s seemed 1.6 mm behind the bones holding it.
-fn body_now(app: &App, body: Entity) -> Transform {
-    let world = app.world();
-    let position = world.get::<Position>(body).unwrap().0;
-    let rotation = world.get::<Rotation>(body).unwrap().0;
-    let now = world.resource::<Time<Virtual>>().elapsed();
-    let ahead = world
-        .resource::<AvianStepTime>()
-        .0
-        .map_or(0.0, |at| now.saturating_sub(at).as_secs_f32());
-    let v = world
-        .get::<LinearVelocity>(body)
-        .map_or(Vec3::ZERO, |v| v.0);
-    let w = world
-        .get::<AngularVelocity>(body)
-        .map_or(Vec3::ZERO, |w| w.0);
-    Transform::from_translation(position + v * ahead)
-        .with_rotation((Quat::from_scaled_axis(w * ahead) * rotation).normalize())
 }
 
 /// The hands' load on `body` this step (N, N·m; zero when none touches it).

@@ -11,9 +11,12 @@ use avian3d::prelude::Friction;
 use avian3d::prelude::*;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
-use bevy_hand::plugin::avian::AvianStepTime;
 use bevy_hand::prelude::*;
 use bevy_hand::skeleton::BoneId;
+
+#[path = "common/body_now.rs"]
+mod body_now;
+use body_now::body_now;
 
 /// `MinimalPlugins`, transforms, avian at 64 Hz with gravity and the hand (10 ms), each
 /// update 10 ms; a static table whose top is the plane y = 0.
@@ -41,22 +44,10 @@ fn scene() -> App {
     app
 }
 
-/// The body's centre (m, world) at this frame's time: avian's position moved on by its
-/// velocity from avian's last step ([`AvianStepTime`]), which can be up to one of its steps
-/// (15.6 ms) earlier than the frame that placed the hand: read as avian left it, a body
-/// carried at 0.45 m/s would seem up to 7 mm behind the digits holding it.
+/// The body's centre (m, world) at this frame's time ([`body_now`]): read as avian left it, a
+/// body carried at 0.45 m/s would seem up to 7 mm behind the digits holding it.
 fn centre(app: &App, body: Entity) -> Vec3 {
-    let world = app.world();
-    let position = world.get::<Position>(body).unwrap().0;
-    let now = world.resource::<Time<Virtual>>().elapsed();
-    let ahead = world
-        .resource::<AvianStepTime>()
-        .0
-        .map_or(0.0, |at| now.saturating_sub(at).as_secs_f32());
-    let v = world
-        .get::<LinearVelocity>(body)
-        .map_or(Vec3::ZERO, |v| v.0);
-    position + v * ahead
+    body_now(app, body).translation
 }
 
 /// `p` (m, world) in the hand's frame.
@@ -198,16 +189,34 @@ fn pick_and_place(mut app: App, hand_at: Transform, body: Entity, grasp: Grasp) 
     }
 }
 
-fn report(what: &str, p: &Placed) {
-    println!(
-        "{what}: held after {:?} ms; carried: slip on the digits {:.2} mm, drift in the hand {:.2} mm, penetration {:.4} mm; after release at {:?} mm, {:.2} mm/s",
-        p.held_after.map(|f| f * 10),
-        p.slip * 1e3,
-        p.drift * 1e3,
-        p.penetration * 1e3,
-        p.rest * 1e3,
-        p.speed * 1e3
-    );
+impl Placed {
+    /// Prints the figures of `what`, then checks them: the grasp held, the object slipped at
+    /// most 2 mm on the digits with no node inside it, and after release it rests on the table
+    /// with its centre at `rest_height` (m) to 2 mm.
+    fn check(&self, what: &str, rest_height: f32) {
+        println!(
+            "{what}: held after {:?} ms; carried: slip on the digits {:.2} mm, drift in the hand {:.2} mm, penetration {:.4} mm; after release at {:?} mm, {:.2} mm/s",
+            self.held_after.map(|f| f * 10),
+            self.slip * 1e3,
+            self.drift * 1e3,
+            self.penetration * 1e3,
+            self.rest * 1e3,
+            self.speed * 1e3
+        );
+        assert!(self.held_after.is_some(), "{what}: the grasp held");
+        assert!(self.slip <= 2e-3, "{what}: slipped {} mm", self.slip * 1e3);
+        assert!(
+            self.penetration <= 5e-5,
+            "{what}: {} m inside",
+            self.penetration
+        );
+        assert!(
+            (self.rest.y - rest_height).abs() < 2e-3 && self.speed < 5e-3,
+            "{what}: at rest on the table: {:?}, {} m/s",
+            self.rest,
+            self.speed
+        );
+    }
 }
 
 #[test]
@@ -227,20 +236,7 @@ fn a_60_mm_ball_is_picked_up_in_a_power_sphere_carried_and_set_down() {
     // Palm down, the ball under the palm where the power sphere closes round it.
     let hand_at = Transform::from_xyz(-0.08, radius + 0.055, -0.005);
     let placed = pick_and_place(app, hand_at, ball, Grasp::new(ball).with_force(1.5));
-    report("60 mm, 50 g ball", &placed);
-    assert!(placed.held_after.is_some(), "the grasp held");
-    assert!(placed.slip <= 2e-3, "slipped {} mm", placed.slip * 1e3);
-    assert!(
-        placed.penetration <= 5e-5,
-        "{} m inside",
-        placed.penetration
-    );
-    assert!(
-        (placed.rest.y - radius).abs() < 2e-3 && placed.speed < 5e-3,
-        "at rest on the table: {:?}, {} m/s",
-        placed.rest,
-        placed.speed
-    );
+    placed.check("60 mm, 50 g ball", radius);
 }
 
 #[test]
@@ -265,18 +261,5 @@ fn a_30_mm_cylinder_standing_on_the_table_is_picked_up_in_a_wrap_carried_and_set
     let hand_at = Transform::from_translation(centre - turn * Vec3::new(0.075, -0.045, 0.0))
         .with_rotation(turn);
     let placed = pick_and_place(app, hand_at, cylinder, Grasp::new(cylinder).with_force(3.0));
-    report("30 mm × 100 mm, 50 g cylinder, standing", &placed);
-    assert!(placed.held_after.is_some(), "the grasp held");
-    assert!(placed.slip <= 2e-3, "slipped {} mm", placed.slip * 1e3);
-    assert!(
-        placed.penetration <= 5e-5,
-        "{} m inside",
-        placed.penetration
-    );
-    assert!(
-        (placed.rest.y - 0.5 * height).abs() < 2e-3 && placed.speed < 5e-3,
-        "standing at rest on the table: {:?}, {} m/s",
-        placed.rest,
-        placed.speed
-    );
+    placed.check("30 mm × 100 mm, 50 g cylinder, standing", 0.5 * height);
 }
