@@ -11,6 +11,9 @@ use bevy_hand::tissue::{TissueConfig, TissueStepOptions};
 use glam::{DQuat, DVec3};
 use parry3d::shape::SharedShape;
 
+/// A 20 mm cube's box (m).
+const CUBE: DVec3 = DVec3::splat(0.02);
+
 /// A hand with tissue and a fixed ball of `radius` (m) at `centre` (m, hand frame), grasped
 /// with `kind` at `force` (N) per digit for `steps` 10 ms steps. Returns the control after
 /// each step.
@@ -31,7 +34,14 @@ fn grasp_ball(
         .as_mut()
         .unwrap()
         .add_object(ContactObject::new(SharedShape::ball(radius), pose).unwrap());
-    let mut control = GraspControl::new(&sim.model, kind, ball, [force; Digit::COUNT]).unwrap();
+    let mut control = GraspControl::new(
+        &sim.model,
+        kind,
+        ball,
+        [force; Digit::COUNT],
+        DVec3::splat(2.0 * f64::from(radius)),
+    )
+    .unwrap();
     let options = TissueStepOptions::default();
     let mut history = Vec::new();
     for _ in 0..steps {
@@ -112,7 +122,7 @@ fn a_negative_or_non_finite_force_is_an_error_naming_the_digit() {
     let model = HandModel::generic();
     let mut force = [1.0; Digit::COUNT];
     force[Digit::Index.index()] = -0.5;
-    let e = GraspControl::new(&model, GraspKind::TipPinch, 0, force).unwrap_err();
+    let e = GraspControl::new(&model, GraspKind::TipPinch, 0, force, CUBE).unwrap_err();
     assert_eq!(
         e,
         GraspError::Force {
@@ -122,11 +132,11 @@ fn a_negative_or_non_finite_force_is_an_error_naming_the_digit() {
     );
     assert!(e.to_string().contains("Index"), "{e}");
     force[Digit::Index.index()] = f64::NAN;
-    assert!(GraspControl::new(&model, GraspKind::TipPinch, 0, force).is_err());
+    assert!(GraspControl::new(&model, GraspKind::TipPinch, 0, force, CUBE).is_err());
     // A digit that does not press in a tip pinch may have any force: it is not used.
     force[Digit::Index.index()] = 1.0;
     force[Digit::Little.index()] = f64::NAN;
-    assert!(GraspControl::new(&model, GraspKind::TipPinch, 0, force).is_ok());
+    assert!(GraspControl::new(&model, GraspKind::TipPinch, 0, force, CUBE).is_ok());
 }
 
 #[test]
@@ -157,7 +167,7 @@ fn the_automatic_choice_picks_each_pick_and_place_object_s_grasp_by_its_size() {
     let model = HandModel::generic();
     for kind in GraspKind::ALL {
         assert!(
-            GraspControl::new(&model, kind, 0, [1.0; 5]).is_ok(),
+            GraspControl::new(&model, kind, 0, [1.0; 5], CUBE).is_ok(),
             "{kind:?}'s pose is in the library"
         );
     }
@@ -183,6 +193,7 @@ fn a_held_grasp_outlasts_a_step_without_contact_and_is_lost_when_the_object_is_g
         GraspKind::PowerSphere,
         ball,
         [1.0; Digit::COUNT],
+        DVec3::splat(0.06),
     )
     .unwrap();
     let options = TissueStepOptions::default();
@@ -230,4 +241,49 @@ fn a_held_grasp_outlasts_a_step_without_contact_and_is_lost_when_the_object_is_g
     let k = lost_after.expect("the grasp is lost");
     assert!((10..=11).contains(&k), "lost after {k} steps");
     assert_eq!(control.phase, GraspPhase::Failed(Digit::ALL.to_vec()));
+}
+
+/// A pinch is planned for the object's thickness: the placement it gives puts a box of that
+/// thickness with a face on each pad, so a 20 mm and a 2 mm tip or lateral pinch place their
+/// objects differently; and a pinch across 200 mm, more than the thumb and index span, is
+/// an error naming the thickness, not a grasp that closes on nothing.
+#[test]
+fn a_pinch_is_planned_for_the_object_s_thickness_or_refused() {
+    let model = HandModel::generic();
+    for kind in [GraspKind::TipPinch, GraspKind::LateralPinch] {
+        let plan = |thickness: f64| {
+            GraspControl::new(
+                &model,
+                kind,
+                0,
+                [1.0; 5],
+                DVec3::new(thickness, thickness.max(0.05), thickness.max(0.08)),
+            )
+            .map(|c| c.placement().expect("a pinch has a placement"))
+        };
+        let (cube, card) = (plan(0.02).unwrap(), plan(0.002).unwrap());
+        println!(
+            "{kind:?}: a 20 mm box centred at {:.1?} mm, a 2 mm card at {:.1?} mm",
+            cube.translation * 1e3,
+            card.translation * 1e3
+        );
+        assert!(
+            cube.translation.distance(card.translation) > 5e-3,
+            "{kind:?}: the placement follows the thickness"
+        );
+        match plan(0.2) {
+            Err(GraspError::Pinch { thickness, .. }) => assert_eq!(thickness, 0.2),
+            other => panic!("{kind:?} across 200 mm: {other:?}"),
+        }
+    }
+    let power = GraspControl::new(&model, GraspKind::PowerSphere, 0, [1.0; 5], CUBE).unwrap();
+    assert!(power.placement().is_none());
+    let bad = GraspControl::new(
+        &model,
+        GraspKind::TipPinch,
+        0,
+        [1.0; 5],
+        DVec3::new(f64::NAN, 0.0, 0.0),
+    );
+    assert!(matches!(bad, Err(GraspError::Size { .. })), "{bad:?}");
 }

@@ -1,8 +1,9 @@
-//! Pick and place in an avian scene with gravity, by `Grasp`: an object resting on a table is
-//! grasped by a hand held over it, carried 30 cm up in 2 s while the hand turns 90°, held
-//! 0.5 s, set down along the same path and let go. While carried it slips on the pressing
-//! digits by at most 2 mm and no tissue node is more than 0.05 mm inside it; after release it
-//! rests on the table.
+//! Pick and place in an avian scene with gravity, by `Grasp`: a ball, a cylinder, a cube and
+//! a card resting on a table are each grasped by a hand held over it (the pinches' hands stand
+//! where `GraspControl::placement` puts the object), carried 30 cm up in 2 s while the hand
+//! turns 90°, held 0.5 s, set down along the same path and let go. While carried the gripped
+//! point slips on the pressing digits by at most 2 mm and no tissue node is more than 0.05 mm
+//! inside the object; after release it rests where it was set down.
 #![cfg(feature = "avian")]
 
 use std::time::Duration;
@@ -56,26 +57,37 @@ fn in_hand(app: &App, hand: Entity, p: Vec3) -> Vec3 {
     frame.affine().inverse().transform_point3(p)
 }
 
-/// `p` (m, world) in the frame of each of `hand`'s distal phalanges, by digit.
-fn on_digits(app: &mut App, hand: Entity, p: Vec3) -> [Vec3; Digit::COUNT] {
-    let mut out = [Vec3::ZERO; Digit::COUNT];
+/// `p` (m, world) in the frame of `hand`'s bone `id`.
+fn on_bone(app: &mut App, hand: Entity, id: BoneId, p: Vec3) -> Vec3 {
     let mut bones = app.world_mut().query::<(&Bone, &GlobalTransform)>();
-    for (bone, frame) in bones.iter(app.world()) {
-        if bone.hand != hand {
-            continue;
-        }
-        if let BoneId::Phalanx(d, s) = bone.id
-            && s + 1 == app_model_phalanges(d)
-        {
-            out[d.index()] = frame.affine().inverse().transform_point3(p);
-        }
-    }
-    out
+    let (_, frame) = bones
+        .iter(app.world())
+        .find(|(b, _)| b.hand == hand && b.id == id)
+        .expect("the bone");
+    frame.affine().inverse().transform_point3(p)
 }
 
-/// How many phalanges the generic hand's `digit` has.
-fn app_model_phalanges(digit: Digit) -> usize {
-    HandModel::generic().digit(digit).phalanges.len()
+/// Where `hand` grips `body`: of each pressing digit of its grasp, the bone that pushes the
+/// body hardest, and the force-weighted mean of their contact points (m, world).
+fn grip(app: &App, hand: Entity, body: Entity) -> (Vec<BoneId>, Vec3) {
+    let digits = app.world().get::<GraspState>(hand).unwrap().kind.digits();
+    let contacts = &app.world().get::<HandContacts>(hand).unwrap().contacts;
+    let (mut bones, mut sum, mut weight) = (Vec::new(), Vec3::ZERO, 0.0);
+    for &digit in digits {
+        let of_digit = contacts.iter().filter(|c| {
+            c.object == body
+                && matches!(c.bone, Some(BoneId::Phalanx(d, _) | BoneId::Metacarpal(d)) if d == digit)
+        });
+        if let Some(hardest) = of_digit.max_by(|a, b| a.force.length().total_cmp(&b.force.length()))
+        {
+            bones.push(hardest.bone.unwrap());
+            let w = hardest.force.length();
+            sum += hardest.point * w;
+            weight += w;
+        }
+    }
+    assert!(weight > 0.0, "the digits push the object");
+    (bones, sum / weight)
 }
 
 /// Frames (10 ms) of the carry up, and of the way back down: 2 s each (peak 0.23 m/s and
@@ -84,14 +96,27 @@ fn app_model_phalanges(digit: Digit) -> usize {
 /// in two steps), 8.4 mm from where it held the ball.
 const CARRY_FRAMES: u32 = 200;
 
+/// The share of the carry's time the hand lifts before it starts to turn: 8 mm of lift, the
+/// card clear of its slot (a turn about the wrist swings the object sideways).
+const TURN_AFTER: f32 = 0.1;
+
+/// How far above where it was picked up an object is carried, rather than lifted off or set
+/// down (m).
+const CLEAR: f32 = 5e-3;
+
 /// What a pick and place measured.
 #[derive(Debug)]
 struct Placed {
     /// Frames from the grasp to `GraspHeld` (10 ms).
     held_after: Option<u32>,
-    /// The worst slip of the object on the pressing digits while carried (m): its centre's
-    /// drift in each one's distal phalanx frame.
+    /// The worst slip of the object on the pressing digits while carried (m): the drift of
+    /// its gripped point (where the digits pushed it as the carry started, [`grip`]) in the
+    /// frame of each digit's bone that pushed it hardest, while the object is more than
+    /// [`CLEAR`] above where it was picked up.
     slip: f32,
+    /// The same over the whole path, the lift off and the set-down too (m): what the
+    /// object's meeting its support does to the grip.
+    slip_on_the_way: f32,
     /// The worst drift of the object in the hand's frame while carried (m): the digits'
     /// give as well.
     drift: f32,
@@ -132,22 +157,37 @@ fn pick_and_place(mut app: App, hand_at: Transform, body: Entity, grasp: Grasp) 
         app.update();
     }
     let start = in_hand(&app, hand, centre(&app, body));
-    let digits = app
-        .world()
-        .get::<GraspState>(hand)
-        .map_or(Vec::new(), |s| s.kind.digits().to_vec());
-    let at = centre(&app, body);
-    let start_on = on_digits(&mut app, hand, at);
-    let (mut slip, mut drift, mut penetration) = (0.0f32, 0.0f32, 0.0f64);
-    let path = |s: f32| {
+    let picked_at = centre(&app, body);
+    // The gripped point, fixed in the body.
+    let (bones, gripped) = grip(&app, hand, body);
+    let gripped = body_now(&app, body)
+        .compute_affine()
+        .inverse()
+        .transform_point3(gripped);
+    let gripped_now = |app: &App| {
+        body_now(app, body)
+            .compute_affine()
+            .transform_point3(gripped)
+    };
+    let at_start = gripped_now(&app);
+    let start_on: Vec<Vec3> = bones
+        .iter()
+        .map(|&b| on_bone(&mut app, hand, b, at_start))
+        .collect();
+    let (mut slip, mut slip_on_the_way, mut drift, mut penetration) =
+        (0.0f32, 0.0f32, 0.0f32, 0.0f64);
+    // Smooth start and stop.
+    let ease = |s: f32| {
         let s = s.clamp(0.0, 1.0);
-        // Smooth start and stop.
-        let e = s * s * (3.0 - 2.0 * s);
-        Transform {
-            translation: hand_at.translation + Vec3::Y * 0.3 * e,
-            rotation: Quat::from_rotation_y(std::f32::consts::FRAC_PI_2 * e) * hand_at.rotation,
-            ..hand_at
-        }
+        s * s * (3.0 - 2.0 * s)
+    };
+    // The turn starts once the object is lifted clear of what it stands in (TURN_AFTER).
+    let path = |s: f32| Transform {
+        translation: hand_at.translation + Vec3::Y * 0.3 * ease(s),
+        rotation: Quat::from_rotation_y(
+            std::f32::consts::FRAC_PI_2 * ease((s - TURN_AFTER) / (1.0 - TURN_AFTER)),
+        ) * hand_at.rotation,
+        ..hand_at
     };
     let mut carry = |app: &mut App, from: f32, to: f32, frames: u32| {
         for k in 1..=frames {
@@ -157,12 +197,18 @@ fn pick_and_place(mut app: App, hand_at: Transform, body: Entity, grasp: Grasp) 
             let stats = app.world().get::<HandStats>(hand).unwrap();
             penetration = penetration.max(stats.tissue.max_penetration_after);
             let at = centre(app, body);
+            let carried = at.y > picked_at.y + CLEAR;
             let now = in_hand(app, hand, at);
-            drift = drift.max(now.distance(start));
-            let on = on_digits(app, hand, at);
-            for &d in &digits {
-                let s = on[d.index()].distance(start_on[d.index()]);
-                slip = slip.max(s);
+            if carried {
+                drift = drift.max(now.distance(start));
+            }
+            let point = gripped_now(app);
+            for (&bone, start) in bones.iter().zip(&start_on) {
+                let s = on_bone(app, hand, bone, point).distance(*start);
+                slip_on_the_way = slip_on_the_way.max(s);
+                if carried {
+                    slip = slip.max(s);
+                }
             }
         }
     };
@@ -182,6 +228,7 @@ fn pick_and_place(mut app: App, hand_at: Transform, body: Entity, grasp: Grasp) 
     Placed {
         held_after,
         slip,
+        slip_on_the_way,
         drift,
         penetration,
         rest: centre(&app, body),
@@ -195,9 +242,10 @@ impl Placed {
     /// with its centre at `rest_height` (m) to 2 mm.
     fn check(&self, what: &str, rest_height: f32) {
         println!(
-            "{what}: held after {:?} ms; carried: slip on the digits {:.2} mm, drift in the hand {:.2} mm, penetration {:.4} mm; after release at {:?} mm, {:.2} mm/s",
+            "{what}: held after {:?} ms; carried: slip on the digits {:.2} mm ({:.2} mm with the lift off and set-down), drift in the hand {:.2} mm, penetration {:.4} mm; after release at {:?} mm, {:.2} mm/s",
             self.held_after.map(|f| f * 10),
             self.slip * 1e3,
+            self.slip_on_the_way * 1e3,
             self.drift * 1e3,
             self.penetration * 1e3,
             self.rest * 1e3,
@@ -262,4 +310,119 @@ fn a_30_mm_cylinder_standing_on_the_table_is_picked_up_in_a_wrap_carried_and_set
         .with_rotation(turn);
     let placed = pick_and_place(app, hand_at, cylinder, Grasp::new(cylinder).with_force(3.0));
     placed.check("30 mm × 100 mm, 50 g cylinder, standing", 0.5 * height);
+}
+
+/// Where a hand must stand for a pinch of `kind` to close on a box of `size` (m, its
+/// thickness, length and width: the axes of `GraspControl::placement`) resting on the table
+/// at `centre` (m, world): the grasp's placement of the object (in the hand's frame) made to
+/// coincide with the box, the pinch axis horizontal, standing on its width if `standing`, and
+/// of the box's turns the one that keeps the wrist highest over the table. Returns the hand's
+/// transform and the box's.
+fn pinch_from_above(
+    kind: GraspKind,
+    size: Vec3,
+    centre: Vec3,
+    standing: bool,
+) -> (Transform, Transform) {
+    use bevy_hand::simulation::GraspControl;
+    let placed = GraspControl::new(&HandModel::generic(), kind, 0, [1.0; 5], size.as_dvec3())
+        .expect("the pinch is planned")
+        .placement()
+        .expect("a pinch has a placement");
+    let (p_rot, p_at) = (placed.rotation.as_quat(), placed.translation.as_vec3());
+    let axes = [Vec3::X, Vec3::Y, Vec3::Z, -Vec3::X, -Vec3::Y, -Vec3::Z];
+    let mut best: Option<(Transform, Transform)> = None;
+    for x in axes {
+        for y in axes {
+            // The pinch axis horizontal, the box's turns only those that keep it on the table.
+            if x.y != 0.0 || x.dot(y) != 0.0 || (standing && y.y == 0.0) {
+                continue;
+            }
+            let turn = Quat::from_mat3(&Mat3::from_cols(x, y, x.cross(y)));
+            // The hand H with H · placement = the box.
+            let rotation = turn * p_rot.inverse();
+            let hand =
+                Transform::from_translation(centre - rotation * p_at).with_rotation(rotation);
+            if best.is_none_or(|(b, _)| hand.translation.y > b.translation.y + 1e-4) {
+                best = Some((
+                    hand,
+                    Transform::from_translation(centre).with_rotation(turn),
+                ));
+            }
+        }
+    }
+    best.expect("a turn")
+}
+
+#[test]
+fn a_20_mm_cube_is_picked_up_in_a_tip_pinch_carried_and_set_down() {
+    let mut app = scene();
+    let side = 0.02;
+    let cube = app
+        .world_mut()
+        .spawn((
+            RigidBody::Dynamic,
+            Collider::cuboid(side, side, side),
+            Mass(0.02),
+            Friction::new(0.8),
+            Transform::from_xyz(0.0, 0.5 * side, 0.0),
+        ))
+        .id();
+    let (hand_at, _) = pinch_from_above(
+        GraspKind::TipPinch,
+        Vec3::splat(side),
+        Vec3::new(0.0, 0.5 * side, 0.0),
+        false,
+    );
+    let placed = pick_and_place(app, hand_at, cube, Grasp::new(cube).with_force(3.0));
+    placed.check("20 mm, 20 g cube", 0.5 * side);
+}
+
+#[test]
+fn a_card_standing_in_a_slot_is_picked_up_in_a_lateral_pinch_carried_and_set_down() {
+    let mut app = scene();
+    // 2 mm thick, 80 mm long (standing), 50 mm wide.
+    let size = Vec3::new(0.002, 0.08, 0.05);
+    let (hand_at, card_at) = pinch_from_above(
+        GraspKind::LateralPinch,
+        size,
+        Vec3::new(0.0, 0.5 * size.y, 0.0),
+        true,
+    );
+    let card = app
+        .world_mut()
+        .spawn((
+            RigidBody::Dynamic,
+            Collider::cuboid(size.x, size.y, size.z),
+            Mass(0.005),
+            Friction::new(0.8),
+            card_at,
+        ))
+        .id();
+    // A card stand: a slot 0.1 mm clear of each face, its walls leaning out 20° so that a
+    // card set down a little off slides back in.
+    let across = card_at.rotation * Vec3::X;
+    let frame = Quat::from_mat3(&Mat3::from_cols(across, Vec3::Y, across.cross(Vec3::Y)));
+    let (lean, length, half_thick) = (20f32.to_radians(), 0.012, 0.005);
+    for side in [-1.0f32, 1.0] {
+        let up_face = Vec3::new(side * lean.sin(), lean.cos(), 0.0);
+        let outward = Vec3::new(side * lean.cos(), -lean.sin(), 0.0);
+        let centre =
+            Vec3::X * side * (0.5 * size.x + 1e-4) + up_face * 0.5 * length + outward * half_thick;
+        app.world_mut().spawn((
+            RigidBody::Static,
+            Collider::cuboid(2.0 * half_thick, length, 0.06),
+            Transform::from_translation(frame * centre)
+                .with_rotation(frame * Quat::from_rotation_z(-side * lean)),
+        ));
+    }
+    let placed = pick_and_place(
+        app,
+        hand_at,
+        card,
+        Grasp::new(card)
+            .with_kind(GraspKind::LateralPinch)
+            .with_force(3.0),
+    );
+    placed.check("2 × 80 × 50 mm, 5 g card", 0.5 * size.y);
 }

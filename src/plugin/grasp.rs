@@ -215,7 +215,13 @@ pub(crate) fn run_grasps(
             stale => {
                 let size = object.shape.0.compute_local_aabb().extents().as_dvec3();
                 let kind = grasp.kind.unwrap_or_else(|| GraspKind::auto(size));
-                match GraspControl::new(&rig.sim.model, kind, index, [grasp.force; Digit::COUNT]) {
+                match GraspControl::new(
+                    &rig.sim.model,
+                    kind,
+                    index,
+                    [grasp.force; Digit::COUNT],
+                    size,
+                ) {
                     Ok(control) => match stale {
                         Some(mut d) => {
                             d.control = control;

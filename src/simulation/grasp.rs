@@ -23,11 +23,12 @@ use glam::DVec3;
 
 use crate::anatomy::{Digit, DofKind, HandModel, TendonKind};
 use crate::skeleton::{
-    AngleTable, BoneId, ForceTable, PoseError, PoseLibrary, SolverOptions, TargetAngles,
+    AngleTable, BoneId, BonePose, ForceTable, PoseError, PoseLibrary, SolverOptions, TargetAngles,
     forces_for_targets,
 };
 
 use super::HandSimulation;
+use super::grasp_pinch::plan_pinch;
 
 /// How far the pre-shape is flexed: this share of the pose's flexion.
 pub const OPEN_SHARE: f64 = 0.25;
@@ -165,6 +166,20 @@ pub enum GraspError {
     /// The type's pose is not in the library.
     #[error("grasp: {0}")]
     Pose(#[from] PoseError),
+    /// An object's size is negative or not finite.
+    #[error("grasp: size = {value:?} m must be finite and ≥ 0")]
+    Size {
+        /// The value (m).
+        value: [f64; 3],
+    },
+    /// A pinch's thumb and index cannot face each other across the object.
+    #[error("grasp: {kind:?}: the thumb and index cannot face across {thickness} m")]
+    Pinch {
+        /// The type.
+        kind: GraspKind,
+        /// The object's thickness: its smallest extent (m).
+        thickness: f64,
+    },
 }
 
 /// One grasp under way on the object of index `object` in the hand's tissue.
@@ -195,18 +210,33 @@ pub struct GraspControl {
     /// The tendon forces that stand the hand in the pre-shape and in the pose (N).
     open_forces: ForceTable,
     pose_forces: ForceTable,
+    /// A pinch's forces pressing [`PINCH_GRIP`](super::PINCH_GRIP) on each contact (N):
+    /// past the pose its digits follow these, not a flexor press.
+    press_forces: Option<ForceTable>,
+    /// A pinch's placement of the object ([`GraspControl::placement`]).
+    placement: Option<BonePose>,
 }
 
 impl GraspControl {
-    /// A grasp of `kind` by a hand of `model` on object `object`, each pressing digit aiming
-    /// at `force` (N, by [`Digit::index`]; the others' are ignored).
+    /// A grasp of `kind` by a hand of `model` on object `object`, whose box is `size` (m, its
+    /// full extents along its own axes), each pressing digit aiming at `force` (N, by
+    /// [`Digit::index`]; the others' are ignored). A power grasp takes its pose from the
+    /// library; a tip or lateral pinch is planned for the object's thickness, its smallest
+    /// extent (`grasp_pinch`: the thumb and index facing across it, pressing towards each
+    /// other), and fails with [`GraspError::Pinch`] if they cannot face across it.
     pub fn new(
         model: &HandModel,
         kind: GraspKind,
         object: usize,
         force: [f64; Digit::COUNT],
+        size: DVec3,
     ) -> Result<Self, GraspError> {
-        let pose = PoseLibrary::builtin().targets(kind.pose_name())?;
+        if !(size.is_finite() && size.min_element() >= 0.0) {
+            return Err(GraspError::Size {
+                value: size.to_array(),
+            });
+        }
+        let library = PoseLibrary::builtin().targets(kind.pose_name())?;
         let mut target = [0.0; Digit::COUNT];
         for &digit in kind.digits() {
             let value = force[digit.index()];
@@ -215,14 +245,29 @@ impl GraspControl {
             }
             target[digit.index()] = value;
         }
-        let mut open = pose;
-        for &digit in kind.digits() {
-            for dof in FLEXIONS {
-                if let Some(a) = pose.get(digit, dof) {
-                    open.set(digit, dof, Some(OPEN_SHARE * a));
+        let pinch = match kind {
+            GraspKind::TipPinch | GraspKind::LateralPinch => Some(
+                plan_pinch(model, kind, size, &library).ok_or(GraspError::Pinch {
+                    kind,
+                    thickness: size.min_element(),
+                })?,
+            ),
+            _ => None,
+        };
+        let (pose, open) = match &pinch {
+            Some(plan) => (plan.pose, plan.open),
+            None => {
+                let mut open = library;
+                for &digit in kind.digits() {
+                    for dof in FLEXIONS {
+                        if let Some(a) = library.get(digit, dof) {
+                            open.set(digit, dof, Some(OPEN_SHARE * a));
+                        }
+                    }
                 }
+                (library, open)
             }
-        }
+        };
         let stand = |targets: &TargetAngles| {
             forces_for_targets(
                 model,
@@ -246,7 +291,19 @@ impl GraspControl {
             open,
             open_forces: stand(&open),
             pose_forces: stand(&pose),
+            press_forces: pinch.as_ref().map(|p| p.press),
+            placement: pinch.map(|p| p.placement.for_side(model.side)),
         })
+    }
+
+    /// Where a pinch holds its object, in the hand's frame (m): the box's centre and its axes,
+    /// X along the pinch from the index's contact towards the thumb's (a box whose X extent
+    /// is its thickness has a face on each contact), Y away from the web of the thumb (its
+    /// length: a card is held by its edge, [`PINCH_BITE`](super::PINCH_BITE) deep), Z its
+    /// width. Put the object there, or the hand so that the object is there, for the pinch to
+    /// close on it. `None` for the other types, which close round what lies in the palm.
+    pub fn placement(&self) -> Option<BonePose> {
+        self.placement
     }
 
     /// The tendon forces (N) for the closures now: each pressing digit's blend of the
@@ -262,7 +319,18 @@ impl GraspControl {
             {
                 *out = (open + c.min(1.0) * (pose - open)).max(0.0);
             }
-            let press = PRESS_FORCE * (c - 1.0).max(0.0);
+            let past = (c - 1.0).max(0.0);
+            if let Some(press) = &self.press_forces {
+                // Along the opposition's grip: the two contacts pushed towards each other.
+                for (out, (pose, press)) in f[i]
+                    .iter_mut()
+                    .zip(self.pose_forces[i].iter().zip(&press[i]))
+                {
+                    *out = (*out + past * (press - pose)).max(0.0);
+                }
+                continue;
+            }
+            let press = PRESS_FORCE * past;
             let flexors: &[TendonKind] = if digit == Digit::Thumb {
                 &[TendonKind::Fpl]
             } else {

@@ -33,6 +33,7 @@ mod coupling;
 mod coupling_state;
 mod external;
 mod grasp;
+mod grasp_pinch;
 pub mod reaction;
 mod relaxation;
 mod rest;
@@ -43,6 +44,7 @@ pub use grasp::{
     CLOSURE_GAIN, FREE_CLOSING_RATE, GraspControl, GraspError, GraspKind, GraspPhase, HOLD_SHARE,
     LOST_TIME, MAX_CLOSURE, OPEN_SHARE, PRESS_FORCE,
 };
+pub use grasp_pinch::{PINCH_BITE, PINCH_GRIP, PINCH_OPENING, PINCH_SHIFT};
 pub use rest::{REST_BOX, REST_STEPS, STILL_ANGLE, WAKE_ANGLE};
 pub use timings::StageTimings;
 
