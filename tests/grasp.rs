@@ -7,6 +7,7 @@ use bevy_hand::anatomy::{Digit, HandModel};
 use bevy_hand::contact::ContactObject;
 use bevy_hand::simulation::{GraspControl, GraspError, GraspKind, GraspPhase, HandSimulation};
 use bevy_hand::skeleton::BonePose;
+use bevy_hand::skeleton::SolverOptions;
 use bevy_hand::tissue::{TissueConfig, TissueStepOptions};
 use glam::{DQuat, DVec3};
 use parry3d::shape::SharedShape;
@@ -40,6 +41,7 @@ fn grasp_ball(
         ball,
         [force; Digit::COUNT],
         DVec3::splat(2.0 * f64::from(radius)),
+        &SolverOptions::default(),
     )
     .unwrap();
     let options = TissueStepOptions::default();
@@ -122,7 +124,15 @@ fn a_negative_or_non_finite_force_is_an_error_naming_the_digit() {
     let model = HandModel::generic();
     let mut force = [1.0; Digit::COUNT];
     force[Digit::Index.index()] = -0.5;
-    let e = GraspControl::new(&model, GraspKind::TipPinch, 0, force, CUBE).unwrap_err();
+    let e = GraspControl::new(
+        &model,
+        GraspKind::TipPinch,
+        0,
+        force,
+        CUBE,
+        &SolverOptions::default(),
+    )
+    .unwrap_err();
     assert_eq!(
         e,
         GraspError::Force {
@@ -132,11 +142,31 @@ fn a_negative_or_non_finite_force_is_an_error_naming_the_digit() {
     );
     assert!(e.to_string().contains("Index"), "{e}");
     force[Digit::Index.index()] = f64::NAN;
-    assert!(GraspControl::new(&model, GraspKind::TipPinch, 0, force, CUBE).is_err());
+    assert!(
+        GraspControl::new(
+            &model,
+            GraspKind::TipPinch,
+            0,
+            force,
+            CUBE,
+            &SolverOptions::default()
+        )
+        .is_err()
+    );
     // A digit that does not press in a tip pinch may have any force: it is not used.
     force[Digit::Index.index()] = 1.0;
     force[Digit::Little.index()] = f64::NAN;
-    assert!(GraspControl::new(&model, GraspKind::TipPinch, 0, force, CUBE).is_ok());
+    assert!(
+        GraspControl::new(
+            &model,
+            GraspKind::TipPinch,
+            0,
+            force,
+            CUBE,
+            &SolverOptions::default()
+        )
+        .is_ok()
+    );
 }
 
 #[test]
@@ -167,7 +197,7 @@ fn the_automatic_choice_picks_each_pick_and_place_object_s_grasp_by_its_size() {
     let model = HandModel::generic();
     for kind in GraspKind::ALL {
         assert!(
-            GraspControl::new(&model, kind, 0, [1.0; 5], CUBE).is_ok(),
+            GraspControl::new(&model, kind, 0, [1.0; 5], CUBE, &SolverOptions::default()).is_ok(),
             "{kind:?}'s pose is in the library"
         );
     }
@@ -194,6 +224,7 @@ fn a_held_grasp_outlasts_a_step_without_contact_and_is_lost_when_the_object_is_g
         ball,
         [1.0; Digit::COUNT],
         DVec3::splat(0.06),
+        &SolverOptions::default(),
     )
     .unwrap();
     let options = TissueStepOptions::default();
@@ -258,6 +289,7 @@ fn a_pinch_is_planned_for_the_object_s_thickness_or_refused() {
                 0,
                 [1.0; 5],
                 DVec3::new(thickness, thickness.max(0.05), thickness.max(0.08)),
+                &SolverOptions::default(),
             )
             .map(|c| c.placement().expect("a pinch has a placement"))
         };
@@ -276,7 +308,15 @@ fn a_pinch_is_planned_for_the_object_s_thickness_or_refused() {
             other => panic!("{kind:?} across 200 mm: {other:?}"),
         }
     }
-    let power = GraspControl::new(&model, GraspKind::PowerSphere, 0, [1.0; 5], CUBE).unwrap();
+    let power = GraspControl::new(
+        &model,
+        GraspKind::PowerSphere,
+        0,
+        [1.0; 5],
+        CUBE,
+        &SolverOptions::default(),
+    )
+    .unwrap();
     assert!(power.placement().is_none());
     let bad = GraspControl::new(
         &model,
@@ -284,6 +324,55 @@ fn a_pinch_is_planned_for_the_object_s_thickness_or_refused() {
         0,
         [1.0; 5],
         DVec3::new(f64::NAN, 0.0, 0.0),
+        &SolverOptions::default(),
     );
     assert!(matches!(bad, Err(GraspError::Size { .. })), "{bad:?}");
+}
+
+/// A hook's placement is where its fingers close on a bar: a fixed 20 mm bar put there is
+/// held by all four fingers, each pushing 1.5–4 N for a 3 N target, within 1.5 s; the thumb,
+/// which a hook leaves out, pushes nothing.
+#[test]
+fn a_hook_closes_on_a_bar_at_its_placement_with_all_four_fingers() {
+    let model = HandModel::generic();
+    let size = DVec3::new(0.02, 0.16, 0.02);
+    let solver = SolverOptions::default();
+    let placed = GraspControl::new(&model, GraspKind::Hook, 0, [3.0; 5], size, &solver)
+        .unwrap()
+        .placement()
+        .expect("a hook has a placement");
+    let mut sim = HandSimulation::new(model.clone(), Some(&TissueConfig::default()));
+    let bar = sim
+        .tissue
+        .as_mut()
+        .unwrap()
+        .add_object(ContactObject::new(SharedShape::cylinder(0.08, 0.01), placed).unwrap());
+    let mut control =
+        GraspControl::new(&model, GraspKind::Hook, bar, [3.0; 5], size, &solver).unwrap();
+    let options = TissueStepOptions::default();
+    let mut held_at = None;
+    for step in 1..=200 {
+        match control.hold_targets() {
+            Some(hold) => sim.set_targets(Some(*hold)).unwrap(),
+            None => sim.drive.retarget(&control.forces(), 0.0).unwrap(),
+        }
+        sim.step(0.01, &options);
+        control.update(&sim, 0.01);
+        if held_at.is_none() && control.phase == GraspPhase::Holding {
+            held_at = Some(step);
+        }
+    }
+    println!(
+        "hook on a 20 mm bar at {:.1?} mm: holding from {:?} ms, pushes {:.2?} N",
+        placed.translation * 1e3,
+        held_at.map(|s| s * 10),
+        control.force
+    );
+    assert!(held_at.is_some_and(|s| s <= 150), "held at {held_at:?}");
+    assert_eq!(control.phase, GraspPhase::Holding);
+    assert_eq!(control.force[Digit::Thumb.index()], 0.0);
+    for finger in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little] {
+        let f = control.force[finger.index()];
+        assert!((1.5..=4.0).contains(&f), "{finger:?}: {f} N");
+    }
 }

@@ -14,6 +14,7 @@ use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use bevy_hand::prelude::*;
 use bevy_hand::skeleton::BoneId;
+use bevy_hand::skeleton::SolverOptions;
 
 #[path = "common/body_now.rs"]
 mod body_now;
@@ -312,30 +313,35 @@ fn a_30_mm_cylinder_standing_on_the_table_is_picked_up_in_a_wrap_carried_and_set
     placed.check("30 mm × 100 mm, 50 g cylinder, standing", 0.5 * height);
 }
 
-/// Where a hand must stand for a pinch of `kind` to close on a box of `size` (m, its
-/// thickness, length and width: the axes of `GraspControl::placement`) resting on the table
-/// at `centre` (m, world): the grasp's placement of the object (in the hand's frame) made to
-/// coincide with the box, the pinch axis horizontal, standing on its width if `standing`, and
-/// of the box's turns the one that keeps the wrist highest over the table. Returns the hand's
-/// transform and the box's.
-fn pinch_from_above(
-    kind: GraspKind,
-    size: Vec3,
-    centre: Vec3,
-    standing: bool,
-) -> (Transform, Transform) {
+/// Where a hand must stand for a grasp of `kind` to close on a box of `size` (m, along the
+/// axes of `GraspControl::placement`: a pinch's thickness, length and width) resting at
+/// `centre` (m, world): the grasp's placement of the object (in the hand's frame) made to
+/// coincide with the box. A pinch's axis is horizontal, and the box stands on its width if
+/// `standing`; a hook's bar lies level. Of the box's turns, the one that keeps the wrist
+/// highest. Returns the hand's transform and the box's.
+fn from_above(kind: GraspKind, size: Vec3, centre: Vec3, standing: bool) -> (Transform, Transform) {
     use bevy_hand::simulation::GraspControl;
-    let placed = GraspControl::new(&HandModel::generic(), kind, 0, [1.0; 5], size.as_dvec3())
-        .expect("the pinch is planned")
-        .placement()
-        .expect("a pinch has a placement");
+    let placed = GraspControl::new(
+        &HandModel::generic(),
+        kind,
+        0,
+        [1.0; 5],
+        size.as_dvec3(),
+        &SolverOptions::default(),
+    )
+    .expect("the grasp is planned")
+    .placement()
+    .expect("the grasp has a placement");
     let (p_rot, p_at) = (placed.rotation.as_quat(), placed.translation.as_vec3());
     let axes = [Vec3::X, Vec3::Y, Vec3::Z, -Vec3::X, -Vec3::Y, -Vec3::Z];
     let mut best: Option<(Transform, Transform)> = None;
     for x in axes {
         for y in axes {
-            // The pinch axis horizontal, the box's turns only those that keep it on the table.
-            if x.y != 0.0 || x.dot(y) != 0.0 || (standing && y.y == 0.0) {
+            let level = match kind {
+                GraspKind::Hook => y.y == 0.0,
+                _ => x.y == 0.0 && (!standing || y.y != 0.0),
+            };
+            if !level || x.dot(y) != 0.0 {
                 continue;
             }
             let turn = Quat::from_mat3(&Mat3::from_cols(x, y, x.cross(y)));
@@ -368,7 +374,7 @@ fn a_20_mm_cube_is_picked_up_in_a_tip_pinch_carried_and_set_down() {
             Transform::from_xyz(0.0, 0.5 * side, 0.0),
         ))
         .id();
-    let (hand_at, _) = pinch_from_above(
+    let (hand_at, _) = from_above(
         GraspKind::TipPinch,
         Vec3::splat(side),
         Vec3::new(0.0, 0.5 * side, 0.0),
@@ -383,7 +389,7 @@ fn a_card_standing_in_a_slot_is_picked_up_in_a_lateral_pinch_carried_and_set_dow
     let mut app = scene();
     // 2 mm thick, 80 mm long (standing), 50 mm wide.
     let size = Vec3::new(0.002, 0.08, 0.05);
-    let (hand_at, card_at) = pinch_from_above(
+    let (hand_at, card_at) = from_above(
         GraspKind::LateralPinch,
         size,
         Vec3::new(0.0, 0.5 * size.y, 0.0),

@@ -221,6 +221,7 @@ pub(crate) fn run_grasps(
                     index,
                     [grasp.force; Digit::COUNT],
                     size,
+                    &rig.sim.digit_solver(),
                 ) {
                     Ok(control) => match stale {
                         Some(mut d) => {

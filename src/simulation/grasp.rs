@@ -28,7 +28,7 @@ use crate::skeleton::{
 };
 
 use super::HandSimulation;
-use super::grasp_pinch::plan_pinch;
+use super::grasp_plan::{hook_placement, plan_pinch};
 
 /// How far the pre-shape is flexed: this share of the pose's flexion.
 pub const OPEN_SHARE: f64 = 0.25;
@@ -222,14 +222,18 @@ impl GraspControl {
     /// full extents along its own axes), each pressing digit aiming at `force` (N, by
     /// [`Digit::index`]; the others' are ignored). A power grasp takes its pose from the
     /// library; a tip or lateral pinch is planned for the object's thickness, its smallest
-    /// extent (`grasp_pinch`: the thumb and index facing across it, pressing towards each
-    /// other), and fails with [`GraspError::Pinch`] if they cannot face across it.
+    /// extent (`grasp_plan`: the thumb and index facing across it, pressing towards each
+    /// other), and fails with [`GraspError::Pinch`] if they cannot face across it. The
+    /// inverse finds the forces under `solver`'s gravity ([`HandSimulation::digit_solver`]
+    /// for a hand as it stands): a hand hanging over its object closes on it as it would lying
+    /// flat.
     pub fn new(
         model: &HandModel,
         kind: GraspKind,
         object: usize,
         force: [f64; Digit::COUNT],
         size: DVec3,
+        solver: &SolverOptions,
     ) -> Result<Self, GraspError> {
         if !(size.is_finite() && size.min_element() >= 0.0) {
             return Err(GraspError::Size {
@@ -247,7 +251,7 @@ impl GraspControl {
         }
         let pinch = match kind {
             GraspKind::TipPinch | GraspKind::LateralPinch => Some(
-                plan_pinch(model, kind, size, &library).ok_or(GraspError::Pinch {
+                plan_pinch(model, kind, size, &library, solver).ok_or(GraspError::Pinch {
                     kind,
                     thickness: size.min_element(),
                 })?,
@@ -269,14 +273,7 @@ impl GraspControl {
             }
         };
         let stand = |targets: &TargetAngles| {
-            forces_for_targets(
-                model,
-                targets,
-                &[],
-                &AngleTable::default(),
-                &SolverOptions::default(),
-            )
-            .forces
+            forces_for_targets(model, targets, &[], &AngleTable::default(), solver).forces
         };
         Ok(Self {
             kind,
@@ -292,16 +289,24 @@ impl GraspControl {
             open_forces: stand(&open),
             pose_forces: stand(&pose),
             press_forces: pinch.as_ref().map(|p| p.press),
-            placement: pinch.map(|p| p.placement.for_side(model.side)),
+            placement: match pinch {
+                Some(plan) => Some(plan.placement),
+                None if kind == GraspKind::Hook => hook_placement(model, &library, size),
+                None => None,
+            }
+            .map(|p| p.for_side(model.side)),
         })
     }
 
-    /// Where a pinch holds its object, in the hand's frame (m): the box's centre and its axes,
-    /// X along the pinch from the index's contact towards the thumb's (a box whose X extent
-    /// is its thickness has a face on each contact), Y away from the web of the thumb (its
-    /// length: a card is held by its edge, [`PINCH_BITE`](super::PINCH_BITE) deep), Z its
-    /// width. Put the object there, or the hand so that the object is there, for the pinch to
-    /// close on it. `None` for the other types, which close round what lies in the palm.
+    /// Where a pinch or a hook holds its object, in the hand's frame (m): the box's centre
+    /// and its axes. A pinch's X runs along the pinch from the index's contact towards the
+    /// thumb's (a box whose X extent is its thickness has a face on each contact), its Y away
+    /// from the web of the thumb (the box's length: a card is held by its edge,
+    /// [`PINCH_BITE`](super::PINCH_BITE) deep), its Z the width. A hook's bar lies in the
+    /// crook of the curled fingers, touching the palmar tissue of their middle and distal
+    /// phalanges, its length (Y) from the index to the little finger, X along the fingers. Put
+    /// the object there, or the hand so that the object is there, for the grasp to close on
+    /// it. `None` for the other types, which close round what lies in the palm.
     pub fn placement(&self) -> Option<BonePose> {
         self.placement
     }

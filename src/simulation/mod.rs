@@ -33,7 +33,7 @@ mod coupling;
 mod coupling_state;
 mod external;
 mod grasp;
-mod grasp_pinch;
+mod grasp_plan;
 pub mod reaction;
 mod relaxation;
 mod rest;
@@ -44,7 +44,7 @@ pub use grasp::{
     CLOSURE_GAIN, FREE_CLOSING_RATE, GraspControl, GraspError, GraspKind, GraspPhase, HOLD_SHARE,
     LOST_TIME, MAX_CLOSURE, OPEN_SHARE, PRESS_FORCE,
 };
-pub use grasp_pinch::{PINCH_BITE, PINCH_GRIP, PINCH_OPENING, PINCH_SHIFT};
+pub use grasp_plan::{PINCH_BITE, PINCH_GRIP, PINCH_OPENING, PINCH_SHIFT};
 pub use rest::{REST_BOX, REST_STEPS, STILL_ANGLE, WAKE_ANGLE};
 pub use timings::StageTimings;
 
@@ -276,7 +276,7 @@ impl HandSimulation {
 
     /// The solver settings for the digits: gravity turned from the forearm frame into the
     /// hand frame by the last wrist angles.
-    fn digit_solver(&self) -> SolverOptions {
+    pub fn digit_solver(&self) -> SolverOptions {
         SolverOptions {
             gravity: self
                 .solver

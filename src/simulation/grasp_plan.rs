@@ -1,5 +1,6 @@
-//! The pinches' plan: a tip or lateral pinch is posed for the object's thickness by the
-//! opposition search ([`opposition_at`]) rather than taken from the pose library, and presses
+//! Where a grasp puts its object, and the pinches' plan. A hook holds a bar in the pocket
+//! its curled fingers make ([`hook_placement`]). A tip or lateral pinch is posed for the
+//! object's thickness by the opposition search ([`opposition_at`]) rather than taken from the pose library, and presses
 //! through the forces that make the two contacts push each other ([`Opposition::grip_forces`]).
 //!
 //! A library pose is one hand's pinch of one thickness, and a flexor press drives the pads
@@ -15,7 +16,8 @@ use glam::{DMat3, DQuat, DVec3};
 use crate::anatomy::{Digit, HandModel};
 use crate::skeleton::{
     AngleTable, BonePose, ForceTable, Opposition, OppositionGoal, OppositionSite, PINCH_ROLL,
-    SolverOptions, TargetAngles, digit_angles, digit_kinematics, opposition_at,
+    PULP_CENTRE, PULP_HALF_HEIGHT, SolverOptions, TargetAngles, digit_angles, digit_kinematics,
+    opposition_at,
 };
 
 use super::grasp::GraspKind;
@@ -55,13 +57,14 @@ pub(crate) struct PinchPlan {
 
 /// The plan of `kind` (a tip or lateral pinch; `None` for any other type) of a box of
 /// `size` (m, its full extents; the smallest is its thickness) by a hand of `model`, staying
-/// near `library` (the type's library pose, rad). `None` too when the thumb and index cannot face across that thickness: the
+/// near `library` (the type's library pose, rad), its forces found under `solver`. `None` too when the thumb and index cannot face across that thickness: the
 /// contacts miss its faces by more than 0.5 mm or lean more than 10° from facing.
 pub(crate) fn plan_pinch(
     model: &HandModel,
     kind: GraspKind,
     size: DVec3,
     library: &TargetAngles,
+    solver: &SolverOptions,
 ) -> Option<PinchPlan> {
     let thickness = size.min_element();
     let length = size.max_element();
@@ -101,10 +104,7 @@ pub(crate) fn plan_pinch(
         }
         t
     };
-    let press = found
-        .grip_forces(model, PINCH_GRIP, &SolverOptions::default())
-        .ok()?
-        .forces;
+    let press = found.grip_forces(model, PINCH_GRIP, solver).ok()?.forces;
     let placement = place(model, &found, length);
     Some(PinchPlan {
         pose: with(&found.angles),
@@ -134,4 +134,97 @@ fn place(model: &HandModel, pinch: &Opposition, length: f64) -> BonePose {
         rotation: DQuat::from_mat3(&DMat3::from_cols(x, y, x.cross(y))),
         translation: mid + y * (0.5 * length - PINCH_BITE).max(PINCH_SHIFT),
     }
+}
+
+/// Where a hook of `pose` (rad) holds a bar of box `size` (m; its thickness the smallest
+/// extent, its length the largest) in the right-hand frame: through the pockets of the curled
+/// fingers ([`pocket`]), its length along the line from the index's pocket to the little finger's, its
+/// centre their mean. X along the fingers, Y the bar's length, as the pinches' placements have
+/// it. `None` for a model with no finger of three phalanges.
+pub(crate) fn hook_placement(
+    model: &HandModel,
+    pose: &TargetAngles,
+    size: DVec3,
+) -> Option<BonePose> {
+    let radius = 0.5 * size.min_element();
+    let pockets: Vec<(DVec3, DVec3)> = [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little]
+        .into_iter()
+        .filter_map(|digit| pocket(model, digit, pose, radius))
+        .collect();
+    let (first, last) = (pockets.first()?, pockets.last()?);
+    let centre = pockets.iter().map(|p| p.0).sum::<DVec3>() / pockets.len() as f64;
+    let along = pockets.iter().map(|p| p.1).sum::<DVec3>().normalize();
+    let y = if pockets.len() > 1 {
+        (last.0 - first.0).normalize()
+    } else {
+        along.any_orthonormal_vector()
+    };
+    let x = (along - y * y.dot(along)).try_normalize()?;
+    Some(BonePose {
+        rotation: DQuat::from_mat3(&DMat3::from_cols(x, y, x.cross(y))),
+        translation: centre,
+    })
+}
+
+/// The centre of a bar of `radius` (m) in `digit`'s hook pocket at `pose` (rad) and the
+/// proximal phalanx's direction; `None` for a digit without three phalanges. The bar lies in
+/// the crook of the middle and distal phalanges, touching both one's palmar tissue, unless
+/// that puts it into the proximal phalanx's: then it touches the proximal and middle ones.
+fn pocket(
+    model: &HandModel,
+    digit: Digit,
+    pose: &TargetAngles,
+    radius: f64,
+) -> Option<(DVec3, DVec3)> {
+    let d = model.digits.iter().find(|d| d.digit == digit)?;
+    if d.phalanges.len() < 3 {
+        return None;
+    }
+    let mut angles = AngleTable::default();
+    for dof in &d.dofs {
+        angles[digit.index()][dof.kind.index()] = pose.get(digit, dof.kind).unwrap_or(0.0);
+    }
+    let k = digit_kinematics(d, &digit_angles(d, &angles));
+    let bones = [k.bones[1], k.bones[2], k.bones[3]];
+    // How far from a phalanx's axis the bar's centre is when it touches its palmar tissue:
+    // the pulp's centre and half-height (radii), and the bar's radius.
+    let h = |s: usize| (PULP_CENTRE + PULP_HALF_HEIGHT) * d.phalanges[s].radius + radius;
+    let palmar = |s: usize| bones[s].rotation * DVec3::NEG_Y;
+    let crook = tangent(&bones[1], bones[2].translation, palmar(2), h(1), h(2))?;
+    let clear_of_proximal = (crook - bones[0].translation).dot(palmar(0)) >= h(0);
+    let centre = if clear_of_proximal {
+        crook
+    } else {
+        tangent(&bones[0], bones[1].translation, palmar(1), h(0), h(1))?
+    };
+    Some((centre, bones[0].rotation * DVec3::X))
+}
+
+/// The point at `h_first` (m) palmar of the phalanx `first` and `h_next` (m) along `next`'s
+/// palmar normal from `joint`, the joint between them (on both axes), in the plane of the
+/// two: the centre of a bar touching both phalanges' tissue.
+fn tangent(
+    first: &BonePose,
+    joint: DVec3,
+    next: DVec3,
+    h_first: f64,
+    h_next: f64,
+) -> Option<DVec3> {
+    let along = first.rotation * DVec3::X;
+    let down = first.rotation * DVec3::NEG_Y;
+    // c = joint + a·along + b·down, with (c − joint)·down = h_first and
+    // (c − joint)·next = h_next.
+    let (ad, bd, an, bn) = (
+        along.dot(down),
+        down.dot(down),
+        along.dot(next),
+        down.dot(next),
+    );
+    let det = ad * bn - bd * an;
+    if det.abs() < 1e-9 {
+        return None;
+    }
+    let a = (h_first * bn - bd * h_next) / det;
+    let b = (ad * h_next - an * h_first) / det;
+    Some(joint + along * a + down * b)
 }
