@@ -128,9 +128,10 @@ struct Placed {
     speed: f32,
 }
 
-/// Picks `body` (resting on the table) with `grasp` from a hand at `hand_at` (its transform,
-/// palm down), carries it 30 cm up while turning 90° about the vertical in 1 s, holds 0.5 s,
-/// sets it down in 1 s along the same path back, lets go and waits 1.5 s.
+/// Picks `body` (resting on the table) with `grasp` from a hand at `hand_at` (its transform),
+/// carries it 30 cm up in 2 s while turning 90° about the vertical (from [`TURN_AFTER`] of
+/// the way on), holds 0.5 s, sets it down along the same path back in 2 s, lets go and waits
+/// 1.5 s.
 fn pick_and_place(mut app: App, hand_at: Transform, body: Entity, grasp: Grasp) -> Placed {
     let hand = app
         .world_mut()
