@@ -27,8 +27,18 @@ use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use bevy_hand::prelude::*;
 
-#[path = "../tests/common/grasp_forces.rs"]
-mod grasp_forces;
+/// A light cup: the fingers half-curled (FDP 1.5, FDS 1, extensor 0.5 N) over 0.3 s, so that
+/// what is dropped stays in the palm.
+fn cup() -> TendonForces {
+    let mut f = TendonForces::default().with_transition(0.3);
+    for d in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little] {
+        f = f
+            .with(d, TendonKind::Ext, 0.5)
+            .with(d, TendonKind::Fdp, 1.5)
+            .with(d, TendonKind::Fds, 1.0);
+    }
+    f
+}
 
 const UPDATES: usize = 600;
 
@@ -135,7 +145,7 @@ fn run(scene: Scene) -> (Times, u64, usize) {
         .spawn((
             Hand::default(),
             HandTissue::default(),
-            grasp_forces::cup(),
+            cup(),
             Transform::from_rotation(Quat::from_rotation_x(std::f32::consts::PI)),
         ))
         .id();

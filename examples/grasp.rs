@@ -9,22 +9,22 @@
 //! cargo run --release --features viewer,avian --example grasp -- --drop soft --close-at 1 --screenshot soft.png --at 1.5
 //! # a 60 mm ball held on the palm while the power grasp closes, let go, the palm turned down:
 //! cargo run --release --features viewer,avian --example grasp -- --hold --screenshot held.png --at 4.5
-//! # a tip pinch of a cube, let go to avian after 1 s:
+//! # a tip pinch of a cube, let go to avian once it holds:
 //! cargo run --release --features viewer,avian --example grasp -- --pinch --screenshot pinch.png --at 3
-//! # a key pinch of the cube closed by position (joint targets), then gripped by force:
+//! # a lateral (key) pinch of the cube, the thumb's pad on the side of the index:
 //! cargo run --release --features viewer,avian --example grasp -- --key-pinch --screenshot key.png --at 3
 //! ```
 //!
 //! Keys: `B` ball (40 mm, 50 g), `C` cube (30 mm, 30 g), `Y` cylinder (30 × 60 mm, 40 g)
-//! dropped 10 cm above the palm, `S` a soft ball (40 mm, the tissue's material) laid on it; `G` close the
-//! hand (a power grasp), `O` back to the light cup it starts in, `P` a tip pinch of a 20 mm
-//! cube (held still while the pads close, then let go), `K` a key pinch of it (the thumb's pad
-//! on the side of the index, the pose reached by joint targets, then gripped by force), `T`
-//! turn the palm down and back up over 2 s, `X` clear. The pinches and `--hold` close by
-//! force and, as the cube or ball is let go, hold the digits at the angles reached
-//! (`JointTargets::holding`), as `tests/avian.rs` does: held by force alone, a grasp creeps.
-//! The tip pinch's contacts roll over the pulps (`skeleton::PINCH_ROLL`): the generic thumb's
-//! pad cannot face the index's at 20 mm, the index pulp's radial flank can.
+//! dropped 10 cm above the palm, `S` a soft ball (40 mm, the tissue's material) laid on it; `G`
+//! grasp what was dropped last (a `Grasp`, a power sphere round what lies in the palm; with
+//! nothing dropped, the light power grasp preset), `O` let go and back to the light cup it starts in,
+//! `P` a tip pinch of a 20 mm cube, `K` a lateral (key) pinch of it, `T` turn the palm down and
+//! back up over 2 s, `X` clear. For the pinches and `--hold` the object is held still where
+//! the grasp closes on it (the pinches' `GraspControl::placement`) and let go to avian once
+//! the grasp holds; the grasp then holds the digits where they stand. The tip pinch's contacts
+//! roll over the pulps (`skeleton::PINCH_ROLL`): the generic thumb's pad cannot face the
+//! index's at 20 mm, the index pulp's radial flank can.
 //! The panel's tendon sliders and presets work as in the `hand` viewer. Every avian collider
 //! is an object for the hand's tissue with no component of ours; the bones are kinematic
 //! capsules for avian (`bevy_hand::plugin::avian`). `--no-panel` hides the panel.
@@ -41,13 +41,40 @@ use bevy_hand::debug::HandDebugPlugin;
 use bevy_hand::plugin::avian::HandAvianSettings;
 use bevy_hand::prelude::*;
 
-#[path = "../tests/common/grasp_forces.rs"]
-mod grasp_forces;
+use bevy_hand::simulation::GraspControl;
+use bevy_hand::skeleton::{Preset, SolverOptions};
 use bevy_hand::ui::HandPanelPlugin;
-use grasp_forces::{
-    LATERAL_PINCH_CUBE, TIP_PINCH_CUBE, cup, lateral_pinch_close, lateral_pinch_grip,
-    lateral_pinch_targets, power_grasp, tip_pinch_close, tip_pinch_grip,
-};
+
+/// The light cup the hand starts in: the fingers half-curled (FDP 1.5, FDS 1, extensor
+/// 0.5 N) over 0.3 s, so that what is dropped stays in the palm.
+fn cup() -> TendonForces {
+    let mut f = TendonForces::default().with_transition(0.3);
+    for d in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little] {
+        f = f
+            .with(d, TendonKind::Ext, 0.5)
+            .with(d, TendonKind::Fdp, 1.5)
+            .with(d, TendonKind::Fds, 1.0);
+    }
+    f
+}
+
+/// Closes the hand on the object dropped last (a [`Grasp`]: a power sphere, for what lies in
+/// the palm), or, with nothing dropped, into the light power grasp preset.
+fn close_hand(
+    commands: &mut Commands,
+    hand: Entity,
+    forces: &mut TendonForces,
+    last: Option<Entity>,
+) {
+    match last {
+        Some(object) => {
+            commands
+                .entity(hand)
+                .insert(Grasp::new(object).with_force(1.5));
+        }
+        None => *forces = TendonForces::preset(Preset::Grasp).with_transition(0.4),
+    }
+}
 
 /// Command-line options.
 #[derive(Resource, Default)]
@@ -76,34 +103,14 @@ enum Kind {
     Soft,
 }
 
-/// A body held still where a grasp closes on it while the grasp's forces play, then let go to
-/// avian (`P`, `--pinch`, `--hold`).
+/// A body held still where a grasp closes on it, let go to avian once the grasp holds (`P`,
+/// `K`, `--pinch`, `--key-pinch`, `--hold`).
 #[derive(Resource)]
 struct Placed {
-    /// When it was placed (s, virtual time).
-    since: f32,
     body: Entity,
-    /// What the hand is driven by from each time (s after `since`), in order.
-    script: Vec<(f32, Drive)>,
-    next: usize,
-    /// When it is let go (s after `since`).
-    release_at: f32,
     released: bool,
     /// Turn the palm down this long after the release (s).
     turn_after: Option<f32>,
-}
-
-/// One entry of a placed body's script.
-#[derive(Clone)]
-enum Drive {
-    /// These tendon forces.
-    Forces(TendonForces),
-    /// These joint targets (the forces follow them), or none: the forces stay where the
-    /// targets left them.
-    Targets(Option<JointTargets>),
-    /// Hold these digits at the angles they have reached ([`JointTargets::holding`]): the
-    /// grasp held by position, as the tests hold theirs (held by force, it creeps).
-    Hold(&'static [Digit]),
 }
 
 /// The palm's turn in progress: when it began (s) and whether it goes down.
@@ -116,6 +123,10 @@ struct Turn {
 /// Marks what was dropped, so `X` can clear it.
 #[derive(Component)]
 struct Dropped;
+
+/// The dropped avian bodies (a soft ball is none); `G` grasps the one of the highest entity
+/// id, the newest unless ids were reused.
+type DroppedBodies<'w, 's> = Query<'w, 's, Entity, (With<Dropped>, With<RigidBody>)>;
 
 fn options() -> Options {
     let mut o = Options {
@@ -179,7 +190,10 @@ fn main() {
             HandDebugPlugin,
         ))
         .add_systems(Startup, setup)
-        .add_systems(Update, (keys, scripted, placed, turn, screenshot));
+        .add_systems(
+            Update,
+            (keys, scripted, placed, turn, screenshot, tell_grasps),
+        );
     if weightless {
         app.insert_resource(HandSettings {
             gravity: Vec3::ZERO,
@@ -239,7 +253,7 @@ fn drop(
     kind: Kind,
     hand: Entity,
 ) {
-    let at = Transform::from_xyz(0.05, 0.10, 0.0);
+    let at = Transform::from_xyz(0.08, 0.10, 0.0);
     if kind == Kind::Soft {
         // Laid on the palm, not dropped from 10 cm: it comes to rest on the heel of the hand
         // (on the bones and the tissue; `tests/soft_body.rs`).
@@ -282,11 +296,11 @@ fn keys(
     time: Res<Time>,
     mut commands: Commands,
     (mut meshes, mut materials): (ResMut<Assets<Mesh>>, ResMut<Assets<StandardMaterial>>),
-    mut hands: Query<(Entity, &mut TendonForces, &GlobalTransform), With<Hand>>,
-    dropped: Query<Entity, With<Dropped>>,
+    mut hands: Query<(Entity, &mut TendonForces, &GlobalTransform, Has<Grasp>), With<Hand>>,
+    (dropped, everything): (DroppedBodies, Query<Entity, With<Dropped>>),
     turning: Option<Res<Turn>>,
 ) {
-    let Ok((hand, _, hand_transform)) = hands.single() else {
+    let Ok((hand, mut forces, hand_transform, grasping)) = hands.single_mut() else {
         return;
     };
     let hand_transform = *hand_transform;
@@ -300,13 +314,16 @@ fn keys(
             drop(&mut commands, &mut meshes, &mut materials, kind, hand);
         }
     }
-    for (key, pinch) in [(KeyCode::KeyP, Pinch::Tip), (KeyCode::KeyK, Pinch::Key)] {
+    for (key, kind) in [
+        (KeyCode::KeyP, GraspKind::TipPinch),
+        (KeyCode::KeyK, GraspKind::LateralPinch),
+    ] {
         if input.just_pressed(key) {
             start_pinch(
                 &mut commands,
                 (&mut meshes, &mut materials),
-                (&hand_transform, pinch),
-                time.elapsed_secs(),
+                (hand, &hand_transform),
+                kind,
             );
         }
     }
@@ -317,29 +334,22 @@ fn keys(
             down,
         });
     }
-    if [KeyCode::KeyG, KeyCode::KeyO, KeyCode::KeyX]
-        .iter()
-        .any(|k| input.just_pressed(*k))
-    {
-        // The user takes over: a pinch's script and its targets stop.
-        commands.remove_resource::<Placed>();
-        for (hand, _, _) in hands.iter() {
-            commands.entity(hand).remove::<JointTargets>();
-        }
-    }
-    let mut hands = hands.iter_mut().map(|(_, f, _)| f);
     if input.just_pressed(KeyCode::KeyG) {
-        for mut f in hands.by_ref() {
-            *f = power_grasp();
-        }
+        close_hand(&mut commands, hand, &mut forces, dropped.iter().max());
     }
     if input.just_pressed(KeyCode::KeyO) {
-        for mut f in hands {
-            *f = cup();
+        // A grasp lets go to its open pre-shape; without one, back to the cup.
+        if grasping {
+            commands.entity(hand).remove::<Grasp>();
+        } else {
+            *forces = cup();
         }
+        commands.remove_resource::<Placed>();
     }
     if input.just_pressed(KeyCode::KeyX) {
-        for e in &dropped {
+        commands.entity(hand).remove::<Grasp>();
+        commands.remove_resource::<Placed>();
+        for e in &everything {
             commands.entity(e).despawn();
         }
     }
@@ -351,11 +361,11 @@ fn scripted(
     time: Res<Time>,
     mut done: Local<(bool, bool, bool, bool)>,
     mut commands: Commands,
-    mut meshes: ResMut<Assets<Mesh>>,
-    mut materials: ResMut<Assets<StandardMaterial>>,
+    (mut meshes, mut materials): (ResMut<Assets<Mesh>>, ResMut<Assets<StandardMaterial>>),
     mut hands: Query<(Entity, &mut TendonForces, &GlobalTransform), With<Hand>>,
+    dropped: DroppedBodies,
 ) {
-    let Ok((hand, _, hand_transform)) = hands.single() else {
+    let Ok((hand, mut forces, hand_transform)) = hands.single_mut() else {
         return;
     };
     let hand_transform = *hand_transform;
@@ -368,16 +378,15 @@ fn scripted(
     if (options.hold || options.pinch || options.key_pinch) && !done.2 && time.elapsed_secs() >= 0.5
     {
         let assets = (&mut *meshes, &mut *materials);
-        let now = time.elapsed_secs();
         if options.hold {
-            place_ball_to_hold(&mut commands, assets, &hand_transform, now);
+            place_ball_to_hold(&mut commands, assets, (hand, &hand_transform));
         } else {
-            let pinch = if options.key_pinch {
-                Pinch::Key
+            let kind = if options.key_pinch {
+                GraspKind::LateralPinch
             } else {
-                Pinch::Tip
+                GraspKind::TipPinch
             };
-            start_pinch(&mut commands, assets, (&hand_transform, pinch), now);
+            start_pinch(&mut commands, assets, (hand, &hand_transform), kind);
         }
         done.2 = true;
     }
@@ -390,89 +399,74 @@ fn scripted(
         });
         done.3 = true;
     }
-    let mut hands = hands.iter_mut().map(|(_, f, _)| f);
     if let (Some(at), false) = (options.close_at, done.1)
         && time.elapsed_secs() >= at
     {
-        for mut f in hands.by_ref() {
-            *f = power_grasp();
-        }
+        close_hand(&mut commands, hand, &mut forces, dropped.iter().max());
         done.1 = true;
     }
 }
 
-/// Which pinch of the cube.
-#[derive(Clone, Copy)]
-enum Pinch {
-    /// Thumb pad to index pad, closed by force.
-    Tip,
-    /// Thumb pad to the index's side, closed by position, gripped by force.
-    Key,
-}
+/// The side of the pinched cube (m).
+const CUBE: f32 = 0.02;
 
-/// Puts a kinematic 20 mm cube where the pinch closes (`tests/avian.rs`'s pinches): the pads
-/// close (0.6 s) and grip (0.4 s), then the cube is let go.
+/// Puts a kinematic 20 mm cube where a pinch of `kind` closes on it (its
+/// `GraspControl::placement` in the hand's frame) and asks `hand` for the pinch; [`placed`]
+/// lets the cube go once the pinch holds.
 fn start_pinch(
     commands: &mut Commands,
     (meshes, materials): (&mut Assets<Mesh>, &mut Assets<StandardMaterial>),
-    (hand, pinch): (&GlobalTransform, Pinch),
-    now: f32,
+    (hand, frame): (Entity, &GlobalTransform),
+    kind: GraspKind,
 ) {
-    let ((place, turn), script) = match pinch {
-        Pinch::Tip => (
-            TIP_PINCH_CUBE,
-            vec![
-                (0.0, Drive::Forces(tip_pinch_close())),
-                (0.6, Drive::Forces(tip_pinch_grip())),
-                (1.0, Drive::Hold(&[Digit::Thumb, Digit::Index])),
-            ],
-        ),
-        Pinch::Key => (
-            LATERAL_PINCH_CUBE,
-            vec![
-                (0.0, Drive::Forces(lateral_pinch_close())),
-                (0.0, Drive::Targets(Some(lateral_pinch_targets()))),
-                (0.6, Drive::Targets(None)),
-                (0.6, Drive::Forces(lateral_pinch_grip())),
-                (1.0, Drive::Hold(&[Digit::Thumb, Digit::Index])),
-            ],
-        ),
+    let size = bevy::math::DVec3::splat(f64::from(CUBE));
+    let Some(placement) = GraspControl::new(
+        &HandModel::generic(),
+        kind,
+        0,
+        [1.0; Digit::COUNT],
+        size,
+        &SolverOptions::default(),
+    )
+    .ok()
+    .and_then(|c| c.placement()) else {
+        warn!("{kind:?}: the generic hand cannot pinch a {CUBE} m cube");
+        return;
     };
-    let at = hand.compute_transform()
-        * Transform::from_translation(Vec3::from(place))
-            .with_rotation(Quat::from_scaled_axis(Vec3::from(turn)));
+    let at = frame.compute_transform()
+        * Transform::from_translation(placement.translation.as_vec3())
+            .with_rotation(placement.rotation.as_quat());
     let body = commands
         .spawn((
             Dropped,
             RigidBody::Kinematic,
-            Collider::cuboid(0.02, 0.02, 0.02),
+            Collider::cuboid(CUBE, CUBE, CUBE),
             Mass(0.01),
             Friction::new(0.8),
-            Mesh3d(meshes.add(Cuboid::new(0.02, 0.02, 0.02))),
+            Mesh3d(meshes.add(Cuboid::new(CUBE, CUBE, CUBE))),
             MeshMaterial3d(materials.add(Color::srgb(0.9, 0.6, 0.3))),
             at,
         ))
         .id();
+    commands
+        .entity(hand)
+        .insert(Grasp::new(body).with_kind(kind).with_force(2.0));
     commands.insert_resource(Placed {
-        since: now,
         body,
-        script,
-        next: 0,
-        release_at: 1.0,
         released: false,
         turn_after: None,
     });
 }
 
-/// `tests/avian.rs`'s palm-down hold: a 60 mm, 100 g ball held over the fingers' bases while
-/// the power grasp closes (1 s), let go, and 0.5 s later the palm turns down.
+/// The palm-down hold: a 60 mm, 100 g ball held in the palm (where `tests/grasp.rs` grasps
+/// its ball) while the power sphere closes on it, let go once it holds, and 0.5 s later the
+/// palm turns down.
 fn place_ball_to_hold(
     commands: &mut Commands,
     (meshes, materials): (&mut Assets<Mesh>, &mut Assets<StandardMaterial>),
-    hand: &GlobalTransform,
-    now: f32,
+    (hand, frame): (Entity, &GlobalTransform),
 ) {
-    let at = hand.transform_point(Vec3::new(0.09, -0.042, 0.0));
+    let at = frame.transform_point(Vec3::new(0.08, -0.055, 0.005));
     let body = commands
         .spawn((
             Dropped,
@@ -485,65 +479,60 @@ fn place_ball_to_hold(
             Transform::from_translation(at),
         ))
         .id();
+    commands
+        .entity(hand)
+        .insert(Grasp::new(body).with_force(1.5));
     commands.insert_resource(Placed {
-        since: now,
         body,
-        script: vec![
-            (0.0, Drive::Forces(power_grasp())),
-            (1.0, Drive::Hold(&Digit::ALL)),
-        ],
-        next: 0,
-        release_at: 1.0,
         released: false,
         turn_after: Some(0.5),
     });
 }
 
-/// Plays the placed body's script: the hand's forces at their times, then the release (and
-/// the palm's turn, if asked). Each step is taken once, by its flag, not in a time window a
-/// slow software-rendered frame can miss.
+/// Lets the placed body go to avian once the hand's grasp holds it (and turns the palm down
+/// after, if asked); a grasp that fails lets it go at once.
 fn placed(
     time: Res<Time>,
     placed: Option<ResMut<Placed>>,
     mut commands: Commands,
-    mut hands: Query<(Entity, &mut TendonForces, &JointAngles), With<Hand>>,
+    hands: Query<&GraspState, With<Hand>>,
 ) {
     let Some(mut placed) = placed else {
         return;
     };
-    let t = time.elapsed_secs() - placed.since;
-    while let Some((at, drive)) = placed.script.get(placed.next).cloned()
-        && t >= at
-    {
-        for (hand, mut f, angles) in &mut hands {
-            match &drive {
-                Drive::Hold(digits) => {
-                    commands
-                        .entity(hand)
-                        .insert(JointTargets::holding(angles, digits));
-                }
-                Drive::Forces(forces) => *f = forces.clone(),
-                Drive::Targets(Some(targets)) => {
-                    commands.entity(hand).insert(targets.clone());
-                }
-                Drive::Targets(None) => {
-                    commands.entity(hand).remove::<JointTargets>();
-                }
-            }
-        }
-        placed.next += 1;
+    let Some(state) = hands.iter().find(|s| s.object == placed.body) else {
+        return;
+    };
+    if placed.released || state.phase == GraspPhase::Closing {
+        return;
     }
-    if t >= placed.release_at && !placed.released {
-        if let Ok(mut e) = commands.get_entity(placed.body) {
-            e.insert(RigidBody::Dynamic);
-        }
-        if let Some(after) = placed.turn_after {
-            commands.insert_resource(Turn {
-                since: time.elapsed_secs() + after,
-                down: true,
-            });
-        }
-        placed.released = true;
+    if let Ok(mut e) = commands.get_entity(placed.body) {
+        e.insert(RigidBody::Dynamic);
+    }
+    if let Some(after) = placed.turn_after {
+        commands.insert_resource(Turn {
+            since: time.elapsed_secs() + after,
+            down: true,
+        });
+    }
+    placed.released = true;
+}
+
+/// Logs what the grasps say: held, failed (naming the digits that closed without touching)
+/// or released.
+fn tell_grasps(
+    mut held: MessageReader<GraspHeld>,
+    mut failed: MessageReader<GraspFailed>,
+    mut released: MessageReader<GraspReleased>,
+) {
+    for m in held.read() {
+        info!("{:?} holds {}", m.kind, m.object);
+    }
+    for m in failed.read() {
+        warn!("the grasp of {} failed: {:?} missed", m.object, m.digits);
+    }
+    for m in released.read() {
+        info!("let go of {}", m.object);
     }
 }
 

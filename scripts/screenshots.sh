@@ -106,7 +106,7 @@ grasp() {
     "$bin/grasp" --no-panel "$@"
     crop "${@: -3:1}"
 }
-grasp --drop ball --close-at 1 --screenshot "$img/grasp_closed_ball.png" --at 2
+grasp --drop ball --close-at 1 --screenshot "$img/grasp_closed_ball.png" --at 4
 grasp --drop soft --close-at 1 --screenshot "$img/grasp_soft_ball.png" --at 1.5
 grasp --hold --screenshot "$img/grasp_held_palm_down.png" --at 4.5
 grasp --pinch --screenshot "$img/grasp_pinch_cube.png" --at 3

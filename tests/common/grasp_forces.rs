@@ -1,5 +1,6 @@
-//! Tendon forces for grasping dropped objects, shared by `tests/avian.rs` and
-//! `examples/grasp.rs` (`#[path]`-included).
+//! Tendon forces for the avian tests' grasps and pinches, set by hand or found by the
+//! opposition search (`#[path]`-included by `tests/avian.rs`): the fixed forces those tests
+//! check the coupling under, apart from what `Grasp` would do.
 #![allow(dead_code)]
 
 use bevy_hand::prelude::*;
