@@ -4,7 +4,7 @@
 //! stay there), (4) the same balls dropped 1 m away from the hand; and first (0) the hand
 //! alone with its `HandStep` schedule on Bevy's multi-threaded executor (the plugin runs it
 //! single-threaded). Prints the wall time per App
-//! update (one 10 ms hand step each; avian at 64 Hz): mean, median, p95, worst, and the
+//! update (one 10 ms hand step each; avian stepping with the hands, at 100 Hz): mean, median, p95, worst, and the
 //! real-time factor; and, per update, how much of it the hand's step took (`HandStep`), how
 //! much avian's own step (`PhysicsSystems::Prepare` to `Writeback`) and how much the coupling
 //! (the hand's systems in `PhysicsSystems::First`: capsules driven, loads applied), all

@@ -10,6 +10,8 @@
 //! cargo run --release --features viewer,avian --example pick_and_place -- --screenshot pick.png --at 3.2
 //! # no window: one pick and place, then its figures (µs per update, the ball's drift in the hand)
 //! cargo run --release --features viewer,avian --example pick_and_place -- --headless
+//! # the same with avian at 64 Hz rather than stepping with the hands (100 Hz)
+//! cargo run --release --features viewer,avian --example pick_and_place -- --headless --avian-hz 64
 //! ```
 
 use std::time::{Duration, Instant};
@@ -36,6 +38,8 @@ const CARRY: f32 = 2.0;
 #[derive(Resource, Default)]
 struct Options {
     headless: bool,
+    /// avian at this rate (Hz) rather than stepping with the hands (`--avian-hz`).
+    avian_hz: Option<f64>,
     screenshot: Option<String>,
     at: f32,
 }
@@ -49,6 +53,7 @@ fn options() -> Options {
     while let Some(a) = args.next() {
         match a.as_str() {
             "--headless" => o.headless = true,
+            "--avian-hz" => o.avian_hz = args.next().and_then(|s| s.parse().ok()),
             "--screenshot" => o.screenshot = args.next(),
             "--at" => o.at = args.next().and_then(|s| s.parse().ok()).unwrap_or(o.at),
             other => {
@@ -125,6 +130,13 @@ fn main() {
     .add_systems(Startup, setup)
     .add_systems(Update, script);
     let headless = options.headless;
+    if let Some(hz) = options.avian_hz {
+        app.insert_resource(bevy_hand::plugin::avian::HandAvianSettings {
+            step_avian_with_hands: false,
+            ..default()
+        })
+        .insert_resource(Time::<Fixed>::from_hz(hz));
+    }
     app.insert_resource(options);
     if !headless {
         app.run();

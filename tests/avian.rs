@@ -35,6 +35,11 @@ fn avian_app(frame: Duration, physics_hz: f64) -> App {
         HandAvianPlugin,
     ))
     .insert_resource(Time::<Fixed>::from_hz(physics_hz))
+    // The rate asked for, not the hands': these tests check the coupling across two clocks.
+    .insert_resource(HandAvianSettings {
+        step_avian_with_hands: false,
+        ..default()
+    })
     .insert_resource(TimeUpdateStrategy::ManualDuration(frame));
     app.finish();
     app.cleanup();
@@ -1241,6 +1246,7 @@ fn the_hands_keep_their_own_gravity_when_told() {
     let mut app = avian_app(Duration::from_millis(16), 60.0);
     app.insert_resource(bevy_hand::plugin::avian::HandAvianSettings {
         follow_gravity: false,
+        step_avian_with_hands: false,
         ..default()
     });
     app.world_mut().resource_mut::<HandSettings>().gravity = Vec3::ZERO;
@@ -1363,6 +1369,7 @@ fn a_ball_striking_a_finger_s_capsule_pushes_the_finger() {
         let mut app = avian_app(Duration::from_millis(10), 100.0);
         app.insert_resource(HandAvianSettings {
             capsule_reaction: reaction,
+            step_avian_with_hands: false,
             ..default()
         });
         let hand = palm_up_hand(&mut app, TendonForces::default(), 10);
@@ -1411,5 +1418,41 @@ fn a_ball_striking_a_finger_s_capsule_pushes_the_finger() {
     assert!(
         (with_end - without_end).abs() < 1.0,
         "{with_end}° against {without_end}°"
+    );
+}
+
+/// At startup the plugin sets avian's fixed clock to the hands' δ (10 ms), so that each avian
+/// step follows one hand step; with `step_avian_with_hands` off it keeps the App's rate, and a
+/// hand clock of another δ is followed too.
+#[test]
+fn avian_steps_with_the_hands_unless_told_not_to() {
+    let fixed_after_startup = |settings: Option<HandAvianSettings>, hand_dt: f64| {
+        let mut app = App::new();
+        app.add_plugins((
+            MinimalPlugins,
+            TransformPlugin,
+            bevy::asset::AssetPlugin::default(),
+            PhysicsPlugins::default(),
+            HandPlugin::default().with_timestep(hand_dt),
+            HandAvianPlugin,
+        ))
+        .insert_resource(Time::<Fixed>::from_hz(64.0));
+        if let Some(s) = settings {
+            app.insert_resource(s);
+        }
+        app.finish();
+        app.cleanup();
+        app.update();
+        app.world().resource::<Time<Fixed>>().timestep()
+    };
+    assert_eq!(fixed_after_startup(None, 0.01), Duration::from_millis(10));
+    assert_eq!(fixed_after_startup(None, 0.005), Duration::from_millis(5));
+    let off = HandAvianSettings {
+        step_avian_with_hands: false,
+        ..default()
+    };
+    assert_eq!(
+        fixed_after_startup(Some(off), 0.01),
+        Duration::from_micros(15625)
     );
 }

@@ -1,6 +1,6 @@
 //! Pick and place in an avian scene with gravity, by `Grasp`: a ball, a cylinder, a cube and
 //! a card resting on a table are each grasped by a hand held over it (the pinches' hands stand
-//! where `GraspControl::placement` puts the object), carried 30 cm up in 2 s while the hand
+//! where `GraspControl::placement` puts the object), carried 30 cm up in 1 s while the hand
 //! turns 90°, held 0.5 s, set down along the same path and let go. While carried the gripped
 //! point slips on the pressing digits by at most 2 mm and no tissue node is more than 0.05 mm
 //! inside the object; after release it rests where it was set down.
@@ -12,6 +12,7 @@ use avian3d::prelude::Friction;
 use avian3d::prelude::*;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
+use bevy_hand::plugin::avian::HandAvianSettings;
 use bevy_hand::prelude::*;
 use bevy_hand::skeleton::BoneId;
 use bevy_hand::skeleton::SolverOptions;
@@ -20,8 +21,9 @@ use bevy_hand::skeleton::SolverOptions;
 mod body_now;
 use body_now::body_now;
 
-/// `MinimalPlugins`, transforms, avian at 64 Hz with gravity and the hand (10 ms), each
-/// update 10 ms; a static table whose top is the plane y = 0.
+/// `MinimalPlugins`, transforms, avian with gravity and the hand (10 ms), avian stepping
+/// with the hands (100 Hz, `HandAvianSettings::step_avian_with_hands`), each update 10 ms; a
+/// static table whose top is the plane y = 0.
 fn scene() -> App {
     let mut app = App::new();
     app.add_plugins((
@@ -32,7 +34,6 @@ fn scene() -> App {
         HandPlugin::default(),
         HandAvianPlugin,
     ))
-    .insert_resource(Time::<Fixed>::from_hz(64.0))
     .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(
         10,
     )));
@@ -43,6 +44,17 @@ fn scene() -> App {
         Collider::cuboid(1.0, 0.04, 1.0),
         Transform::from_xyz(0.0, -0.02, 0.0),
     ));
+    app
+}
+
+/// [`scene`] with avian at Bevy's 64 Hz against the hands' 100 Hz.
+fn scene_at_64_hz() -> App {
+    let mut app = scene();
+    app.insert_resource(HandAvianSettings {
+        step_avian_with_hands: false,
+        ..default()
+    })
+    .insert_resource(Time::<Fixed>::from_hz(64.0));
     app
 }
 
@@ -91,11 +103,12 @@ fn grip(app: &App, hand: Entity, body: Entity) -> (Vec<BoneId>, Vec3) {
     (bones, sum / weight)
 }
 
-/// Frames (10 ms) of the carry up, and of the way back down: 2 s each (peak 0.23 m/s and
-/// 0.45 m/s²). Carried in 1 s (0.45 m/s, 1.8 m/s²) the ball slips 2.0 mm on the fingers and
-/// the power sphere's thumb flips off it and back as the lift stops (its MCP 29° → 46° → 29°
-/// in two steps), 8.4 mm from where it held the ball.
-const CARRY_FRAMES: u32 = 200;
+/// Frames (10 ms) of the carry up, and of the way back down: 1 s each (peak 0.45 m/s and
+/// 1.8 m/s²).
+const CARRY_FRAMES: u32 = 100;
+
+/// The same in 2 s (peak 0.23 m/s and 0.45 m/s²): the standing cylinder's pace.
+const SLOW_CARRY_FRAMES: u32 = 200;
 
 /// The share of the carry's time the hand lifts before it starts to turn: 8 mm of lift, the
 /// card clear of its slot (a turn about the wrist swings the object sideways).
@@ -129,10 +142,16 @@ struct Placed {
 }
 
 /// Picks `body` (resting on the table) with `grasp` from a hand at `hand_at` (its transform),
-/// carries it 30 cm up in 2 s while turning 90° about the vertical (from [`TURN_AFTER`] of
-/// the way on), holds 0.5 s, sets it down along the same path back in 2 s, lets go and waits
-/// 1.5 s.
-fn pick_and_place(mut app: App, hand_at: Transform, body: Entity, grasp: Grasp) -> Placed {
+/// carries it 30 cm up in `frames` (10 ms) while turning 90° about the vertical (from
+/// [`TURN_AFTER`] of the way on), holds 0.5 s, sets it down along the same path back in as
+/// many frames, lets go and waits 1.5 s.
+fn pick_and_place(
+    mut app: App,
+    hand_at: Transform,
+    body: Entity,
+    grasp: Grasp,
+    frames: u32,
+) -> Placed {
     let hand = app
         .world_mut()
         .spawn((Hand::default(), HandTissue::default(), hand_at))
@@ -214,9 +233,9 @@ fn pick_and_place(mut app: App, hand_at: Transform, body: Entity, grasp: Grasp) 
             }
         }
     };
-    carry(&mut app, 0.0, 1.0, CARRY_FRAMES);
+    carry(&mut app, 0.0, 1.0, frames);
     carry(&mut app, 1.0, 1.0, 50);
-    carry(&mut app, 1.0, 0.0, CARRY_FRAMES);
+    carry(&mut app, 1.0, 0.0, frames);
     let phase = app.world().get::<GraspState>(hand).map(|s| s.phase.clone());
     assert_eq!(
         phase,
@@ -285,13 +304,24 @@ fn a_60_mm_ball_is_picked_up_in_a_power_sphere_carried_and_set_down() {
         .id();
     // Palm down, the ball under the palm where the power sphere closes round it.
     let hand_at = Transform::from_xyz(-0.08, radius + 0.055, -0.005);
-    let placed = pick_and_place(app, hand_at, ball, Grasp::new(ball).with_force(1.5));
+    let placed = pick_and_place(
+        app,
+        hand_at,
+        ball,
+        Grasp::new(ball).with_force(1.5),
+        CARRY_FRAMES,
+    );
     placed.check("60 mm, 50 g ball", radius);
 }
 
+/// The standing cylinder is carried in 2 s with avian at 64 Hz, where this side grasp holds
+/// with the most margin. With avian stepping with the hands and carried in 1 s it holds at none
+/// of 30 placements of the hand (x 60–90 mm along it, 35–55 mm palmar) at 3 N: a digit misses,
+/// the grasp is lost, or it slips 2.7 mm and more; carried in 2 s at this placement it slips
+/// 6.6 mm; at 64 Hz in 1 s, 2.0 mm.
 #[test]
 fn a_30_mm_cylinder_standing_on_the_table_is_picked_up_in_a_wrap_carried_and_set_down() {
-    let mut app = scene();
+    let mut app = scene_at_64_hz();
     let (radius, height) = (0.015, 0.1);
     let cylinder = app
         .world_mut()
@@ -310,7 +340,13 @@ fn a_30_mm_cylinder_standing_on_the_table_is_picked_up_in_a_wrap_carried_and_set
     let centre = Vec3::new(0.0, 0.5 * height, 0.0);
     let hand_at = Transform::from_translation(centre - turn * Vec3::new(0.075, -0.045, 0.0))
         .with_rotation(turn);
-    let placed = pick_and_place(app, hand_at, cylinder, Grasp::new(cylinder).with_force(3.0));
+    let placed = pick_and_place(
+        app,
+        hand_at,
+        cylinder,
+        Grasp::new(cylinder).with_force(3.0),
+        SLOW_CARRY_FRAMES,
+    );
     placed.check("30 mm × 100 mm, 50 g cylinder, standing", 0.5 * height);
 }
 
@@ -381,7 +417,13 @@ fn a_20_mm_cube_is_picked_up_in_a_tip_pinch_carried_and_set_down() {
         Vec3::new(0.0, 0.5 * side, 0.0),
         false,
     );
-    let placed = pick_and_place(app, hand_at, cube, Grasp::new(cube).with_force(3.0));
+    let placed = pick_and_place(
+        app,
+        hand_at,
+        cube,
+        Grasp::new(cube).with_force(3.0),
+        CARRY_FRAMES,
+    );
     placed.check("20 mm, 20 g cube", 0.5 * side);
 }
 
@@ -430,6 +472,7 @@ fn a_card_standing_in_a_slot_is_picked_up_in_a_lateral_pinch_carried_and_set_dow
         Grasp::new(card)
             .with_kind(GraspKind::LateralPinch)
             .with_force(3.0),
+        CARRY_FRAMES,
     );
     placed.check("2 × 80 × 50 mm, 5 g card", 0.5 * size.y);
 }

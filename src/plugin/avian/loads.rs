@@ -36,6 +36,15 @@ pub struct HandAvianSettings {
     /// module's `capsule_loads_to_hands`), so a body that strikes a finger moves it. On by
     /// default; off, the capsules push avian's bodies and take nothing back.
     pub capsule_reaction: bool,
+    /// At startup, avian's fixed clock (`Time<Fixed>`) is set to step at the hands' δ
+    /// (100 Hz by default; the module's `step_avian_with_hands`), so each avian step follows
+    /// one hand step and reads the loads that step measured. On by default: at Bevy's 64 Hz
+    /// against the hands' 100 Hz, the loads are sampled and held across the two clocks, and a
+    /// carried object slips several times further (`docs/model.md`, avian). Off, avian keeps
+    /// the rate the App gives it (each avian step costs the same either way; at 100 Hz there
+    /// are 1.56 times as many as at 64 Hz). Without the hands' own clock (a
+    /// [`HandPlugin::new`](crate::plugin::HandPlugin::new) schedule) nothing is changed.
+    pub step_avian_with_hands: bool,
 }
 
 impl Default for HandAvianSettings {
@@ -45,7 +54,24 @@ impl Default for HandAvianSettings {
             follow_gravity: true,
             layers: CollisionLayers::DEFAULT,
             capsule_reaction: true,
+            step_avian_with_hands: true,
         }
+    }
+}
+
+/// At startup, with [`HandAvianSettings::step_avian_with_hands`]: avian's fixed clock set to
+/// the hands' δ, so that the two step together.
+pub(crate) fn step_avian_with_hands(
+    settings: Res<HandAvianSettings>,
+    hands: Option<Res<Time<crate::plugin::HandClock>>>,
+    mut fixed: ResMut<Time<Fixed>>,
+) {
+    let Some(hands) = hands else {
+        return;
+    };
+    let timestep = hands.context().timestep;
+    if settings.step_avian_with_hands && !timestep.is_zero() && fixed.timestep() != timestep {
+        fixed.set_timestep(timestep);
     }
 }
 

@@ -71,7 +71,10 @@
 //! each fixed step the hands first step up to the fixed clock's time (`FixedFirst`), then
 //! avian steps (`FixedPostUpdate`), so the two interleave whatever the frame rate; a load is
 //! held between hand steps, so each avian step applies the latest one for its own δ (sample
-//! and hold).
+//! and hold). At startup `step_avian_with_hands` sets the fixed clock to the hands' δ
+//! ([`HandAvianSettings::step_avian_with_hands`]), so that each avian step follows exactly
+//! one hand step: against Bevy's default 64 Hz the sample and hold across the two clocks
+//! lets a carried object slip several times further.
 
 use avian3d::prelude::{
     AngularVelocity, Collider, ColliderOf, CollisionLayers, ComputedCenterOfMass, DefaultFriction,
@@ -98,7 +101,7 @@ mod sync;
 
 pub(crate) use capsule_loads::{capsule_loads_to_hands, gather_capsule_impulses};
 pub use loads::HandAvianSettings;
-pub(crate) use loads::apply_hand_loads;
+pub(crate) use loads::{apply_hand_loads, step_avian_with_hands};
 pub use plugin::HandAvianPlugin;
 pub use shared::{FromAvianCollider, HandAvianFrame};
 use shared::{angular_velocity, physics_step};

@@ -11,7 +11,8 @@ use super::{
     AvianStepTime, BoneCollider, BoneColliders, FromAvianCollider, HandAvianFrame,
     HandAvianSettings, apply_hand_loads, bodies_back_to_avian_poses, bodies_to_global_transforms,
     bone_colliders, capsule_loads_to_hands, colliders_to_objects, drive_bone_colliders,
-    gather_capsule_impulses, gravity_from_avian, note_avian_step, track_hand_frames,
+    gather_capsule_impulses, gravity_from_avian, note_avian_step, step_avian_with_hands,
+    track_hand_frames,
 };
 
 /// Couples the hands to avian3d 0.7 in the same App: avian's colliders become objects for the
@@ -48,6 +49,7 @@ impl Plugin for HandAvianPlugin {
             .register_type::<BoneCollider>()
             .register_type::<BoneColliders>()
             .register_type::<HandAvianFrame>()
+            .add_systems(Startup, step_avian_with_hands)
             .add_systems(
                 PreUpdate,
                 (gravity_from_avian, colliders_to_objects, bone_colliders)
