@@ -2,7 +2,8 @@
 //! closes and holds with every digit near its force (`GraspHeld`, the bones' contacts on the
 //! ball in `HandContacts`), and removed it lets go (`GraspReleased`) and the hand opens off
 //! the ball; a grasp of a ball out of reach is a `GraspFailed` naming the digits; a grasp of
-//! an entity that is no object fails at once; a bad force is a `HandInputError`.
+//! an entity that is no object fails at once; a bad force is a `HandInputError`; a cube put
+//! where `GraspState::placement` says is held by the tip pinch.
 
 use std::time::Duration;
 
@@ -176,4 +177,67 @@ fn a_grasp_of_no_object_or_with_a_bad_force_is_heard_at_once() {
         app.world().get::<Grasp>(bad).is_none(),
         "the bad grasp is removed"
     );
+}
+
+/// A cube put where `GraspState::placement` says (the tip pinch's placement, in the hand's
+/// frame) is held by the pinch, both pads pushing: a hand turned and moved anywhere pinches a
+/// cube placed by it.
+#[test]
+fn a_cube_put_at_the_tip_pinch_s_placement_is_held() {
+    let mut app = app();
+    let hand_at = Transform::from_xyz(0.3, 0.2, -0.1).with_rotation(Quat::from_rotation_y(1.0));
+    // Far from the hand first: only the placement is asked for.
+    let cube = app
+        .world_mut()
+        .spawn((
+            HandObject::from(Cuboid::from_length(0.02)),
+            Transform::from_xyz(5.0, 0.0, 0.0),
+        ))
+        .id();
+    let hand = app
+        .world_mut()
+        .spawn((
+            Hand::default(),
+            HandTissue::default(),
+            hand_at,
+            Grasp::new(cube).with_force(2.0),
+        ))
+        .id();
+    let mut placement = None;
+    for _ in 0..5 {
+        app.update();
+        placement = app
+            .world()
+            .get::<GraspState>(hand)
+            .and_then(|s| s.placement);
+        if placement.is_some() {
+            break;
+        }
+    }
+    let placement = placement.expect("a tip pinch has a placement");
+    assert_eq!(
+        app.world().get::<GraspState>(hand).unwrap().kind,
+        GraspKind::TipPinch
+    );
+    // Start again with the cube there: a new grasp closes on it.
+    app.world_mut().entity_mut(hand).remove::<Grasp>();
+    app.update();
+    *app.world_mut().get_mut::<Transform>(cube).unwrap() = hand_at * placement;
+    app.world_mut()
+        .entity_mut(hand)
+        .insert(Grasp::new(cube).with_force(2.0));
+    let mut held_at = None;
+    for frame in 1..=300 {
+        app.update();
+        if app.world().get::<GraspState>(hand).map(|s| &s.phase) == Some(&GraspPhase::Holding) {
+            held_at = Some(frame);
+            break;
+        }
+    }
+    let force = app.world().get::<GraspState>(hand).unwrap().force;
+    println!(
+        "tip pinch of a cube at its placement {placement:?}: held after {held_at:?} frames, pushes {force:.2?} N"
+    );
+    assert!(held_at.is_some(), "held");
+    assert!(force[Digit::Thumb.index()] > 1.0 && force[Digit::Index.index()] > 1.0);
 }

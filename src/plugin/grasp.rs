@@ -10,7 +10,7 @@ use crate::simulation::{GraspControl, GraspKind, GraspPhase};
 use super::components::{JointTargets, TendonForces};
 use super::error::{HandError, HandInputError};
 use super::objects::{HandObject, ObjectLinks};
-use super::rig::HandRig;
+use super::rig::{HandRig, pose_to_transform};
 
 /// How long the hand takes to open to the pre-shape when a grasp is removed (s).
 pub const RELEASE_TIME: f64 = 0.3;
@@ -94,6 +94,10 @@ pub struct GraspState {
     pub phase: GraspPhase,
     /// Each digit's push on the object at the last step (N, by [`Digit::index`]).
     pub force: [f64; Digit::COUNT],
+    /// Where a pinch or a hook holds its object, in the hand's frame (m): the object's pose
+    /// for the grasp to close on it ([`GraspControl::placement`]); `None` for the others.
+    /// The hand's transform times this is where the object should be.
+    pub placement: Option<Transform>,
 }
 
 /// A hand's grasp came to hold its object: every pressing digit pushes at least
@@ -304,6 +308,7 @@ pub(crate) fn run_grasps(
                     s.phase.clone_from(&control.phase);
                 }
                 s.force = control.force;
+                s.placement = control.placement().as_ref().map(pose_to_transform);
             }
             None => {
                 commands.entity(hand).insert(GraspState {
@@ -311,6 +316,7 @@ pub(crate) fn run_grasps(
                     kind: control.kind,
                     phase: control.phase.clone(),
                     force: control.force,
+                    placement: control.placement().as_ref().map(pose_to_transform),
                 });
             }
         }
