@@ -358,6 +358,7 @@ fn a_hook_closes_on_a_bar_at_its_placement_with_all_four_fingers() {
         }
         sim.step(0.01, &options);
         control.update(&sim, 0.01);
+
         if held_at.is_none() && control.phase == GraspPhase::Holding {
             held_at = Some(step);
         }

@@ -12,7 +12,6 @@ use avian3d::prelude::Friction;
 use avian3d::prelude::*;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
-use bevy_hand::plugin::avian::HandAvianSettings;
 use bevy_hand::prelude::*;
 use bevy_hand::skeleton::BoneId;
 use bevy_hand::skeleton::SolverOptions;
@@ -44,17 +43,6 @@ fn scene() -> App {
         Collider::cuboid(1.0, 0.04, 1.0),
         Transform::from_xyz(0.0, -0.02, 0.0),
     ));
-    app
-}
-
-/// [`scene`] with avian at Bevy's 64 Hz against the hands' 100 Hz.
-fn scene_at_64_hz() -> App {
-    let mut app = scene();
-    app.insert_resource(HandAvianSettings {
-        step_avian_with_hands: false,
-        ..default()
-    })
-    .insert_resource(Time::<Fixed>::from_hz(64.0));
     app
 }
 
@@ -106,9 +94,6 @@ fn grip(app: &App, hand: Entity, body: Entity) -> (Vec<BoneId>, Vec3) {
 /// Frames (10 ms) of the carry up, and of the way back down: 1 s each (peak 0.45 m/s and
 /// 1.8 m/s²).
 const CARRY_FRAMES: u32 = 100;
-
-/// The same in 2 s (peak 0.23 m/s and 0.45 m/s²): the standing cylinder's pace.
-const SLOW_CARRY_FRAMES: u32 = 200;
 
 /// The share of the carry's time the hand lifts before it starts to turn: 8 mm of lift, the
 /// card clear of its slot (a turn about the wrist swings the object sideways).
@@ -314,14 +299,13 @@ fn a_60_mm_ball_is_picked_up_in_a_power_sphere_carried_and_set_down() {
     placed.check("60 mm, 50 g ball", radius);
 }
 
-/// The standing cylinder is carried in 2 s with avian at 64 Hz, where this side grasp holds
-/// with the most margin. With avian stepping with the hands and carried in 1 s it holds at none
-/// of 30 placements of the hand (x 60–90 mm along it, 35–55 mm palmar) at 3 N: a digit misses,
-/// the grasp is lost, or it slips 2.7 mm and more; carried in 2 s at this placement it slips
-/// 6.6 mm; at 64 Hz in 1 s, 2.0 mm.
+/// The standing cylinder's side grasp is the fragile one: of 20 placements of the hand (x
+/// 65–85 mm along it, 35–50 mm palmar) at 3 N this one alone meets every bound; five more
+/// carry it but slip further (four 2.0–2.7 mm, one 16 mm), and at the other fourteen a digit
+/// misses or the grasp is lost.
 #[test]
 fn a_30_mm_cylinder_standing_on_the_table_is_picked_up_in_a_wrap_carried_and_set_down() {
-    let mut app = scene_at_64_hz();
+    let mut app = scene();
     let (radius, height) = (0.015, 0.1);
     let cylinder = app
         .world_mut()
@@ -345,7 +329,7 @@ fn a_30_mm_cylinder_standing_on_the_table_is_picked_up_in_a_wrap_carried_and_set
         hand_at,
         cylinder,
         Grasp::new(cylinder).with_force(3.0),
-        SLOW_CARRY_FRAMES,
+        CARRY_FRAMES,
     );
     placed.check("30 mm × 100 mm, 50 g cylinder, standing", 0.5 * height);
 }

@@ -42,6 +42,9 @@ pub const PRESS_FORCE: f64 = 3.0;
 pub const FREE_CLOSING_RATE: f64 = 2.0;
 /// How fast the closure follows the force error (per s, at an error of the whole target).
 pub const CLOSURE_GAIN: f64 = 3.0;
+/// The push a digit that has found the object keeps while another pressing digit has not
+/// (N): it waits there, rather than pushing the object away from the rest.
+pub const TOUCH_FORCE: f64 = 0.2;
 /// The share of its target force a digit must reach for the grasp to hold.
 pub const HOLD_SHARE: f64 = 0.7;
 /// How long a held object may go untouched by every pressing digit before the grasp is lost
@@ -201,6 +204,8 @@ pub struct GraspControl {
     pub phase: GraspPhase,
     /// The digits that closed all the way without pushing the object.
     missed: [bool; Digit::COUNT],
+    /// The digits that have pushed the object.
+    found: [bool; Digit::COUNT],
     /// Once it holds, the targets that hold the digits where they stand.
     held: Option<TargetAngles>,
     /// How long no pressing digit has pushed the held object (s).
@@ -283,6 +288,7 @@ impl GraspControl {
             closure: [0.0; Digit::COUNT],
             phase: GraspPhase::Closing,
             missed: [false; Digit::COUNT],
+            found: [false; Digit::COUNT],
             held: None,
             untouched: 0.0,
             open,
@@ -401,9 +407,28 @@ impl GraspControl {
         }
         let mut holding = true;
         let mut searching = false;
+        // Until every pressing digit has found the object, those that have press it only
+        // lightly: one digit pressing its full target alone pushes a light object away from
+        // the others.
+        // A digit has found the object once it has pushed it (a light touch can come and go
+        // from step to step).
         for &digit in self.kind.digits() {
             let i = digit.index();
-            let (force, target) = (self.force[i], self.target[i]);
+            self.found[i] |= self.force[i] > 0.0;
+        }
+        let all_touch = self
+            .kind
+            .digits()
+            .iter()
+            .all(|d| self.found[d.index()] || self.missed[d.index()]);
+        for &digit in self.kind.digits() {
+            let i = digit.index();
+            let force = self.force[i];
+            let target = if all_touch {
+                self.target[i]
+            } else {
+                self.target[i].min(TOUCH_FORCE)
+            };
             let rate = if force <= 0.0 {
                 FREE_CLOSING_RATE
             } else {
@@ -417,7 +442,7 @@ impl GraspControl {
                 self.closure[i] = (self.closure[i] + rate * dt).clamp(0.0, MAX_CLOSURE);
             }
             searching |= force <= 0.0 && !self.missed[i];
-            holding &= force >= HOLD_SHARE * target;
+            holding &= all_touch && force >= HOLD_SHARE * self.target[i];
         }
         // Failed once every digit has found the object or missed it, so the caller hears
         // every digit that missed at once (the list is made only then: no allocation a step).

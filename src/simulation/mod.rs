@@ -42,7 +42,7 @@ mod timings;
 pub use external::{LoadError, PointLoad};
 pub use grasp::{
     CLOSURE_GAIN, FREE_CLOSING_RATE, GraspControl, GraspError, GraspKind, GraspPhase, HOLD_SHARE,
-    LOST_TIME, MAX_CLOSURE, OPEN_SHARE, PRESS_FORCE,
+    LOST_TIME, MAX_CLOSURE, OPEN_SHARE, PRESS_FORCE, TOUCH_FORCE,
 };
 pub use grasp_plan::{PINCH_BITE, PINCH_GRIP, PINCH_OPENING, PINCH_SHIFT};
 pub use rest::{REST_BOX, REST_STEPS, STILL_ANGLE, WAKE_ANGLE};
