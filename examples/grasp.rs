@@ -458,15 +458,16 @@ fn start_pinch(
     });
 }
 
-/// The palm-down hold: a 60 mm, 100 g ball held in the palm (where `tests/grasp.rs` grasps
-/// its ball) while the power sphere closes on it, let go once it holds, and 0.5 s later the
-/// palm turns down.
+/// The palm-down hold: a 60 mm, 100 g ball held just off the palm while the power sphere
+/// closes on it, let go once it holds, and 0.5 s later the palm turns down. Held 10 mm
+/// farther out, the fingers close round it in the air and it drops into the palm when let
+/// go, out of the grip.
 fn place_ball_to_hold(
     commands: &mut Commands,
     (meshes, materials): (&mut Assets<Mesh>, &mut Assets<StandardMaterial>),
     (hand, frame): (Entity, &GlobalTransform),
 ) {
-    let at = frame.transform_point(Vec3::new(0.08, -0.055, 0.005));
+    let at = frame.transform_point(Vec3::new(0.09, -0.045, 0.005));
     let body = commands
         .spawn((
             Dropped,
@@ -481,7 +482,7 @@ fn place_ball_to_hold(
         .id();
     commands
         .entity(hand)
-        .insert(Grasp::new(body).with_force(1.5));
+        .insert(Grasp::new(body).with_force(3.0));
     commands.insert_resource(Placed {
         body,
         released: false,

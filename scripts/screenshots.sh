@@ -108,7 +108,7 @@ grasp() {
 }
 grasp --drop ball --close-at 1 --screenshot "$img/grasp_closed_ball.png" --at 4
 grasp --drop soft --close-at 1 --screenshot "$img/grasp_soft_ball.png" --at 1.5
-grasp --hold --screenshot "$img/grasp_held_palm_down.png" --at 4.5
+grasp --hold --screenshot "$img/grasp_held_palm_down.png" --at 6
 grasp --pinch --screenshot "$img/grasp_pinch_cube.png" --at 3
 grasp --key-pinch --screenshot "$img/grasp_key_pinch_cube.png" --at 3
 # The pick and place (examples/pick_and_place.rs), its contact list shown: the power sphere

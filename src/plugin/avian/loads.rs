@@ -39,8 +39,9 @@ pub struct HandAvianSettings {
     /// At startup, avian's fixed clock (`Time<Fixed>`) is set to step at the hands' δ
     /// (100 Hz by default; the module's `step_avian_with_hands`), so each avian step follows
     /// one hand step and reads the loads that step measured. On by default: at Bevy's 64 Hz
-    /// against the hands' 100 Hz, the loads are sampled and held across the two clocks, and a
-    /// carried object slips several times further (`docs/model.md`, avian). Off, avian keeps
+    /// against the hands' 100 Hz, the loads are sampled and held across the two clocks, and an
+    /// object carried 30 cm in 1 s slips several times further, a pinched cube out of the
+    /// pinch (`docs/model.md`, Grasps). Off, avian keeps
     /// the rate the App gives it (each avian step costs the same either way; at 100 Hz there
     /// are 1.56 times as many as at 64 Hz). Without the hands' own clock (a
     /// [`HandPlugin::new`](crate::plugin::HandPlugin::new) schedule) nothing is changed.
