@@ -109,9 +109,9 @@ pub use tissue::{HandTissue, SoftTissue, tissue_surface_positions};
 /// **How δ is chosen.** By default the hands keep their own clock, `Time<HandClock>`, with the
 /// paper's δ = 10 ms: [`HandStep`] runs once per 10 ms of virtual time — in each fixed step
 /// (`FixedFirst`) up to the fixed clock's time, so it interleaves with fixed-step physics, and
-/// from `RunFixedMainLoop` after `FixedMain` up to virtual time. The app's `Time<Fixed>` is
-/// left alone, so avian (in `FixedPostUpdate`)
-/// and any other fixed-step user keep the rate they set. Change δ with
+/// from `RunFixedMainLoop` after `FixedMain` up to virtual time. This plugin leaves the app's
+/// `Time<Fixed>` alone; `HandAvianPlugin` sets it to δ at startup so that avian (in
+/// `FixedPostUpdate`) steps with the hands, unless its `step_avian_with_hands` is off. Change δ with
 /// [`HandPlugin::with_timestep`]; or step the hands in a schedule of your own with
 /// [`HandPlugin::new`] (for example `FixedUpdate`, to share avian's step), where δ is that
 /// schedule's `Time` delta.
