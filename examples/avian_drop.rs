@@ -27,18 +27,9 @@ use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use bevy_hand::prelude::*;
 
-/// A light cup: the fingers half-curled (FDP 1.5, FDS 1, extensor 0.5 N) over 0.3 s, so that
-/// what is dropped stays in the palm.
-fn cup() -> TendonForces {
-    let mut f = TendonForces::default().with_transition(0.3);
-    for d in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little] {
-        f = f
-            .with(d, TendonKind::Ext, 0.5)
-            .with(d, TendonKind::Fdp, 1.5)
-            .with(d, TendonKind::Fds, 1.0);
-    }
-    f
-}
+#[path = "common/cup.rs"]
+mod cup;
+use cup::cup;
 
 const UPDATES: usize = 600;
 

@@ -45,18 +45,9 @@ use bevy_hand::simulation::GraspControl;
 use bevy_hand::skeleton::{Preset, SolverOptions};
 use bevy_hand::ui::HandPanelPlugin;
 
-/// The light cup the hand starts in: the fingers half-curled (FDP 1.5, FDS 1, extensor
-/// 0.5 N) over 0.3 s, so that what is dropped stays in the palm.
-fn cup() -> TendonForces {
-    let mut f = TendonForces::default().with_transition(0.3);
-    for d in [Digit::Index, Digit::Middle, Digit::Ring, Digit::Little] {
-        f = f
-            .with(d, TendonKind::Ext, 0.5)
-            .with(d, TendonKind::Fdp, 1.5)
-            .with(d, TendonKind::Fds, 1.0);
-    }
-    f
-}
+#[path = "common/cup.rs"]
+mod cup;
+use cup::cup;
 
 /// Closes the hand on the object dropped last (a [`Grasp`]: a power sphere, for what lies in
 /// the palm), or, with nothing dropped, into the light power grasp preset.
