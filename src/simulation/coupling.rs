@@ -5,9 +5,10 @@ use glam::DVec3;
 
 use crate::contact::{BONE_STICK_STIFFNESS, BoneSite};
 use crate::skeleton::{BARRIER_STIFFNESS, BoneId, digit_angles};
+use crate::tissue::TissueSystem;
 
 use super::HandSimulation;
-use super::reaction::{BoneReaction, add_bone_reactions, gather_contact_loads};
+use super::reaction::{BoneReaction, TissueView, add_bone_reactions, gather_contact_loads};
 use super::relaxation::CouplingRelaxation;
 
 impl HandSimulation {
@@ -16,8 +17,17 @@ impl HandSimulation {
     /// the torque the last one balanced ([`reaction_residual`](Self::reaction_residual)). The
     /// bones' own pushes on the objects (the barriers) are added to the objects' loads first.
     pub fn contact_reaction(&mut self) {
+        let mut tissue = self.tissue.take();
+        self.react(tissue.as_mut(), None);
+        self.tissue = tissue;
+    }
+
+    /// [`contact_reaction`](Self::contact_reaction) from `tissue`: the hand's own, or (with a
+    /// `view` of its parts) a system it shares with other hands.
+    pub(super) fn react(&mut self, tissue: Option<&mut TissueSystem>, view: Option<&TissueView>) {
         self.coupling.bone_reactions.clear();
-        if let Some(tissue) = self.tissue.as_mut().filter(|_| self.reaction) {
+        let mut tissue = tissue.filter(|_| self.reaction);
+        if let Some(tissue) = tissue.as_deref_mut() {
             // The bones' push on the objects at the angles this step solved, before the loads
             // are measured afresh; each push carries its friction, whose reaction the bone
             // feels in the next equilibrium.
@@ -51,7 +61,7 @@ impl HandSimulation {
             }
         }
         self.push_external_reactions();
-        let Some(tissue) = self.tissue.as_ref().filter(|_| self.reaction) else {
+        let Some(tissue) = tissue else {
             // Off, nothing is gathered: the step is the paper's, bit for bit.
             self.loads.clear();
             self.coupling.measured.clear();
@@ -68,7 +78,7 @@ impl HandSimulation {
         gather_contact_loads(
             &self.model,
             tissue,
-            &self.poses,
+            view.unwrap_or(&TissueView::whole(tissue, &self.poses)),
             &self.angles,
             &mut self.coupling.scratch,
             &mut self.coupling.measured,

@@ -38,6 +38,7 @@ pub mod reaction;
 mod relaxation;
 mod rest;
 mod timings;
+mod world;
 
 pub use external::{LoadError, PointLoad};
 pub use grasp::{
@@ -47,6 +48,7 @@ pub use grasp::{
 pub use grasp_plan::{PINCH_BITE, PINCH_GRIP, PINCH_OPENING, PINCH_SHIFT};
 pub use rest::{REST_BOX, REST_STEPS, STILL_ANGLE, WAKE_ANGLE};
 pub use timings::StageTimings;
+pub use world::{HandWorld, WorldError};
 
 use std::sync::Arc;
 

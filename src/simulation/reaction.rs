@@ -10,6 +10,8 @@
 //! `|f| / |x − x_rest|` (the tissue stiffens as it is pressed, so the tangent exceeds the
 //! secant), capped by the sum of the node's spring stiffnesses (the stiffest it can be).
 
+use std::ops::Range;
+
 use glam::DVec3;
 
 use crate::anatomy::HandModel;
@@ -55,12 +57,39 @@ impl DigitFrame {
     }
 }
 
-/// Gathers the contact load of every digit of `model` from `tissue` at the bone poses
-/// `poses` and joint angles `angles` (rad) into `out` (indexed by `Digit::index`, resized).
+/// Which of a tissue system's parts are one hand's, and where they are: the hand's whole
+/// tissue at its own poses ([`TissueView::whole`]), or its slot in a system of several hands
+/// ([`crate::tissue::TissueSystem::for_hands`]).
+#[derive(Clone, Debug)]
+pub struct TissueView<'a> {
+    /// The poses the system's parts ride on (its pose list, in its frame).
+    pub poses: &'a [BonePose],
+    /// The hand's parts.
+    pub parts: Range<usize>,
+    /// The system's frame in the hand's frame (maps system points to hand points), or `None`
+    /// where they are the same.
+    pub to_hand: Option<BonePose>,
+}
+
+impl<'a> TissueView<'a> {
+    /// All of `tissue`, at `poses` in the hand's own frame.
+    pub fn whole(tissue: &TissueSystem, poses: &'a [BonePose]) -> Self {
+        Self {
+            poses,
+            parts: 0..tissue.parts.len(),
+            to_hand: None,
+        }
+    }
+}
+
+/// Gathers the contact load of every digit of `model` from its parts of `tissue` (`view`) at
+/// joint angles `angles` (rad) into `out` (indexed by `Digit::index`, resized). A contact
+/// between one of its parts and another hand's gives it its own side only: the other hand
+/// gathers the opposite force.
 pub fn gather_contact_loads(
     model: &HandModel,
     tissue: &TissueSystem,
-    poses: &[BonePose],
+    view: &TissueView,
     angles: &AngleTable,
     scratch: &mut ReactionScratch,
     out: &mut Vec<DigitLoad>,
@@ -82,9 +111,11 @@ pub fn gather_contact_loads(
     }
     gather_barriers(model, tissue, &scratch.digits, out);
     let phalanx = |q: usize| match tissue.parts.get(q).and_then(|p| p.id) {
-        Some(BoneId::Phalanx(d, s)) => Some((d.index(), s)),
+        Some(BoneId::Phalanx(d, s)) if view.parts.contains(&q) => Some((d.index(), s)),
         _ => None,
     };
+    let to_hand = |p: DVec3| view.to_hand.map_or(p, |h| h.transform_point(p));
+    let turn_to_hand = |v: DVec3| view.to_hand.map_or(v, |h| h.rotation * v);
     for (p, part) in tissue.parts.iter().enumerate() {
         if !part.constraints.iter().any(|c| c.is_contact()) {
             continue;
@@ -92,7 +123,17 @@ pub fn gather_contact_loads(
         let Some(surface) = tissue.collision.surfaces.get(p) else {
             continue;
         };
-        let pose = pose_of(poses, part.bone);
+        // Another hand's part matters only where it rests on one of this hand's.
+        if !view.parts.contains(&p)
+            && !(0..part.constraints.len()).any(|i| {
+                surface
+                    .resting_surface(i)
+                    .is_some_and(|q| view.parts.contains(&q))
+            })
+        {
+            continue;
+        }
+        let pose = pose_of(view.poses, part.bone);
         let mesh = &part.mesh;
         scratch.forces.resize(mesh.node_count(), DVec3::ZERO);
         elastic_forces(mesh, &mesh.positions, &mut scratch.forces);
@@ -121,8 +162,10 @@ pub fn gather_contact_loads(
                 f64::INFINITY
             };
             let stiffness = (SECANT_SAFETY * secant).min(scratch.node_stiffness[i]);
-            let point = model.side.mirror(pose.transform_point(mesh.positions[i]));
-            let force = model.side.mirror(pose.rotation * reaction);
+            let point = model
+                .side
+                .mirror(to_hand(pose.transform_point(mesh.positions[i])));
+            let force = model.side.mirror(turn_to_hand(pose.rotation * reaction));
             let frames = &scratch.digits;
             let mut add = |(d, s): (usize, usize), reacting: Option<usize>, force: DVec3| {
                 let (Some(frame), Some(load)) = (frames.get(d), out.get_mut(d)) else {

@@ -59,6 +59,25 @@ impl BonePose {
         self.translation + self.rotation * p
     }
 
+    /// The inverse placement: maps points of the frame this pose is given in (m) to points
+    /// of the bone's frame (m).
+    pub fn inverse(&self) -> Self {
+        let rotation = self.rotation.inverse();
+        Self {
+            rotation,
+            translation: -(rotation * self.translation),
+        }
+    }
+
+    /// The placement of `child`, given in this pose's frame, in the frame this pose is given
+    /// in.
+    pub fn then(&self, child: &BonePose) -> Self {
+        Self {
+            rotation: self.rotation * child.rotation,
+            translation: self.transform_point(child.translation),
+        }
+    }
+
     /// The mirror image through the hand's XY plane (a right-hand pose to a left-hand one).
     /// For a rotation R this is S·R·S with S = diag(1, 1, −1), itself a rotation.
     pub fn mirrored(&self) -> Self {

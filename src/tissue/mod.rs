@@ -20,6 +20,7 @@ mod bone_obstacles;
 mod config;
 mod constraint;
 mod deform;
+mod hands;
 mod integrate;
 mod measures;
 mod mesh;
@@ -41,6 +42,7 @@ pub use config::{
     CollisionSchedule, ContactModel, TissueConfig, TissueStepOptions, TissueStepStats,
 };
 pub use constraint::NodeConstraint;
+pub use hands::HandSlot;
 pub use integrate::{Integrator, IntegratorWorkspace, substep};
 pub use mesh::{
     EllipsoidSpec, INNER_SHELL_SCALE, Spring, TissueMaterial, TissueMesh, enclosed_volume,

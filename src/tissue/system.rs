@@ -93,10 +93,21 @@ impl TissueSystem {
         }
         let mut collision = Collision::new(surfaces);
         collision.bones = bone_capsules(model, layout);
+        let parents = layout.iter().map(|id| parent_index(layout, *id)).collect();
+        Self::assembled(parts, collision, parents)
+    }
+
+    /// A system of `parts` and their `collision` surfaces, whose bones have the `parents`
+    /// given (each bone's parent in the pose list, `None` for a bone on the system's frame).
+    pub(super) fn assembled(
+        parts: Vec<TissuePart>,
+        collision: Collision,
+        parents: Vec<Option<usize>>,
+    ) -> Self {
         Self {
             parts,
             collision,
-            parents: layout.iter().map(|id| parent_index(layout, *id)).collect(),
+            parents,
             scratch: DeformScratch::default(),
             interpolated: Vec::new(),
             object_poses: Vec::new(),
