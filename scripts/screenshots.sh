@@ -28,7 +28,7 @@ export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-/var/tmp/bevy_hand-target}"
 # The viewer run from its binary looks for assets/ beside it unless told where they are.
 export BEVY_ASSET_ROOT="$PWD"
 cargo build --release --features viewer,avian --example hand --example grasp \
-    --example pick_and_place
+    --example pick_and_place --example two_hands
 bin="$CARGO_TARGET_DIR/release/examples"
 Xvfb :97 -screen 0 1280x800x24 >/dev/null 2>&1 &
 xvfb=$!
@@ -134,6 +134,12 @@ drag_through() {
     xdotool sleep 1 mouseup 1 mousemove 1200 780
     wait $viewer
 }
+# Two hands whose tissue touches (examples/two_hands.rs): the fingers interlaced in a clasp, and
+# the right index pressing the left palm.
+"$bin/two_hands" --screenshot "$img/two_hands_clasp.png" --at 1.5
+crop "$img/two_hands_clasp.png"
+"$bin/two_hands" --scene press --screenshot "$img/two_hands_press.png" --at 1.0
+crop "$img/two_hands_press.png"
 drag_through --septum 0 --screenshot "$img/drag_through_no_septa.png"
 drag_through --screenshot "$img/drag_through_septa.png"
 ls -l "$img"
