@@ -6,6 +6,7 @@ use std::f64::consts::PI;
 
 use bevy_hand::anatomy::{Digit, DofKind, HandModel, TendonKind};
 use bevy_hand::simulation::HandWorld;
+use bevy_hand::simulation::reaction::{ReactionScratch, TissueView, gather_contact_loads};
 use bevy_hand::skeleton::{AngleTable, BoneId, BonePose, ForceTable, Preset};
 use bevy_hand::tissue::{TissueConfig, TissuePart, TissueStepOptions, elastic_forces};
 use glam::{DQuat, DVec3};
@@ -277,4 +278,143 @@ fn a_light_clasp_held_still_comes_to_rest() {
     assert!(run.penetration <= 5e-5, "{} m", run.penetration);
     assert!(run.across > 0, "the fingers touch across the hands");
     assert!(run.late_turn == 0.0, "{} rad", run.late_turn);
+}
+
+/// Each hand's side of the contacts, counted from the tissue: every node resting on another
+/// surface pushes with its quasi-static force `f` (−its springs' elastic force, world frame),
+/// which its own digit takes and the digit it rests on takes as `−f` (once, for two phalanxes of
+/// one digit); a palm takes nothing (it rides on the hand's root). Per hand, the net force on
+/// its digits (N, world frame).
+fn digit_forces_from_the_tissue(world: &HandWorld) -> Vec<DVec3> {
+    let owner = |q: usize| {
+        let part = &world.tissue.parts[q];
+        let hand = world.slots.iter().position(|s| s.parts.contains(&q))?;
+        match part.id {
+            Some(BoneId::Phalanx(d, _)) => Some((hand, d)),
+            _ => None,
+        }
+    };
+    let mut out = vec![DVec3::ZERO; world.hands.len()];
+    for (p, part) in world.tissue.parts.iter().enumerate() {
+        let surface = &world.tissue.collision.surfaces[p];
+        let pose = part.bone.map_or(BonePose::default(), |b| world.poses()[b]);
+        let mut elastic = vec![DVec3::ZERO; part.mesh.node_count()];
+        elastic_forces(&part.mesh, &part.mesh.positions, &mut elastic);
+        for (i, c) in part.constraints.iter().enumerate() {
+            let Some(q) = surface.resting_surface(i).filter(|_| c.is_contact()) else {
+                continue;
+            };
+            let f = pose.rotation * -elastic[i];
+            match (owner(p), owner(q)) {
+                (Some(a), Some(b)) if a == b => out[a.0] += f,
+                (a, b) => {
+                    if let Some(a) = a {
+                        out[a.0] += f;
+                    }
+                    if let Some(b) = b {
+                        out[b.0] -= f;
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Newton's third law between the hands: in the interlaced clasp, every step, the load each
+/// hand's reaction stage gathers from its parts of the shared tissue (in its own frame,
+/// mirrored for the left hand) is, carried back into the world, the sum of its sides of the
+/// contacts counted from the tissue, to 1e-9 of the largest; the force one hand's pulp puts on
+/// the other is the same force, of opposite sign, in both hands' loads.
+#[test]
+fn both_hands_feel_each_contact_between_them_with_opposite_signs() {
+    let mut world = interlace_world(0.045, 0.0065);
+    for hand in &mut world.hands {
+        hand.drive.retarget(&Preset::Grasp.forces(), 0.5).unwrap();
+    }
+    let options = TissueStepOptions::default();
+    let mut scratch = ReactionScratch::default();
+    let mut loads = Vec::new();
+    let (mut worst, mut largest, mut across) = (0.0_f64, 0.0_f64, 0);
+    for _ in 0..100 {
+        world.step(DT, &options);
+        let expected = digit_forces_from_the_tissue(&world);
+        for (h, hand) in world.hands.iter().enumerate() {
+            let root = world.root(h).unwrap();
+            let view = TissueView {
+                poses: world.poses(),
+                parts: world.slots[h].parts.clone(),
+                to_hand: Some(root.inverse()),
+            };
+            gather_contact_loads(
+                &hand.model,
+                &world.tissue,
+                &view,
+                &hand.angles,
+                &mut scratch,
+                &mut loads,
+            );
+            let gathered: DVec3 = loads
+                .iter()
+                .map(|l| root.rotation * hand.model.side.mirror(l.force))
+                .sum();
+            worst = worst.max(gathered.distance(expected[h]));
+            largest = largest.max(expected[h].length());
+        }
+        across += world.contacts_between(0, 1) + world.contacts_between(1, 0);
+    }
+    println!(
+        "largest net digit force {largest:.3} N, worst difference {worst:.2e} N, \
+         {across} node-steps across the hands"
+    );
+    assert!(across > 0, "the hands touch");
+    assert!(largest > 0.1, "{largest} N");
+    assert!(worst <= 1e-9 * largest, "{worst} N of {largest} N");
+}
+
+/// A root that is not a pose, an unknown hand or a bad tissue config is an error naming it,
+/// and the world keeps its roots.
+#[test]
+fn bad_roots_and_configs_are_refused_by_name() {
+    let bad = BonePose {
+        rotation: DQuat::IDENTITY,
+        translation: DVec3::new(f64::NAN, 0.0, 0.0),
+    };
+    let model = HandModel::generic();
+    let err = HandWorld::new(
+        &[
+            (model.clone(), BonePose::default()),
+            (model.mirrored(), bad),
+        ],
+        &TissueConfig::default(),
+    )
+    .err()
+    .expect("a NaN root is refused");
+    assert!(err.to_string().contains("hands[1].root"), "{err}");
+    let config = TissueConfig {
+        resolution: 0,
+        ..Default::default()
+    };
+    let err = HandWorld::new(&[(model.clone(), BonePose::default())], &config)
+        .err()
+        .expect("a bad config is refused");
+    assert!(err.to_string().contains("resolution"), "{err}");
+
+    let mut world = interlace_world(0.045, 0.0065);
+    let before = world.root(1).unwrap();
+    let err = world.set_root(1, bad).unwrap_err();
+    assert!(err.to_string().contains("hands[1].root"), "{err}");
+    let unit = BonePose {
+        rotation: DQuat::from_xyzw(0.0, 0.0, 0.0, 2.0),
+        translation: DVec3::ZERO,
+    };
+    assert!(
+        world.set_root(0, unit).is_err(),
+        "a rotation that is not unit"
+    );
+    let err = world.set_root(2, BonePose::default()).unwrap_err();
+    assert!(err.to_string().contains("hands[2]"), "{err}");
+    assert_eq!(world.root(1), Some(before));
+    let stats = world.step(DT, &TissueStepOptions::default());
+    assert!(stats.max_penetration_after <= 5e-5);
 }

@@ -7,17 +7,16 @@
 //! placing as they are) and those that stand it in the pose. A digit's closure `c` blends
 //! them, `F = F_open + c (F_pose − F_open)` (each tendon ≥ 0) up to the pose (`c = 1`), and
 //! past it adds [`PRESS_FORCE`] per unit to the digit's flexors. It grows while the digit
-//! touches nothing, up to [`MAX_CLOSURE`], and once the digit pushes the
-//! object it follows the push's error, deeper while it pushes less than its target and back
-//! while it pushes more (an integral controller at [`CLOSURE_GAIN`]). A blocked digit pushes
-//! harder as its flexors pull harder, a monotone answer the controller settles on; joint
-//! targets inside the object would instead be chased by the inverse against a contact load
-//! that comes and goes, and the digits flicker on and off it. A digit that closes all the
-//! way, or curls to its joint limits, without pushing the object has missed it: the grasp
-//! fails, naming the digits. Once every digit pushes, the grasp holds the digits where they
-//! stand by joint targets ([`GraspControl::hold_targets`]): a carried object then moves with
-//! the hand, where under fixed forces (or a force controller) it rolls in the cage of the
-//! fingers as the hand accelerates.
+//! touches nothing, up to [`MAX_CLOSURE`], and once the digit pushes the object it follows the
+//! push's error, deeper while it pushes less than its target and back while it pushes more
+//! (an integral controller at [`CLOSURE_GAIN`]). A blocked digit pushes harder as its flexors pull
+//! harder, a monotone answer the controller settles on; joint targets inside the object would
+//! instead be chased by the inverse against a contact load that comes and goes, and the digits
+//! flicker on and off it. A digit that closes all the way, or curls to its joint limits, without
+//! pushing the object has missed it: the grasp fails, naming the digits. Once every digit pushes,
+//! the grasp holds the digits where they stand by joint targets ([`GraspControl::hold_targets`]): a
+//! carried object then moves with the hand, where under fixed forces (or a force controller) it
+//! rolls in the cage of the fingers as the hand accelerates.
 
 use glam::DVec3;
 
