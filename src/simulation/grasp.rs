@@ -27,6 +27,7 @@ use crate::skeleton::{
 };
 
 use super::HandSimulation;
+use super::grasp_kind::GraspKind;
 use super::grasp_plan::{hook_placement, plan_pinch};
 
 /// How far the pre-shape is flexed: this share of the pose's flexion.
@@ -49,96 +50,6 @@ pub const HOLD_SHARE: f64 = 0.7;
 /// How long a held object may go untouched by every pressing digit before the grasp is lost
 /// (s).
 pub const LOST_TIME: f64 = 0.1;
-
-/// The grasp types, each a pose of the built-in library and the digits that press.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, bevy_reflect::Reflect)]
-pub enum GraspKind {
-    /// All five digits around a ball ("power sphere").
-    PowerSphere,
-    /// The fingertips and the thumb around a ball ("precision sphere").
-    PrecisionSphere,
-    /// All five round a thick cylinder ("large diameter wrap").
-    LargeDiameter,
-    /// All five round a thin cylinder ("small diameter wrap").
-    SmallDiameter,
-    /// Thumb and index pads ("tip pinch").
-    TipPinch,
-    /// The thumb pad on the side of the index ("lateral pinch").
-    LateralPinch,
-    /// Thumb, index and middle tips ("tripod").
-    Tripod,
-    /// The four fingers curled under a handle, no thumb ("hook").
-    Hook,
-}
-
-impl GraspKind {
-    /// Every type.
-    pub const ALL: [GraspKind; 8] = [
-        GraspKind::PowerSphere,
-        GraspKind::PrecisionSphere,
-        GraspKind::LargeDiameter,
-        GraspKind::SmallDiameter,
-        GraspKind::TipPinch,
-        GraspKind::LateralPinch,
-        GraspKind::Tripod,
-        GraspKind::Hook,
-    ];
-
-    /// Its pose's name in [`PoseLibrary::builtin`].
-    pub fn pose_name(self) -> &'static str {
-        match self {
-            GraspKind::PowerSphere => "power sphere",
-            GraspKind::PrecisionSphere => "precision sphere",
-            GraspKind::LargeDiameter => "large diameter wrap",
-            GraspKind::SmallDiameter => "small diameter wrap",
-            GraspKind::TipPinch => "tip pinch",
-            GraspKind::LateralPinch => "lateral pinch",
-            GraspKind::Tripod => "tripod",
-            GraspKind::Hook => "hook",
-        }
-    }
-
-    /// The digits that press the object; the others hold the pose, out of the way.
-    pub fn digits(self) -> &'static [Digit] {
-        use Digit::*;
-        match self {
-            GraspKind::PowerSphere
-            | GraspKind::PrecisionSphere
-            | GraspKind::LargeDiameter
-            | GraspKind::SmallDiameter => &[Thumb, Index, Middle, Ring, Little],
-            GraspKind::TipPinch | GraspKind::LateralPinch => &[Thumb, Index],
-            GraspKind::Tripod => &[Thumb, Index, Middle],
-            GraspKind::Hook => &[Index, Middle, Ring, Little],
-        }
-    }
-
-    /// The type for an object of box `size` (m, its full extents along its own axes), by
-    /// these rules, first match: thinner than 8 mm with a side over 30 mm is a card (lateral
-    /// pinch); no side over 25 mm is small (tip pinch); one side over twice the others is a
-    /// bar, wrapped small up to 40 mm across and large above; otherwise a ball, held with the
-    /// whole hand from 45 mm and by three digits below. A hook is never chosen: it is asked
-    /// for.
-    pub fn auto(size: DVec3) -> GraspKind {
-        let mut s = [size.x.abs(), size.y.abs(), size.z.abs()];
-        s.sort_by(f64::total_cmp);
-        let [small, middle, large] = s;
-        if small < 0.008 && large > 0.03 {
-            GraspKind::LateralPinch
-        } else if large <= 0.025 {
-            GraspKind::TipPinch
-        } else if large > 2.0 * middle {
-            if middle <= 0.04 {
-                GraspKind::SmallDiameter
-            } else {
-                GraspKind::LargeDiameter
-            }
-        } else if small >= 0.045 {
-            GraspKind::PowerSphere
-        } else {
-            GraspKind::Tripod
-        }
-    }
-}
 
 /// Where a grasp stands.
 #[derive(Clone, Debug, PartialEq, bevy_reflect::Reflect)]

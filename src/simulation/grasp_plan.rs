@@ -20,7 +20,7 @@ use crate::skeleton::{
     opposition_at,
 };
 
-use super::grasp::GraspKind;
+use super::grasp_kind::GraspKind;
 
 /// How much wider than the object the pinch opens before it closes (m).
 pub const PINCH_OPENING: f64 = 0.03;

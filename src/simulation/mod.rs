@@ -33,6 +33,7 @@ mod coupling;
 mod coupling_state;
 mod external;
 mod grasp;
+mod grasp_kind;
 mod grasp_plan;
 pub mod reaction;
 mod relaxation;
@@ -42,9 +43,10 @@ mod world;
 
 pub use external::{LoadError, PointLoad};
 pub use grasp::{
-    CLOSURE_GAIN, FREE_CLOSING_RATE, GraspControl, GraspError, GraspKind, GraspPhase, HOLD_SHARE,
-    LOST_TIME, MAX_CLOSURE, OPEN_SHARE, PRESS_FORCE, TOUCH_FORCE,
+    CLOSURE_GAIN, FREE_CLOSING_RATE, GraspControl, GraspError, GraspPhase, HOLD_SHARE, LOST_TIME,
+    MAX_CLOSURE, OPEN_SHARE, PRESS_FORCE, TOUCH_FORCE,
 };
+pub use grasp_kind::GraspKind;
 pub use grasp_plan::{PINCH_BITE, PINCH_GRIP, PINCH_OPENING, PINCH_SHIFT};
 pub use rest::{REST_BOX, REST_STEPS, STILL_ANGLE, WAKE_ANGLE};
 pub use timings::StageTimings;
