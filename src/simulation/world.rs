@@ -3,8 +3,7 @@
 //! Each hand keeps its own stages ([`HandSimulation`]): its drive and its equilibrium in its
 //! own frame. Their tissue is one [`TissueSystem`] in the world frame
 //! ([`TissueSystem::for_hands`]), so a pulp of one hand rests on the other hand's surface
-//! exactly as it rests on a neighbouring finger of its own, both meshes deform, and the same
-//! bounds hold. The reaction stage then gives each hand its side of every contact: one force,
+//! exactly as it rests on a neighbouring finger of its own, and the same bounds hold. The reaction stage then gives each hand its side of every contact: one force,
 //! gathered with opposite signs by the two hands it joins.
 //!
 //! [`HandWorld::step`] is the pipeline, written once:

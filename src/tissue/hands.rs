@@ -1,6 +1,7 @@
 //! The tissue of several hands in one system, so that they touch each other through the same
-//! contact that lets one hand's fingers touch: each hand's pulps rest on the other's surfaces,
-//! both meshes deform, and the reaction stage gives each hand its side of every contact.
+//! contact that lets one hand's fingers touch: each hand's pulps rest on the other's surfaces
+//! as on a neighbouring finger's, and the reaction stage gives each hand its side of every
+//! contact.
 //!
 //! The system's frame is the world's. Its pose list holds, per hand, first the hand's own
 //! frame in the world (its palm rides on it, and its bones on the hand frame take it as their
@@ -10,7 +11,7 @@
 use std::ops::Range;
 
 use crate::anatomy::HandModel;
-use crate::collision::{Collision, bone_capsules};
+use crate::collision::Collision;
 use crate::skeleton::{BonePose, bone_layout, parent_index};
 
 use super::config::TissueConfig;
@@ -21,7 +22,7 @@ use super::system::TissueSystem;
 pub struct HandSlot {
     /// Index in the system's pose list of the hand's own frame.
     pub root: usize,
-    /// Index of its first bone: its bone `b` ([`bone_layout`] order) is at `root + 1 + b`.
+    /// Its bones in the pose list: its bone `b` ([`bone_layout`] order) is at `root + 1 + b`.
     pub bones: Range<usize>,
     /// Its tissue parts in [`TissueSystem::parts`].
     pub parts: Range<usize>,
@@ -34,7 +35,10 @@ impl HandSlot {
         if let Some(slot) = out.get_mut(self.root) {
             *slot = *root;
         }
-        for (slot, pose) in out[self.bones.clone()].iter_mut().zip(poses) {
+        // A list too short for the slot takes what fits.
+        let end = self.bones.end.min(out.len());
+        let start = self.bones.start.min(end);
+        for (slot, pose) in out[start..end].iter_mut().zip(poses) {
             *slot = root.then(pose);
         }
     }
@@ -69,7 +73,8 @@ impl TissueSystem {
                 surfaces.push(surface);
             }
             capsules.extend(
-                bone_capsules(model, &layout)
+                one.collision
+                    .bones
                     .into_iter()
                     .map(|(b, capsule)| (first + b, capsule)),
             );
