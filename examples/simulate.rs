@@ -16,15 +16,17 @@
 mod rng;
 #[path = "common/scenario.rs"]
 mod scenario;
-use scenario::{ObjectSpec, Scenario};
+#[path = "common/two_hand_run.rs"]
+mod two_hand_run;
+use scenario::{Keyframe, ObjectSpec, Scenario, Settings, timeline};
 
 use std::fmt::Write as _;
 use std::time::Instant;
 
-use bevy_hand::anatomy::{Digit, HandModel};
+use bevy_hand::anatomy::HandModel;
 use bevy_hand::contact::{ContactObject, Friction};
 use bevy_hand::simulation::HandSimulation;
-use bevy_hand::skeleton::{BonePose, PoseLibrary};
+use bevy_hand::skeleton::{AngleTable, BonePose};
 use bevy_hand::skin::SkinConfig;
 use bevy_hand::tissue::{CollisionSchedule, ContactModel, TissueConfig, TissueStepOptions};
 
@@ -235,10 +237,75 @@ struct Flags {
     septum_stiffness: Option<f64>,
 }
 
+/// Applies to `sim` the keyframes from `*next` on that are due by `time` (s); `field` names
+/// the list in errors (`keyframes`, `second_hand.keyframes`).
+fn apply_keyframes(
+    sim: &mut HandSimulation,
+    keyframes: &[Keyframe],
+    next: &mut usize,
+    time: f64,
+    path: &str,
+    field: &str,
+) {
+    scenario::apply_due(sim, keyframes, next, time, field)
+        .unwrap_or_else(|e| fail(format!("{path}: {e}")));
+}
+
+/// The tissue a scenario's settings and the command line's overrides ask for.
+fn tissue_config(s: &Settings, flags: &Flags) -> TissueConfig {
+    let mut config = s.tissue_config();
+    config.inner_shell_attached |= flags.inner_attached;
+    if let Some(k) = flags.bulk_modulus {
+        config.material.bulk_modulus = k;
+    }
+    if let Some(k) = flags.septum_stiffness {
+        config.material.septum_stiffness = k;
+    }
+    config
+}
+
+/// The tissue step a scenario's settings and the command line's overrides ask for.
+fn step_options(s: &Settings, flags: &Flags) -> TissueStepOptions {
+    let mut options = s.step_options();
+    options.volume_passes = flags.volume_passes.unwrap_or(s.volume_passes);
+    options.schedule = flags.schedule.unwrap_or(s.schedule);
+    options.contact_model = flags.contacts.unwrap_or(s.contact_model);
+    options
+}
+
+/// `{"thumb": {"CMC flexion": …}, …}`: a hand's joint angles (°).
+fn angles_json(model: &HandModel, angles: &AngleTable) -> serde_json::Value {
+    let mut out = serde_json::Map::new();
+    for d in &model.digits {
+        let mut joints = serde_json::Map::new();
+        for dof in &d.dofs {
+            joints.insert(
+                dof.kind.name().to_string(),
+                serde_json::json!(angles[d.digit.index()][dof.kind.index()].to_degrees()),
+            );
+        }
+        out.insert(d.digit.name().to_string(), joints.into());
+    }
+    out.into()
+}
+
+/// How far a hand's angles lie outside its joint limits (rad, 0 within), and whether one
+/// is not finite.
+fn limit_violation(model: &HandModel, angles: &AngleTable) -> (f64, bool) {
+    let (mut violation, mut nan) = (0.0_f64, false);
+    for d in &model.digits {
+        for dof in &d.dofs {
+            let a = angles[d.digit.index()][dof.kind.index()];
+            nan |= !a.is_finite();
+            violation = violation.max(dof.limits.min - a).max(a - dof.limits.max);
+        }
+    }
+    (violation, nan)
+}
+
 /// Runs one scenario, prints its JSON summary line and returns it.
 fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
-    let (schedule, contacts, inner_attached) =
-        (flags.schedule, flags.contacts, flags.inner_attached);
+    let inner_attached = flags.inner_attached;
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| fail(format!("{path}: {e}")));
     let scenario: Scenario = ron::from_str(&text).unwrap_or_else(|e| fail(format!("{path}:{e}")));
     if !(scenario.dt.is_finite() && scenario.dt > 0.0) {
@@ -250,46 +317,22 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
             scenario.duration
         ));
     }
-    let mut model = HandModel::generic();
-    match (scenario.model.hand_length, scenario.model.hand_breadth) {
-        (Some(l), Some(b)) => {
-            model = model
-                .scaled(l, b)
-                .unwrap_or_else(|e| fail(format!("{path}: model: {e}")));
-        }
-        (None, None) => {}
-        (l, b) => fail(format!(
-            "{path}: model: hand_length = {l:?} and hand_breadth = {b:?}: give both to scale \
-             the hand, or neither"
-        )),
-    }
-    if let Some(side) = scenario.model.side {
-        model.side = side;
-    }
-    let mut keyframes = scenario.keyframes;
-    if let Some(r) = &scenario.random {
-        keyframes.extend(
-            r.keyframes(&model, scenario.duration)
-                .unwrap_or_else(|e| fail(format!("{path}: {e}"))),
-        );
-    }
-    keyframes.sort_by(|a, b| a.time.total_cmp(&b.time));
+    let model = scenario
+        .model
+        .model()
+        .unwrap_or_else(|e| fail(format!("{path}: {e}")));
+    let keyframes = timeline(
+        &scenario.keyframes,
+        scenario.random.as_ref(),
+        &model,
+        scenario.duration,
+    )
+    .unwrap_or_else(|e| fail(format!("{path}: {e}")));
     let s = &scenario.settings;
-    let tissue = s.tissue.then(|| TissueConfig {
-        resolution: s.resolution,
-        digits: s.digits,
-        palm: s.palm,
-        inner_shell_attached: s.inner_shell_attached || inner_attached,
-        material: bevy_hand::tissue::TissueMaterial {
-            bulk_modulus: flags
-                .bulk_modulus
-                .unwrap_or(bevy_hand::tissue::TissueMaterial::default().bulk_modulus),
-            septum_stiffness: flags
-                .septum_stiffness
-                .unwrap_or(bevy_hand::tissue::TissueMaterial::default().septum_stiffness),
-            ..Default::default()
-        },
-    });
+    if let Some(second) = &scenario.second_hand {
+        return two_hand_run::run(path, &scenario, second, model, csv_path, flags);
+    }
+    let tissue = s.tissue.then(|| tissue_config(s, flags));
     let mut sim = HandSimulation::new(model, None);
     sim.reaction = flags.reaction.unwrap_or(s.reaction);
     if let Err(e) = sim.set_tissue(tissue.as_ref()) {
@@ -327,14 +370,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
             })
             .unwrap_or_else(|e| fail(format!("{path}: settings: {e}")));
     }
-    let options = TissueStepOptions {
-        integrator: s.integrator,
-        substeps: s.substeps,
-        volume_passes: flags.volume_passes.unwrap_or(s.volume_passes),
-        schedule: schedule.unwrap_or(s.schedule),
-        contact_model: contacts.unwrap_or(s.contact_model),
-        ..Default::default()
-    };
+    let options = step_options(s, flags);
     let (nodes, springs) = sim
         .tissue
         .as_ref()
@@ -343,11 +379,6 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
     let model = sim.model.clone();
     let steps = (scenario.duration / scenario.dt).round() as usize;
     let mut next_key = 0;
-    let library = std::sync::LazyLock::new(|| {
-        let text = std::fs::read_to_string("assets/poses/library.poses.ron")
-            .unwrap_or_else(|e| fail(format!("assets/poses/library.poses.ron: {e}")));
-        PoseLibrary::from_ron(&text).unwrap_or_else(|e| fail(e.to_string()))
-    });
     let mut times = StageSeries::default();
     let (mut max_collision_substeps, mut max_integration_substeps) = (0u32, 0u32);
     let (mut max_cg, mut solves, mut cg_total) = (0u32, 0u64, 0u64);
@@ -373,33 +404,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
     csv.push('\n');
     for step in 0..steps {
         let time = step as f64 * scenario.dt;
-        while next_key < keyframes.len() && keyframes[next_key].time <= time + 1e-12 {
-            let k = &keyframes[next_key];
-            let target = match (k.preset, &k.forces, &k.pose) {
-                (Some(p), None, None) => Some(p.forces()),
-                (None, Some(f), None) => Some(f.table()),
-                (None, None, Some(name)) => {
-                    let pose = library.get(name).unwrap_or_else(|| {
-                        fail(format!("{path}: keyframes[{next_key}]: no pose {name:?}"))
-                    });
-                    let to = pose.targets().unwrap_or_else(|e| fail(e.to_string()));
-                    sim.move_to_targets(to, k.transition)
-                        .unwrap_or_else(|e| fail(format!("{path}: keyframes[{next_key}]: {e}")));
-                    None
-                }
-                _ => fail(format!(
-                    "{path}: keyframes[{next_key}]: give exactly one of preset, forces or pose"
-                )),
-            };
-            if let Some(target) = target {
-                sim.set_targets(None).ok();
-                let wrist = k.wrist_forces().unwrap_or(*sim.drive.wrist_target());
-                if let Err(e) = sim.drive.retarget_with_wrist(&target, &wrist, k.transition) {
-                    fail(format!("{path}: keyframes[{next_key}]: {e}"));
-                }
-            }
-            next_key += 1;
-        }
+        apply_keyframes(&mut sim, &keyframes, &mut next_key, time, path, "keyframes");
         if let Some(tissue) = sim.tissue.as_mut() {
             for (k, spec) in scenario.objects.iter().enumerate() {
                 // Where the object is at the end of this step.
@@ -446,15 +451,9 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         max_pen = max_pen.max(stats.max_penetration_after);
         max_vol = max_vol.max(stats.max_volume_error);
         max_force = max_force.max(stats.max_contact_force);
-        for d in &model.digits {
-            for dof in &d.dofs {
-                let a = angles[d.digit.index()][dof.kind.index()];
-                nan |= !a.is_finite();
-                max_violation = max_violation
-                    .max(dof.limits.min - a)
-                    .max(a - dof.limits.max);
-            }
-        }
+        let (violation, bad_angle) = limit_violation(&model, &angles);
+        max_violation = max_violation.max(violation);
+        nan |= bad_angle;
         nan |= sim.tissue.as_ref().is_some_and(|t| {
             t.parts
                 .iter()
@@ -500,21 +499,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
     {
         fail(format!("{p}: {e}"));
     }
-    let angles = sim.angles;
-    let mut final_angles = serde_json::Map::new();
-    for d in &model.digits {
-        let mut joints = serde_json::Map::new();
-        for dof in &d.dofs {
-            joints.insert(
-                dof.kind.name().to_string(),
-                serde_json::json!(angles[d.digit.index()][dof.kind.index()].to_degrees()),
-            );
-        }
-        final_angles.insert(
-            Digit::ALL[d.digit.index()].name().to_string(),
-            joints.into(),
-        );
-    }
+    let final_angles = angles_json(&model, &sim.angles);
     let summary = serde_json::json!({
         "scenario": path,
         "nodes": nodes,

@@ -8,8 +8,16 @@
 //! cargo run --release --features viewer --example two_hands -- --scene press
 //! cargo run --release --features viewer --example two_hands -- --headless
 //! cargo run --release --features viewer --example two_hands -- --screenshot clasp.png --at 1.5
+//! cargo run --release --features viewer --example two_hands -- --scenario assets/scenarios/two_hands/press.ron
 //! ```
+//!
+//! `--scenario FILE` plays a two-hand scenario file (one with a `second_hand`) as the runner
+//! steps it; `cargo run --release --example simulate -- FILE` measures it.
 
+#[path = "common/rng.rs"]
+mod rng;
+#[path = "common/scenario.rs"]
+mod scenario;
 #[path = "common/stats.rs"]
 mod stats;
 
@@ -47,6 +55,8 @@ struct Options {
     screenshot: Option<String>,
     /// Simulated time of the screenshot (s).
     at: f64,
+    /// A two-hand scenario file to play instead of the scene.
+    scenario: Option<String>,
 }
 
 fn options() -> Options {
@@ -56,6 +66,7 @@ fn options() -> Options {
         headless: false,
         screenshot: None,
         at: 1.5,
+        scenario: None,
     };
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -70,6 +81,7 @@ fn options() -> Options {
             "--headless" => o.headless = true,
             "--screenshot" => o.screenshot = args.next(),
             "--at" => o.at = args.next().and_then(|s| s.parse().ok()).unwrap_or(1.5),
+            "--scenario" => o.scenario = args.next(),
             other => eprintln!("unknown argument {other}"),
         }
     }
@@ -213,19 +225,74 @@ fn single_hand(o: &Options) -> HandWorld {
 #[derive(Resource)]
 struct Shown(HandWorld, u64);
 
+/// A played scenario: each hand's keyframes, the next one due, and the tissue step it asks for.
+#[derive(Resource)]
+struct Script {
+    keyframes: [Vec<scenario::Keyframe>; 2],
+    next: [usize; 2],
+    options: TissueStepOptions,
+}
+
+/// The world of a two-hand scenario file, and its script.
+fn scenario_world(path: &str) -> Result<(HandWorld, Script), String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+    let s: scenario::Scenario = ron::from_str(&text).map_err(|e| format!("{path}:{e}"))?;
+    let second = s
+        .second_hand
+        .as_ref()
+        .ok_or_else(|| format!("{path}: no second_hand; the viewer `hand` plays one hand"))?;
+    let model = s.model.model().map_err(|e| format!("{path}: {e}"))?;
+    let other = model.clone().with_side(second.side);
+    let root = second.root().map_err(|e| format!("{path}: {e}"))?;
+    let keyframes = [
+        scenario::timeline(&s.keyframes, s.random.as_ref(), &model, s.duration),
+        scenario::timeline(
+            &second.keyframes,
+            second.random.as_ref(),
+            &other,
+            s.duration,
+        ),
+    ];
+    let [Ok(first), Ok(second)] = keyframes else {
+        return Err(format!("{path}: random keyframes out of range"));
+    };
+    let world = HandWorld::new(
+        &[(model, BonePose::default()), (other, root)],
+        &s.settings.tissue_config(),
+    )
+    .map_err(|e| format!("{path}: {e}"))?;
+    let script = Script {
+        keyframes: [first, second],
+        next: [0, 0],
+        options: s.settings.step_options(),
+    };
+    Ok((world, script))
+}
+
 /// Which tissue part a mesh entity draws.
 #[derive(Component)]
 struct PartMesh(usize);
 
 fn main() {
     let o = options();
-    if o.headless {
+    let mut app = App::new();
+    if let Some(path) = &o.scenario {
+        let (world, script) = scenario_world(path).unwrap_or_else(|e| {
+            eprintln!("error: {e}");
+            std::process::exit(2);
+        });
+        if o.headless {
+            eprintln!("error: --headless measures the scenes; measure a scenario with `simulate`");
+            std::process::exit(2);
+        }
+        app.insert_resource(Shown(world, 0)).insert_resource(script);
+    } else if o.headless {
         headless(&o);
         return;
+    } else {
+        app.insert_resource(Shown(scene_world(&o), 0));
     }
-    App::new()
-        .insert_resource(ClearColor(Color::srgb(0.13, 0.14, 0.17)))
-        .insert_resource(Shown(scene_world(&o), 0))
+    app.insert_resource(ClearColor(Color::srgb(0.13, 0.14, 0.17)))
         .insert_resource(o)
         .add_plugins(DefaultPlugins.set(WindowPlugin {
             primary_window: Some(Window {
@@ -250,6 +317,19 @@ fn part_transform(world: &HandWorld, p: usize) -> Transform {
         rotation: pose.rotation.as_quat(),
         ..default()
     }
+}
+
+/// The corners of the box around both hands' tissue (m, world frame).
+fn world_box(world: &HandWorld) -> (Vec3, Vec3) {
+    let (mut low, mut high) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
+    for part in &world.tissue.parts {
+        let pose = part.bone.map_or(BonePose::default(), |b| world.poses()[b]);
+        for &p in &part.mesh.positions {
+            let p = pose.transform_point(p).as_vec3();
+            (low, high) = (low.min(p), high.max(p));
+        }
+    }
+    (low, high)
 }
 
 /// The right hand's part on bone `id`.
@@ -286,6 +366,14 @@ fn setup(
         }
     }
     let camera = match o.scene {
+        // A played scenario: both hands in view, from above the thumbs' side.
+        _ if o.scenario.is_some() => {
+            let (low, high) = world_box(&shown.0);
+            let centre = (low + high) / 2.0;
+            let reach = (high - low).length();
+            Transform::from_translation(centre + Vec3::new(0.45, 0.55, 0.7).normalize() * reach)
+                .looking_at(centre, Vec3::Y)
+        }
         Scene::Clasp => {
             Transform::from_xyz(0.17, 0.03, 0.13).looking_at(Vec3::new(0.085, -0.025, 0.0), Vec3::Y)
         }
@@ -319,10 +407,30 @@ fn setup(
 /// the meshes moved to it.
 fn step(
     mut shown: ResMut<Shown>,
+    script: Option<ResMut<Script>>,
     mut parts: Query<(&PartMesh, &Mesh3d, &mut Transform)>,
     mut meshes: ResMut<Assets<Mesh>>,
 ) {
-    shown.0.step(DT, &TissueStepOptions::default());
+    let options = match script {
+        Some(mut script) => {
+            let time = shown.1 as f64 * DT;
+            let Script {
+                keyframes, next, ..
+            } = &mut *script;
+            for (hand, field) in [(0, "keyframes"), (1, "second_hand.keyframes")] {
+                let sim = &mut shown.0.hands[hand];
+                if let Err(e) =
+                    scenario::apply_due(sim, &keyframes[hand], &mut next[hand], time, field)
+                {
+                    eprintln!("error: {e}");
+                    std::process::exit(2);
+                }
+            }
+            script.options
+        }
+        None => TissueStepOptions::default(),
+    };
+    shown.0.step(DT, &options);
     shown.1 += 1;
     for (part, handle, mut transform) in &mut parts {
         *transform = part_transform(&shown.0, part.0);

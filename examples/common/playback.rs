@@ -26,6 +26,12 @@ impl Playback {
     pub fn read(path: &str) -> Result<Self, String> {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
         let scenario: Scenario = ron::from_str(&text).map_err(|e| format!("{path}:{e}"))?;
+        if scenario.second_hand.is_some() {
+            return Err(format!(
+                "{path}: second_hand: the viewer plays one hand; `examples/two_hands \
+                 --scenario {path}` draws both, `examples/simulate` measures them"
+            ));
+        }
         for (k, object) in scenario.objects.iter().enumerate() {
             object.validate(k).map_err(|e| format!("{path}: {e}"))?;
         }

@@ -7,8 +7,11 @@
 use std::collections::BTreeMap;
 
 use bevy_hand::anatomy::{Digit, HandModel, Side, TendonKind, WristTendon};
-use bevy_hand::skeleton::{ForceTable, Preset, WristForces};
-use bevy_hand::tissue::{CollisionSchedule, ContactModel, Integrator, TissueStepOptions};
+use bevy_hand::simulation::HandSimulation;
+use bevy_hand::skeleton::{ForceTable, PoseLibrary, Preset, WristForces};
+use bevy_hand::tissue::{
+    CollisionSchedule, ContactModel, Integrator, TissueConfig, TissueStepOptions,
+};
 use serde::Deserialize;
 
 use super::rng::Rng;
@@ -137,6 +140,52 @@ pub struct ModelOverrides {
     pub hand_breadth: Option<f64>,
 }
 
+impl ModelOverrides {
+    /// The generic hand scaled and sided as asked, or an error naming the field.
+    pub fn model(&self) -> Result<HandModel, String> {
+        let mut model = HandModel::generic();
+        match (self.hand_length, self.hand_breadth) {
+            (Some(l), Some(b)) => model = model.scaled(l, b).map_err(|e| format!("model: {e}"))?,
+            (None, None) => {}
+            (l, b) => {
+                return Err(format!(
+                    "model: hand_length = {l:?} and hand_breadth = {b:?}: give both to scale \
+                     the hand, or neither"
+                ));
+            }
+        }
+        if let Some(side) = self.side {
+            model.side = side;
+        }
+        Ok(model)
+    }
+}
+
+impl Settings {
+    /// The tissue these settings ask for, of the default material.
+    pub fn tissue_config(&self) -> TissueConfig {
+        TissueConfig {
+            resolution: self.resolution,
+            digits: self.digits,
+            palm: self.palm,
+            inner_shell_attached: self.inner_shell_attached,
+            ..Default::default()
+        }
+    }
+
+    /// The tissue step these settings ask for.
+    pub fn step_options(&self) -> TissueStepOptions {
+        TissueStepOptions {
+            integrator: self.integrator,
+            substeps: self.substeps,
+            volume_passes: self.volume_passes,
+            schedule: self.schedule,
+            contact_model: self.contact_model,
+            ..Default::default()
+        }
+    }
+}
+
 /// Random keyframes, so a long animation stays a short file: from `start` to the end, every
 /// `every` seconds a new target with every tendon of every digit uniform in [0, `max_force`],
 /// reached over `transition` seconds. Seeded, so a run repeats exactly.
@@ -230,6 +279,57 @@ pub struct Scenario {
     /// Rigid objects moved along paths, for the tissue to touch.
     #[serde(default)]
     pub objects: Vec<ObjectSpec>,
+    /// A second hand whose tissue touches the first's; the first hand's frame is the world.
+    #[serde(default)]
+    pub second_hand: Option<SecondHand>,
+}
+
+/// The second hand of a two-hand scenario: its side, its frame in the first hand's, and its
+/// own keyframes. It takes the first hand's size and settings.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SecondHand {
+    /// Left unless given.
+    #[serde(default = "left")]
+    pub side: Side,
+    /// Where its hand frame's origin sits in the first hand's frame (m).
+    pub translation: [f64; 3],
+    /// Its frame's orientation in the first hand's, as a rotation vector (rad): axis times
+    /// angle. `(3.14159, 0, 0)` turns a hand palm up under a palm-down one.
+    #[serde(default)]
+    pub rotation: (f64, f64, f64),
+    /// Its tendon forces, presets or poses over time, as the first hand's.
+    #[serde(default)]
+    pub keyframes: Vec<Keyframe>,
+    /// Random keyframes, added to its listed ones.
+    #[serde(default)]
+    pub random: Option<RandomForces>,
+}
+
+fn left() -> Side {
+    Side::Left
+}
+
+impl SecondHand {
+    /// Its frame in the first hand's, or an error naming the field that is not finite.
+    pub fn root(&self) -> Result<bevy_hand::skeleton::BonePose, String> {
+        let (x, y, z) = self.rotation;
+        if !(x.is_finite() && y.is_finite() && z.is_finite()) {
+            return Err(format!(
+                "second_hand.rotation = ({x}, {y}, {z}) is not finite"
+            ));
+        }
+        if self.translation.iter().any(|v| !v.is_finite()) {
+            return Err(format!(
+                "second_hand.translation = {:?} is not finite",
+                self.translation
+            ));
+        }
+        Ok(bevy_hand::skeleton::BonePose {
+            rotation: glam::DQuat::from_scaled_axis(glam::DVec3::new(x, y, z)),
+            translation: glam::DVec3::from_array(self.translation),
+        })
+    }
 }
 
 /// A rigid object of a scenario: a shape moved along a path in the hand frame.
@@ -321,6 +421,74 @@ impl ObjectSpec {
         }
         Ok(())
     }
+}
+
+/// A hand's keyframes in time order: the `listed` ones and those `random` draws for `model`
+/// over `duration` (s).
+pub fn timeline(
+    listed: &[Keyframe],
+    random: Option<&RandomForces>,
+    model: &HandModel,
+    duration: f64,
+) -> Result<Vec<Keyframe>, String> {
+    let mut keyframes = listed.to_vec();
+    if let Some(r) = random {
+        keyframes.extend(r.keyframes(model, duration)?);
+    }
+    keyframes.sort_by(|a, b| a.time.total_cmp(&b.time));
+    Ok(keyframes)
+}
+
+/// The pose library, read once, for keyframes that name a pose.
+fn library() -> Result<&'static PoseLibrary, String> {
+    static LIBRARY: std::sync::OnceLock<Result<PoseLibrary, String>> = std::sync::OnceLock::new();
+    LIBRARY
+        .get_or_init(|| {
+            let file = "assets/poses/library.poses.ron";
+            let text = std::fs::read_to_string(file).map_err(|e| format!("{file}: {e}"))?;
+            PoseLibrary::from_ron(&text).map_err(|e| format!("{file}: {e}"))
+        })
+        .as_ref()
+        .map_err(Clone::clone)
+}
+
+/// Applies to `sim` the keyframes from `*next` on that are due by `time` (s), as the runner
+/// steps them: a preset or forces retarget the drive, a pose becomes joint targets. An
+/// error names the keyframe as `{field}[k]`.
+pub fn apply_due(
+    sim: &mut HandSimulation,
+    keyframes: &[Keyframe],
+    next: &mut usize,
+    time: f64,
+    field: &str,
+) -> Result<(), String> {
+    while *next < keyframes.len() && keyframes[*next].time <= time + 1e-12 {
+        let k = &keyframes[*next];
+        let at = format!("{field}[{next}]");
+        let target = match (k.preset, &k.forces, &k.pose) {
+            (Some(p), None, None) => Some(p.forces()),
+            (None, Some(f), None) => Some(f.table()),
+            (None, None, Some(name)) => {
+                let pose = library()?
+                    .get(name)
+                    .ok_or_else(|| format!("{at}: no pose {name:?}"))?;
+                let to = pose.targets().map_err(|e| format!("{at}: {e}"))?;
+                sim.move_to_targets(to, k.transition)
+                    .map_err(|e| format!("{at}: {e}"))?;
+                None
+            }
+            _ => return Err(format!("{at}: give exactly one of preset, forces or pose")),
+        };
+        if let Some(target) = target {
+            sim.set_targets(None).ok();
+            let wrist = k.wrist_forces().unwrap_or(*sim.drive.wrist_target());
+            sim.drive
+                .retarget_with_wrist(&target, &wrist, k.transition)
+                .map_err(|e| format!("{at}: {e}"))?;
+        }
+        *next += 1;
+    }
+    Ok(())
 }
 
 fn default_dt() -> f64 {
