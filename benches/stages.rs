@@ -59,7 +59,12 @@ fn stages(c: &mut Criterion) {
     let forces = Preset::Fist.forces();
     group.bench_function("equilibrium + FK", |b| {
         b.iter(|| {
-            let s = solve_hand(&sim.model, black_box(&forces), &sim.angles, &sim.solver);
+            let s = solve_hand(
+                &sim.model,
+                black_box(&forces),
+                &sim.angles,
+                &sim.options.solver,
+            );
             pose_hand(&sim.model, &s.angles, &mut sim.poses);
         })
     });

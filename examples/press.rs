@@ -126,7 +126,7 @@ fn run(settings: &Settings, inner_on_bone: bool) -> (usize, Vec<Reading>) {
     let mut sim = HandSimulation::new(HandModel::generic(), None);
     // The finger is held still, as in the published press rigs: the plane must not push it
     // away.
-    sim.reaction = false;
+    sim.options.reaction = false;
     sim.set_tissue(Some(&config))
         .unwrap_or_else(|e| fail(format!("tissue: {e}")));
     let mut options = TissueStepOptions::default();

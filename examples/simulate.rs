@@ -334,7 +334,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
     }
     let tissue = s.tissue.then(|| tissue_config(s, flags));
     let mut sim = HandSimulation::new(model, None);
-    sim.reaction = flags.reaction.unwrap_or(s.reaction);
+    sim.options.reaction = flags.reaction.unwrap_or(s.reaction);
     if let Err(e) = sim.set_tissue(tissue.as_ref()) {
         fail(format!("{path}: settings: {e}"));
     }
@@ -417,8 +417,8 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         let start = Instant::now();
         let (solution, stats) = sim.step(scenario.dt, &options);
         max_kkt = max_kkt.max(solution.kkt_residual);
-        max_target_residual = max_target_residual.max(sim.target_residual);
-        residuals.push(sim.reaction_residual);
+        max_target_residual = max_target_residual.max(sim.report.target_residual);
+        residuals.push(sim.report.reaction_residual);
         max_contact_torque = solution
             .contact_torque
             .iter()
@@ -434,8 +434,8 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
                 max_object_contacts = max_object_contacts.max(o.contacts);
             }
         }
-        let eq_us = sim.timings.drive_us + sim.timings.equilibrium_us;
-        let skin_us = sim.timings.skin_us;
+        let eq_us = sim.report.timings.drive_us + sim.report.timings.equilibrium_us;
+        let skin_us = sim.report.timings.skin_us;
         let angles = sim.angles;
         let total = start.elapsed().as_secs_f64() * 1e6;
         times.total.push(total);
@@ -476,8 +476,8 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
                 stats.max_volume_error,
                 stats.max_contact_force,
                 sim.tissue.as_ref().map_or(0.0, |t| t.deepest_dent()) * 1e3,
-                sim.reaction_residual,
-                sim.target_residual.to_degrees()
+                sim.report.reaction_residual,
+                sim.report.target_residual.to_degrees()
             );
             for a in sim.wrist.angles {
                 let _ = write!(csv, ",{:.3}", a.to_degrees());
@@ -529,14 +529,14 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         "cg_iterations_max": max_cg,
         "max_penetration_mm": max_pen * 1e3,
         "max_mesh_contact_force_n": max_force,
-        "reaction": sim.reaction,
+        "reaction": sim.options.reaction,
         // The deepest a tissue surface node was pushed from its rest place on its bone.
         "max_tissue_dent_mm": max_dent * 1e3,
         "final_tissue_dent_mm": sim.tissue.as_ref().map_or(0.0, |t| t.deepest_dent()) * 1e3,
         "max_contact_torque_nm": max_contact_torque,
         "max_kkt_residual_nm": max_kkt,
         "max_target_residual_deg": max_target_residual.to_degrees(),
-        "final_target_residual_deg": sim.target_residual.to_degrees(),
+        "final_target_residual_deg": sim.report.target_residual.to_degrees(),
         // Contact torque balanced vs measured after the tissue step (N·m): the coupling's
         // fixed-point residual, at the last step and its worst.
         "final_reaction_residual_nm": residuals.0.last().copied().unwrap_or(0.0),

@@ -39,7 +39,7 @@ fn main() {
         })
         .expect("a valid ball");
     // Palm up: the hand frame's +Y is up.
-    sim.free_body_gravity = Some(DVec3::Y * 9.81);
+    sim.options.free_body_gravity = Some(DVec3::Y * 9.81);
     let rest_volume = sim.tissue.as_ref().unwrap().parts[ball].mesh.rest_volume;
     let options = TissueStepOptions::default();
     println!(

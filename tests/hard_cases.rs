@@ -225,7 +225,12 @@ fn a_start_deep_in_contact_is_pushed_out() {
     // Put the bones straight into a fist without letting the tissue see the motion: pulps
     // start millimetres inside each other and the palm, far deeper than the layer L.
     let mut sim = with_material(TissueMaterial::default());
-    let fist = solve_hand(&sim.model, &Preset::Fist.forces(), &sim.angles, &sim.solver);
+    let fist = solve_hand(
+        &sim.model,
+        &Preset::Fist.forces(),
+        &sim.angles,
+        &sim.options.solver,
+    );
     sim.angles = fist.angles;
     pose_hand(&sim.model, &sim.angles, &mut sim.poses);
     sim.previous.clone_from(&sim.poses);

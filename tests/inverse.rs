@@ -146,15 +146,15 @@ fn an_unreachable_target_gives_the_nearest_pose_a_residual_and_no_nan() {
         mcp.to_degrees(),
         thumb[DofKind::McpFlexion.index()].to_degrees(),
         thumb[DofKind::Ip.index()].to_degrees(),
-        sim.target_residual.to_degrees(),
-        sim.target_forces.predicted_residual
+        sim.report.target_residual.to_degrees(),
+        sim.report.target_forces.predicted_residual
     );
     assert!(
         (mcp - 90f64.to_radians()).abs() < 1e-6,
         "the MCP stops at its limit"
     );
     assert!(
-        sim.target_residual >= 30f64.to_radians() - 1e-6,
+        sim.report.target_residual >= 30f64.to_radians() - 1e-6,
         "the residual reports the 30° the limit keeps"
     );
     assert!(
@@ -179,8 +179,11 @@ fn a_hand_holds_its_targets_step_after_step() {
     for _ in 0..3 {
         sim.step(0.01, &options);
     }
-    println!("residual after 3 steps: {:.2e} rad", sim.target_residual);
-    assert!(sim.target_residual < 1e-4);
+    println!(
+        "residual after 3 steps: {:.2e} rad",
+        sim.report.target_residual
+    );
+    assert!(sim.report.target_residual < 1e-4);
 }
 
 #[test]
@@ -276,7 +279,7 @@ fn targets_moved_to_over_a_transition_pass_halfway_at_half_time() {
     println!(
         "middle PIP {start:.2}° → {halfway:.2}° at 0.1 s → {:.3}° at 0.3 s; residual {:.1e} rad",
         pip(&sim),
-        sim.target_residual
+        sim.report.target_residual
     );
     assert!((halfway - (start + 60.0) / 2.0).abs() < 0.01, "{halfway}°");
     assert!((pip(&sim) - 60.0).abs() < 1e-3);

@@ -117,7 +117,7 @@ fn balance(sim: &HandSimulation, before: &[(DVec3, bool)], k: usize, dt: f64) ->
 /// start) with the bones held (no reaction, no tendon forces); returns each step's balance.
 fn press(dt: f64, duration: f64, height: impl Fn(f64) -> f64) -> Vec<(f64, Balance)> {
     let mut sim = HandSimulation::new(HandModel::generic(), Some(&TissueConfig::default()));
-    sim.reaction = false;
+    sim.options.reaction = false;
     let lowest = common::lowest_surface_y(&sim, 0.13);
     let plate = SharedShape::cuboid(0.05, 0.01, 0.05);
     let from = lowest - 0.0105;

@@ -75,7 +75,7 @@ fn index_finger() -> (HandSimulation, DVec3) {
     // The finger is held where it is, as in a press rig: these tests are about the tissue on
     // the object. With the reaction on the plate would lift the finger off it (the pushes in
     // `tests/reaction.rs` check that).
-    sim.reaction = false;
+    sim.options.reaction = false;
     for _ in 0..10 {
         sim.step(0.01, &TissueStepOptions::default());
     }

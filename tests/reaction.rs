@@ -327,7 +327,7 @@ fn fixed_ball() -> ContactObject {
 /// [`grasp`] of any fixed object.
 fn grasp_object(object: ContactObject, reaction: bool) -> (f64, f64, f64, HandSimulation) {
     let mut sim = HandSimulation::new(HandModel::generic(), None);
-    sim.reaction = reaction;
+    sim.options.reaction = reaction;
     sim.set_tissue(Some(&TissueConfig::default())).unwrap();
     sim.tissue.as_mut().unwrap().add_object(object);
     sim.drive.retarget(&flexors(3.0, 2.0), 0.4).unwrap();
@@ -353,7 +353,9 @@ fn a_held_power_grasp_settles_instead_of_cycling() {
     // pad, was measured 50× stiffer one step than the next, and the finger swung 6.2° a step
     // for the whole hold (the relaxation's module doc). Relaxed, the hold settles.
     assert!(
-        HandSimulation::new(HandModel::generic(), None).reaction,
+        HandSimulation::new(HandModel::generic(), None)
+            .options
+            .reaction,
         "the reaction is on by default"
     );
     let (_, _, _, mut sim) = grasp(true);
@@ -368,7 +370,7 @@ fn a_held_power_grasp_settles_instead_of_cycling() {
                 largest_turn = largest_turn.max((a - b).abs());
             }
         }
-        residual = residual.max(sim.reaction_residual);
+        residual = residual.max(sim.report.reaction_residual);
     }
     println!(
         "held grasp, 1.5 to 1.8 s: largest joint turn {:.4}° a step, largest coupling \
@@ -404,7 +406,7 @@ fn held_grasps_come_to_rest_within_the_wake_angle_of_their_balance() {
             sim.drive.current(),
             &sim.loads,
             &sim.angles,
-            &sim.solver,
+            &sim.options.solver,
         );
         let lag = fresh
             .angles
@@ -481,7 +483,7 @@ fn a_power_grasp_of_a_fixed_ball_stops_short_of_the_limits_with_the_tissue_whole
         ball_load.force.length(),
         ball_load.torque.length(),
         ball_load.contacts,
-        sim.reaction_residual
+        sim.report.reaction_residual
     );
     assert!(
         ball_load.force.length() > 0.1,
@@ -495,7 +497,7 @@ fn a_power_grasp_of_a_fixed_ball_stops_short_of_the_limits_with_the_tissue_whole
         dent * 1e3,
         dent_off * 1e3
     );
-    assert!(sim.reaction_residual.is_finite());
+    assert!(sim.report.reaction_residual.is_finite());
     // Without the reaction the bones drive into the ball and crush the pulps (their volume
     // is restored around the bone, 1.0e-4, but they are dented by centimetres).
     assert!(
@@ -546,7 +548,7 @@ const BALL_RADIUS: f64 = 0.01;
 /// simulation, the ball's object index and its centre (m, hand frame).
 fn index_over_a_ball() -> (HandSimulation, usize, DVec3) {
     let mut sim = HandSimulation::new(HandModel::generic(), None);
-    sim.reaction = true;
+    sim.options.reaction = true;
     let config = TissueConfig {
         digits: [false, true, false, false, false],
         palm: false,

@@ -243,7 +243,7 @@ fn a_soft_ball_dropped_on_a_plate_comes_to_rest_carried_by_its_weight() {
     model.wrist = None;
     let (mut sim, ball) = with_ball(model, CENTRE, RADIUS);
     let g = DVec3::new(0.0, -9.81, 0.0);
-    sim.solver.gravity = Some(g);
+    sim.options.solver.gravity = Some(g);
     let tissue = sim.tissue.as_mut().unwrap();
     let plate = tissue.add_object(
         ContactObject::new(
@@ -312,7 +312,7 @@ fn a_soft_ball_dropped_into_the_palm_up_hand_rests_on_the_palm() {
     // Palm up: gravity along the hand frame's +Y (toward the back of the hand). The 40 mm
     // ball starts 1 cm over the palm pad.
     let (mut sim, ball) = with_ball(HandModel::generic(), DVec3::new(0.05, -0.05, 0.0), 0.02);
-    sim.free_body_gravity = Some(DVec3::Y * 9.81);
+    sim.options.free_body_gravity = Some(DVec3::Y * 9.81);
     let rest_volume = sim.tissue.as_ref().unwrap().parts[ball].mesh.rest_volume;
     let options = TissueStepOptions::default();
     let (mut penetration, mut worst_volume): (f64, f64) = (0.0, 0.0);

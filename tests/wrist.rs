@@ -264,9 +264,9 @@ fn an_unreachable_target_gives_the_limit_and_says_how_far() {
     }
     let residual = 2.5 - wrist.flexion.limits.max;
     assert!(
-        (sim.target_residual - residual).abs() < 1e-6,
+        (sim.report.target_residual - residual).abs() < 1e-6,
         "{}",
-        sim.target_residual
+        sim.report.target_residual
     );
 }
 
@@ -283,7 +283,11 @@ fn the_forearm_bones_stay_on_the_forearm_and_the_proximal_row_turns_by_half() {
     for _ in 0..3 {
         sim.step(0.01, &TissueStepOptions::default());
     }
-    assert!(sim.target_residual < 1e-6, "{}", sim.target_residual);
+    assert!(
+        sim.report.target_residual < 1e-6,
+        "{}",
+        sim.report.target_residual
+    );
     assert_eq!(sim.palm, palm_pose(&model, &sim.wrist.angles));
     for (i, id) in layout.iter().enumerate() {
         let BoneId::Fixed(b) = *id else { continue };
@@ -445,7 +449,7 @@ fn the_skin_follows_over_the_wrist() {
     for _ in 0..40 {
         sim.step(0.01, &TissueStepOptions::default());
     }
-    assert!(sim.target_residual < 1e-6);
+    assert!(sim.report.target_residual < 1e-6);
     let now = skin_points(&sim);
     assert!(now.iter().all(|p| p.is_finite()));
     let centre = DVec3::from_array(model.wrist.as_ref().unwrap().centre);

@@ -66,7 +66,7 @@ pub fn run(dt: f64, settings: &PlanePress) -> (Vec<Vec<DVec3>>, f64) {
     };
     let mut sim = HandSimulation::new(HandModel::generic(), None);
     // The finger is held still, as in a press rig: the plane must not push it away.
-    sim.reaction = false;
+    sim.options.reaction = false;
     sim.set_tissue(Some(&config))
         .unwrap_or_else(|e| panic!("tissue: {e}"));
     let tissue = sim.tissue.as_ref().expect("tissue");

@@ -107,7 +107,7 @@ pub struct Settings {
     pub skin: bool,
     /// Skin triangle budget.
     pub skin_triangles: usize,
-    /// The tissue's contacts act on the joints (`HandSimulation::reaction`).
+    /// The tissue's contacts act on the joints (`HandOptions::reaction`).
     pub reaction: bool,
 }
 

@@ -72,7 +72,7 @@ pub fn run(
     let mut world = HandWorld::new(&[(model, BonePose::default()), (other, root)], &tissue)
         .unwrap_or_else(|e| fail(format!("{path}: {e}")));
     for hand in &mut world.hands {
-        hand.reaction = flags.reaction.unwrap_or(s.reaction);
+        hand.options.reaction = flags.reaction.unwrap_or(s.reaction);
     }
     let options = step_options(s, flags);
     let steps = (scenario.duration / scenario.dt).round() as usize;
@@ -98,7 +98,7 @@ pub fn run(
             world
                 .hands
                 .iter()
-                .map(|h| h.timings.drive_us + h.timings.equilibrium_us)
+                .map(|h| h.report.timings.drive_us + h.report.timings.equilibrium_us)
                 .sum(),
         );
         times.collision.push(stats.collision_us);

@@ -143,7 +143,7 @@ fn simulate(scenario: Scenario, resolution: usize, options: &TissueStepOptions) 
     let mut sim = HandSimulation::new(HandModel::generic(), Some(&config));
     // The bones follow the tendons alone, the same in every run, so the node errors measure
     // the tissue's integration alone (with the reaction the bones' paths would differ too).
-    sim.reaction = false;
+    sim.options.reaction = false;
     let node_count = sim.tissue.as_ref().map_or(0, |t| t.node_count());
     let mut run = Run {
         nodes: Vec::new(),

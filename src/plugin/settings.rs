@@ -30,7 +30,7 @@ pub struct HandSettings {
     /// How resting tissue contacts hold their nodes.
     pub tissue_contact_model: ContactModel,
     /// The tissue's contact forces act on the joints, and rigid objects stop the bones
-    /// ([`HandSimulation::reaction`](crate::simulation::HandSimulation::reaction)). On by
+    /// ([`HandOptions::reaction`](crate::simulation::HandOptions::reaction)). On by
     /// default; off is the paper's step.
     pub tissue_reaction: bool,
     /// Step hands in parallel on Bevy's compute pool (the default); `false` steps them one

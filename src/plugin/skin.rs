@@ -205,7 +205,7 @@ pub(crate) fn update_skin(
 ) {
     let place = |(mut rig, mut timings): (Mut<HandRig>, Mut<HandTimings>)| {
         rig.sim.skin();
-        timings.skin_us = rig.sim.timings.skin_us;
+        timings.skin_us = rig.sim.report.timings.skin_us;
     };
     if settings.parallel {
         hands.par_iter_mut().for_each(place);

@@ -138,8 +138,8 @@ pub(crate) fn end_tissue_step(
         }
         rig.substeps = 0;
         stats.tissue = rig.sim.end_tissue();
-        timings.collision_us = rig.sim.timings.collision_us;
-        timings.deformation_us = rig.sim.timings.deformation_us;
+        timings.collision_us = rig.sim.report.timings.collision_us;
+        timings.deformation_us = rig.sim.report.timings.deformation_us;
     }
 }
 
@@ -154,7 +154,7 @@ pub(crate) fn contact_reaction(time: Res<Time>, mut hands: Query<(&mut HandRig, 
             continue;
         }
         rig.sim.contact_reaction();
-        stats.reaction_residual = rig.sim.reaction_residual;
+        stats.reaction_residual = rig.sim.report.reaction_residual;
     }
 }
 

@@ -85,7 +85,7 @@ pub(crate) fn drive(
             forces.wrist = *sim.drive.wrist_target();
         }
         drive.transition.clone_from(&sim.drive);
-        timings.drive_us = sim.timings.drive_us;
+        timings.drive_us = sim.report.timings.drive_us;
     }
 }
 
@@ -117,9 +117,9 @@ pub(crate) fn equilibrium(
         let sim = &mut rig.sim;
         // Free soft bodies fall under the world's gravity whether or not the digits weigh.
         let to_forearm = global.map_or(Quat::IDENTITY, |g| g.rotation().inverse());
-        sim.free_body_gravity = Some((to_forearm * settings.gravity).as_dvec3());
-        sim.reaction = settings.tissue_reaction;
-        sim.solver = SolverOptions {
+        sim.options.free_body_gravity = Some((to_forearm * settings.gravity).as_dvec3());
+        sim.options.reaction = settings.tissue_reaction;
+        sim.options.solver = SolverOptions {
             tolerance: settings.solver_tolerance,
             max_iterations: settings.solver_max_iterations,
             gravity,
@@ -135,10 +135,10 @@ pub(crate) fn equilibrium(
         stats.solver_iterations = solution.iterations;
         stats.kkt_residual = solution.kkt_residual;
         stats.converged = solution.converged;
-        stats.target_residual = sim.target_residual;
+        stats.target_residual = sim.report.target_residual;
         stats.transition_progress = sim.drive.progress();
         stats.steps += 1;
-        timings.equilibrium_us = sim.timings.equilibrium_us;
+        timings.equilibrium_us = sim.report.timings.equilibrium_us;
     };
     if settings.parallel {
         hands.par_iter_mut().for_each(solve);

@@ -13,8 +13,8 @@ use super::relaxation::CouplingRelaxation;
 
 impl HandSimulation {
     /// Stage 4: the contacts' reaction on the joints, gathered into [`loads`](Self::loads) for
-    /// the next equilibrium if the [`reaction`](Self::reaction) is on, and how far it is from
-    /// the torque the last one balanced ([`reaction_residual`](Self::reaction_residual)). The
+    /// the next equilibrium if the [`reaction`](super::HandOptions::reaction) is on, and how far it is from
+    /// the torque the last one balanced ([`reaction_residual`](super::StepReport::reaction_residual)). The
     /// bones' own pushes on the objects (the barriers) are added to the objects' loads first.
     pub fn contact_reaction(&mut self) {
         let mut tissue = self.tissue.take();
@@ -26,7 +26,7 @@ impl HandSimulation {
     /// `view` of its parts) a system it shares with other hands.
     pub(super) fn react(&mut self, tissue: Option<&mut TissueSystem>, view: Option<&TissueView>) {
         self.coupling.bone_reactions.clear();
-        let mut tissue = tissue.filter(|_| self.reaction);
+        let mut tissue = tissue.filter(|_| self.options.reaction);
         if let Some(tissue) = tissue.as_deref_mut() {
             // The bones' push on the objects at the angles this step solved, before the loads
             // are measured afresh; each push carries its friction, whose reaction the bone
@@ -65,7 +65,7 @@ impl HandSimulation {
             // Off, nothing is gathered: the step is the paper's, bit for bit.
             self.loads.clear();
             self.coupling.measured.clear();
-            self.reaction_residual = 0.0;
+            self.report.reaction_residual = 0.0;
             return;
         };
         if tissue.last_step_rested()
@@ -96,7 +96,7 @@ impl HandSimulation {
                 residual = residual.max((measured - used).abs());
             }
         }
-        self.reaction_residual = residual;
+        self.report.reaction_residual = residual;
         // Each digit's load moves toward its measurement by its relaxation factor.
         if self.loads.len() != self.coupling.measured.len() {
             self.loads.clone_from(&self.coupling.measured);

@@ -12,7 +12,7 @@ use super::reaction::BoneReaction;
 /// A force on one phalanx of the hand, applied at every contact reaction stage until it is
 /// replaced ([`HandSimulation::set_external_loads`]). Forces on the metacarpals and the palm
 /// go to the root, which does not move: they change no joint. The loads act through the
-/// contact reaction, so only on a hand with tissue and its [`reaction`](HandSimulation::reaction)
+/// contact reaction, so only on a hand with tissue and its [`reaction`](super::HandOptions::reaction)
 /// on; the point does not follow the bone (set it afresh as the bone moves).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointLoad {

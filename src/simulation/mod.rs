@@ -35,8 +35,10 @@ mod external;
 mod grasp;
 mod grasp_kind;
 mod grasp_plan;
+mod options;
 pub mod reaction;
 mod relaxation;
+mod report;
 mod rest;
 mod timings;
 mod world;
@@ -48,6 +50,8 @@ pub use grasp::{
 };
 pub use grasp_kind::GraspKind;
 pub use grasp_plan::{PINCH_BITE, PINCH_GRIP, PINCH_OPENING, PINCH_SHIFT};
+pub use options::HandOptions;
+pub use report::StepReport;
 pub use rest::{REST_BOX, REST_STEPS, STILL_ANGLE, WAKE_ANGLE};
 pub use timings::StageTimings;
 pub use world::{HandWorld, WorldError};
@@ -61,9 +65,9 @@ use glam::DVec3;
 use crate::anatomy::HandModel;
 use crate::skeleton::{
     AngleTable, BonePose, DigitLoad, ForceTable, ForceTransition, HandSolution, SolverOptions,
-    TargetAngles, TargetError, TargetForces, TargetTransition, WristSolution, WristTargetForces,
-    bone_layout, digit_angles, forces_for_targets, palm_pose, pose_hand, pose_hand_at,
-    solve_loaded_hand, solve_wrist, wrist_forces_for_targets,
+    TargetAngles, TargetError, TargetTransition, WristSolution, WristTargetForces, bone_layout,
+    digit_angles, forces_for_targets, palm_pose, pose_hand, pose_hand_at, solve_loaded_hand,
+    solve_wrist, wrist_forces_for_targets,
 };
 use crate::skin::{SkinConfig, SkinError, SkinSurface, SkinTemplate};
 use crate::tissue::{TissueConfig, TissueError, TissueStepOptions, TissueStepStats, TissueSystem};
@@ -72,7 +76,9 @@ use reaction::refresh_barriers;
 use rest::settle_digits;
 use timings::micros_since;
 
-/// One hand's state between steps.
+/// One hand: its state between steps, the options its step is asked for
+/// ([`HandSimulation::options`]), what its last step found ([`HandSimulation::report`]), and
+/// the coupling's scratch, private.
 pub struct HandSimulation {
     /// The anatomy.
     pub model: HandModel,
@@ -93,36 +99,16 @@ pub struct HandSimulation {
     pub tissue: Option<TissueSystem>,
     /// The skin, if the hand has one.
     pub skin: Option<SkinSurface>,
-    /// Equilibrium solver settings. Their gravity is given in the forearm frame (the frame
-    /// the hand hangs from, the hand frame at a straight wrist); the digits get it turned
-    /// into the hand frame by the wrist.
-    pub solver: SolverOptions,
-    /// What each stage of the last step cost.
-    pub timings: StageTimings,
-    /// The gravity free soft bodies fall under (m/s², forearm frame), if given; without it
-    /// they take the solver's (none when the digits' weight is off).
-    pub free_body_gravity: Option<DVec3>,
-    /// Whether the tissue's contact forces act on the joints and rigid objects stop the bones
-    /// (the paper's future work). On by default; off, the step is the paper's (the bones go
-    /// where the tendons put them and the tissue gives way).
-    pub reaction: bool,
-    /// Each digit's contact load, gathered after the last tissue stage (indexed by
-    /// `Digit::index`); empty when the reaction is off or the hand has no tissue.
+    /// Each digit's contact load, gathered after the last tissue stage for the next
+    /// equilibrium (indexed by `Digit::index`); empty when the reaction is off or the hand
+    /// has no tissue.
     pub loads: Vec<DigitLoad>,
-    /// The coupling's fixed-point residual after the last tissue stage (N·m): the largest
-    /// difference between the contact torque the equilibrium balanced and the one the tissue
-    /// then measured at the solved angles. It falls to zero as a contact comes to rest; a step
-    /// in which the tissue was at rest measures nothing and keeps it.
-    pub reaction_residual: f64,
     /// Joint targets the drive stage turns into tendon forces, if set.
     targets: Option<TargetTransition>,
-    /// What the last drive stage found for the targets.
-    pub target_forces: TargetForces,
-    /// What the last drive stage found for the wrist's targets.
-    pub wrist_target_forces: WristTargetForces,
-    /// The largest distance of the last equilibrium's angles from the targets it held (rad,
-    /// the moving ones during a transition), over the targeted DOFs; zero without targets.
-    pub target_residual: f64,
+    /// What the step is asked to do: the solver, the free bodies' gravity, the reaction.
+    pub options: HandOptions,
+    /// What the last step found: stage costs, residuals, the targets' forces.
+    pub report: StepReport,
     /// The staggered tissue–skeleton coupling's own state and buffers.
     coupling: Coupling,
 }
@@ -150,17 +136,11 @@ impl HandSimulation {
             palm: BonePose::default(),
             tissue,
             skin: None,
-            solver: SolverOptions::default(),
-            timings: StageTimings::default(),
-            free_body_gravity: None,
-            reaction: true,
             loads: Vec::new(),
-            reaction_residual: 0.0,
-            coupling: Coupling::default(),
             targets: None,
-            target_forces: TargetForces::default(),
-            wrist_target_forces: WristTargetForces::default(),
-            target_residual: 0.0,
+            options: HandOptions::default(),
+            report: StepReport::default(),
+            coupling: Coupling::default(),
         }
     }
 
@@ -283,10 +263,11 @@ impl HandSimulation {
     pub fn digit_solver(&self) -> SolverOptions {
         SolverOptions {
             gravity: self
+                .options
                 .solver
                 .gravity
                 .map(|g| self.palm.rotation.inverse() * g),
-            ..self.solver
+            ..self.options.solver
         }
     }
 
@@ -301,23 +282,24 @@ impl HandSimulation {
         let solver = self.digit_solver();
         if let Some(transition) = &mut self.targets {
             let targets = transition.advance(dt);
-            self.target_forces =
+            self.report.target_forces =
                 forces_for_targets(&self.model, targets, &self.loads, &self.angles, &solver);
             let wrist = if targets.wrist.iter().any(Option::is_some) {
-                self.wrist_target_forces = wrist_forces_for_targets(
+                self.report.wrist_target_forces = wrist_forces_for_targets(
                     &self.model,
                     &targets.wrist,
                     &self.wrist.angles,
-                    self.solver.gravity,
+                    self.options.solver.gravity,
                 );
-                self.wrist_target_forces.forces
+                self.report.wrist_target_forces.forces
             } else {
-                self.wrist_target_forces = WristTargetForces::default();
+                self.report.wrist_target_forces = WristTargetForces::default();
                 *self.drive.wrist()
             };
-            self.drive = ForceTransition::settled_with_wrist(self.target_forces.forces, wrist);
+            self.drive =
+                ForceTransition::settled_with_wrist(self.report.target_forces.forces, wrist);
         }
-        self.timings.drive_us = micros_since(start);
+        self.report.timings.drive_us = micros_since(start);
         self.drive.current()
     }
 
@@ -329,13 +311,13 @@ impl HandSimulation {
         self.wrist = solve_wrist(
             &self.model,
             self.drive.wrist(),
-            self.solver.gravity,
+            self.options.solver.gravity,
             &self.wrist.angles,
-            self.solver.tolerance,
+            self.options.solver.tolerance,
         );
         self.palm = palm_pose(&self.model, &self.wrist.angles);
         let solver = self.digit_solver();
-        if !self.reaction {
+        if !self.options.reaction {
             self.loads.clear();
         } else if let Some(tissue) = &self.tissue {
             refresh_barriers(&self.model, tissue, &self.coupling.scratch, &mut self.loads);
@@ -348,7 +330,7 @@ impl HandSimulation {
             &solver,
         );
         solution.kkt_residual = solution.kkt_residual.max(self.wrist.kkt_residual);
-        if self.reaction {
+        if self.options.reaction {
             let still = self.drive.is_settled()
                 && self
                     .targets
@@ -371,7 +353,7 @@ impl HandSimulation {
                 .push(load.torque_at(&digit_angles(digit, &solution.angles)));
         }
         self.angles = solution.angles;
-        self.target_residual = self.targets.as_ref().map_or(0.0, |t| {
+        self.report.target_residual = self.targets.as_ref().map_or(0.0, |t| {
             let targets = t.current();
             targets
                 .residual(&self.angles)
@@ -384,7 +366,7 @@ impl HandSimulation {
             &self.wrist.angles,
             &mut self.poses,
         );
-        self.timings.equilibrium_us = micros_since(start);
+        self.report.timings.equilibrium_us = micros_since(start);
         solution
     }
 
@@ -408,7 +390,7 @@ impl HandSimulation {
     pub fn begin_tissue(&mut self, dt: f64, options: &TissueStepOptions) -> u32 {
         // Free soft bodies fall in the hand frame under their own gravity, else the one the
         // digits feel.
-        let gravity = match self.free_body_gravity {
+        let gravity = match self.options.free_body_gravity {
             Some(g) => self.palm.rotation.inverse() * g,
             None => self.digit_solver().gravity.unwrap_or(DVec3::ZERO),
         };
@@ -442,8 +424,8 @@ impl HandSimulation {
             .as_mut()
             .map(|t| t.end_step(&self.previous, &self.poses))
             .unwrap_or_default();
-        self.timings.collision_us = stats.collision_us;
-        self.timings.deformation_us = stats.deformation_us;
+        self.report.timings.collision_us = stats.collision_us;
+        self.report.timings.deformation_us = stats.deformation_us;
         stats
     }
 
@@ -451,7 +433,7 @@ impl HandSimulation {
     /// tissue was replaced.
     pub fn skin(&mut self) {
         let Some(skin) = &mut self.skin else {
-            self.timings.skin_us = 0.0;
+            self.report.timings.skin_us = 0.0;
             return;
         };
         let start = Instant::now();
@@ -461,6 +443,6 @@ impl HandSimulation {
             skin.bind_tissue(t);
         }
         skin.update(&self.poses, self.tissue.as_ref());
-        self.timings.skin_us = micros_since(start);
+        self.report.timings.skin_us = micros_since(start);
     }
 }

@@ -28,6 +28,7 @@ mod node_forces;
 mod objects;
 mod part;
 mod schedule;
+mod scratch;
 mod separate;
 mod shapes;
 mod soft_body;

@@ -180,7 +180,7 @@ impl TissueSystem {
         } = &mut self.collision;
         // The objects' poses once per substep, the scene's then the bones' obstacles: a
         // slerp per node and object cost more than the nodes' own tests.
-        let seen = &mut self.object_poses;
+        let seen = &mut self.scratch.object_poses;
         seen.clear();
         seen.extend(objects.iter().chain(bones.iter().map(|(_, o)| o)).map(|o| {
             let at = o.pose_at(t);

@@ -35,7 +35,7 @@ impl TissueSystem {
             // This projection answers the contact projection, not an integration step: it
             // changes no velocity.
             for part in self.parts.iter_mut().filter(|p| !p.sleeping) {
-                part.restore_free_volume(options, 0.0, &mut self.scratch.volume);
+                part.restore_free_volume(options, 0.0, &mut self.scratch.deform.volume);
             }
             self.sync(poses, true);
             after = self.collision.detect(poses).deepest;
@@ -71,7 +71,7 @@ impl TissueSystem {
                         part.restore_volume_holding(
                             options,
                             |i| surface.resting_obstacle(i).is_some(),
-                            &mut self.scratch.volume,
+                            &mut self.scratch.deform.volume,
                         );
                         restored = true;
                     }

@@ -15,7 +15,7 @@ impl TissueSystem {
     /// relative to a surface it can reach in one, counting the bones' motion and, for an
     /// awake mesh, the last step's deformation.
     pub fn collision_substeps(&mut self, previous: &[BonePose], poses: &[BonePose]) -> u32 {
-        let mut samples = std::mem::take(&mut self.sweep_samples);
+        let mut samples = std::mem::take(&mut self.scratch.sweep_samples);
         samples.resize_with(SWEEP_SAMPLES + 1, Vec::new);
         for (k, sample) in samples.iter_mut().enumerate() {
             self.interpolate(
@@ -26,14 +26,14 @@ impl TissueSystem {
                 sample,
             );
         }
-        self.margins.clear();
-        self.margins.extend(self.parts.iter().map(|p| {
+        self.scratch.margins.clear();
+        self.scratch.margins.extend(self.parts.iter().map(|p| {
             // Deformation this step is bounded by the last step's: tissue moves smoothly at
             // the scale of a step, its fast modes only jitter in place.
             if p.sleeping { 0.0 } else { p.last_displacement }
         }));
-        let substeps = self.collision.sweep(&samples, &self.margins);
-        self.sweep_samples = samples;
+        let substeps = self.collision.sweep(&samples, &self.scratch.margins);
+        self.scratch.sweep_samples = samples;
         substeps
     }
 

@@ -6,15 +6,15 @@ use glam::DVec3;
 
 use crate::anatomy::{HandModel, Side};
 use crate::collision::{Collision, ContactSurface, bone_capsules};
-use crate::contact::ObjectAt;
 use crate::geometry::{mirror_points_z, reverse_winding};
 use crate::skeleton::{BoneId, BonePose, interpolate_poses, parent_index};
 
 use super::config::{CollisionSchedule, TissueConfig, TissueStepOptions, TissueStepStats};
-use super::deform::{DeformScratch, integrate};
+use super::deform::integrate;
 use super::mesh::TissueMesh;
 use super::part::TissuePart;
 use super::schedule::Deformation;
+use super::scratch::TissueScratch;
 use super::shapes::tissue_shapes;
 
 pub use crate::collision::MAX_COLLISION_SUBSTEPS;
@@ -27,16 +27,8 @@ pub struct TissueSystem {
     pub collision: Collision,
     /// Each bone's parent in the same layout, `None` for a bone on the hand frame.
     pub(super) parents: Vec<Option<usize>>,
-    pub(super) scratch: DeformScratch,
-    /// Bone poses of the current collision substep, reused.
-    pub(super) interpolated: Vec<BonePose>,
-    /// Each scene object's pose at the substep and at the hold's end, and its swept box:
-    /// taken once per substep, not once per node (`touch_objects`).
-    pub(crate) object_poses: Vec<ObjectAt>,
-    /// Bone poses at the sweep's sample times, reused.
-    pub(super) sweep_samples: Vec<Vec<BonePose>>,
-    /// Per part, how far its nodes may deform this step (m), for the sweep.
-    pub(super) margins: Vec<f64>,
+    /// Buffers the step reuses.
+    pub(super) scratch: TissueScratch,
     /// Deepest penetration the last step left (m).
     pub(super) last_penetration: f64,
     /// The bone poses the last full step ended at (empty before the first).
@@ -108,11 +100,7 @@ impl TissueSystem {
             parts,
             collision,
             parents,
-            scratch: DeformScratch::default(),
-            interpolated: Vec::new(),
-            object_poses: Vec::new(),
-            sweep_samples: Vec::new(),
-            margins: Vec::new(),
+            scratch: TissueScratch::default(),
             last_penetration: 0.0,
             settled_poses: Vec::new(),
             objects_changed: false,
@@ -221,7 +209,7 @@ impl TissueSystem {
         };
         let schedule = run.options.schedule;
         let t = s as f64 / run.substeps as f64;
-        let mut interpolated = std::mem::take(&mut self.interpolated);
+        let mut interpolated = std::mem::take(&mut self.scratch.interpolated);
         self.interpolate(previous, poses, t, schedule.by_joint(), &mut interpolated);
         let start = Instant::now();
         schedule.select(&mut self.collision, s, run.substeps);
@@ -232,7 +220,7 @@ impl TissueSystem {
             &mut run.stats,
         );
         run.stats.collision_us += start.elapsed().as_secs_f64() * 1e6;
-        self.interpolated = interpolated;
+        self.scratch.interpolated = interpolated;
         self.running = Some(run);
     }
 
@@ -442,7 +430,7 @@ impl TissueSystem {
                 continue;
             }
             let h = (t - part.integrated_to) * dt;
-            integrate(part, h, options, &mut self.scratch, stats);
+            integrate(part, h, options, &mut self.scratch.deform, stats);
             part.integrated_to = t;
             part.dent = 0.0;
         }
@@ -467,7 +455,7 @@ impl TissueSystem {
             }
             let h = fixed.unwrap_or((t - part.integrated_to) * dt);
             if h > 0.0 {
-                integrate(part, h, options, &mut self.scratch, stats);
+                integrate(part, h, options, &mut self.scratch.deform, stats);
             }
             part.integrated_to = t;
             stats.nodes_integrated += part.mesh.node_count();
