@@ -11,6 +11,7 @@
 //! cargo run --release --features viewer --example two_hands -- --scenario assets/scenarios/two_hands/press.ron
 //! ```
 //!
+//! `--skin` draws each hand's skin (`HandWorld::set_skin`) instead of its tissue.
 //! `--scenario FILE` plays a two-hand scenario file (one with a `second_hand`) as the runner
 //! steps it; `cargo run --release --example simulate -- FILE` measures it.
 
@@ -33,6 +34,7 @@ use bevy_hand::anatomy::{Digit, HandModel, TendonKind};
 use bevy_hand::plugin::{to_bevy_mesh, write_vertices};
 use bevy_hand::simulation::HandWorld;
 use bevy_hand::skeleton::{BoneId, BonePose, ForceTable, Preset};
+use bevy_hand::skin::SkinConfig;
 use bevy_hand::tissue::{TissueConfig, TissueStepOptions};
 
 const DT: f64 = 0.01;
@@ -57,6 +59,8 @@ struct Options {
     at: f64,
     /// A two-hand scenario file to play instead of the scene.
     scenario: Option<String>,
+    /// Draw each hand's skin instead of its tissue.
+    skin: bool,
 }
 
 fn options() -> Options {
@@ -67,6 +71,7 @@ fn options() -> Options {
         screenshot: None,
         at: 1.5,
         scenario: None,
+        skin: false,
     };
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -82,6 +87,7 @@ fn options() -> Options {
             "--screenshot" => o.screenshot = args.next(),
             "--at" => o.at = args.next().and_then(|s| s.parse().ok()).unwrap_or(1.5),
             "--scenario" => o.scenario = args.next(),
+            "--skin" => o.skin = true,
             other => eprintln!("unknown argument {other}"),
         }
     }
@@ -273,9 +279,23 @@ fn scenario_world(path: &str) -> Result<(HandWorld, Script), String> {
 #[derive(Component)]
 struct PartMesh(usize);
 
+/// Which hand's skin a mesh entity draws.
+#[derive(Component)]
+struct SkinMesh(usize);
+
 fn main() {
     let o = options();
     let mut app = App::new();
+    let with_skins = |mut world: HandWorld| {
+        if o.skin {
+            for hand in 0..world.hands.len() {
+                world
+                    .set_skin(hand, Some(&SkinConfig::default()))
+                    .expect("the default skin");
+            }
+        }
+        world
+    };
     if let Some(path) = &o.scenario {
         let (world, script) = scenario_world(path).unwrap_or_else(|e| {
             eprintln!("error: {e}");
@@ -285,12 +305,13 @@ fn main() {
             eprintln!("error: --headless measures the scenes; measure a scenario with `simulate`");
             std::process::exit(2);
         }
-        app.insert_resource(Shown(world, 0)).insert_resource(script);
+        app.insert_resource(Shown(with_skins(world), 0))
+            .insert_resource(script);
     } else if o.headless {
         headless(&o);
         return;
     } else {
-        app.insert_resource(Shown(scene_world(&o), 0));
+        app.insert_resource(Shown(with_skins(scene_world(&o)), 0));
     }
     app.insert_resource(ClearColor(Color::srgb(0.13, 0.14, 0.17)))
         .insert_resource(o)
@@ -315,6 +336,16 @@ fn part_transform(world: &HandWorld, p: usize) -> Transform {
     Transform {
         translation: pose.translation.as_vec3(),
         rotation: pose.rotation.as_quat(),
+        ..default()
+    }
+}
+
+/// Hand `hand`'s frame in the world, as a transform.
+fn root_transform(world: &HandWorld, hand: usize) -> Transform {
+    let root = world.root(hand).unwrap_or_default();
+    Transform {
+        translation: root.translation.as_vec3(),
+        rotation: root.rotation.as_quat(),
         ..default()
     }
 }
@@ -355,6 +386,15 @@ fn setup(
             perceptual_roughness: 0.7,
             ..default()
         });
+        if let Some(skin) = shown.0.skin(hand) {
+            commands.spawn((
+                Mesh3d(meshes.add(to_bevy_mesh(&skin.mesh_data()))),
+                MeshMaterial3d(material.clone()),
+                root_transform(&shown.0, hand),
+                SkinMesh(hand),
+            ));
+            continue;
+        }
         for p in slot.parts.clone() {
             let data = shown.0.tissue.parts[p].mesh.surface_mesh_data();
             commands.spawn((
@@ -408,7 +448,8 @@ fn setup(
 fn step(
     mut shown: ResMut<Shown>,
     script: Option<ResMut<Script>>,
-    mut parts: Query<(&PartMesh, &Mesh3d, &mut Transform)>,
+    mut parts: Query<(&PartMesh, &Mesh3d, &mut Transform), Without<SkinMesh>>,
+    mut skins: Query<(&SkinMesh, &Mesh3d, &mut Transform), Without<PartMesh>>,
     mut meshes: ResMut<Assets<Mesh>>,
 ) {
     let options = match script {
@@ -442,6 +483,18 @@ fn step(
             &mut mesh,
             data.positions.into_iter(),
             data.normals.into_iter(),
+        );
+    }
+    for (skin, handle, mut transform) in &mut skins {
+        *transform = root_transform(&shown.0, skin.0);
+        let (Some(surface), Some(mut mesh)) = (shown.0.skin(skin.0), meshes.get_mut(&handle.0))
+        else {
+            continue;
+        };
+        write_vertices(
+            &mut mesh,
+            surface.positions.iter().copied(),
+            surface.normals.iter().copied(),
         );
     }
 }

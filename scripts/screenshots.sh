@@ -140,6 +140,8 @@ drag_through() {
 crop "$img/two_hands_clasp.png"
 "$bin/two_hands" --scene press --screenshot "$img/two_hands_press.png" --at 1.0
 crop "$img/two_hands_press.png"
+"$bin/two_hands" --skin --screenshot "$img/two_hands_clasp_skin.png" --at 1.5
+crop "$img/two_hands_clasp_skin.png"
 drag_through --septum 0 --screenshot "$img/drag_through_no_septa.png"
 drag_through --screenshot "$img/drag_through_septa.png"
 ls -l "$img"

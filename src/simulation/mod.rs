@@ -42,6 +42,7 @@ mod report;
 mod rest;
 mod timings;
 mod world;
+mod world_skin;
 
 pub use external::{LoadError, PointLoad};
 pub use grasp::{

@@ -12,10 +12,12 @@
 //!    [`equilibrium`](HandSimulation::equilibrium), in its own frame;
 //! 2. [`place`](HandWorld::place): every hand's bones carried into the world by its root;
 //! 3. the shared tissue's step ([`TissueSystem::step`]);
-//! 4. every hand's contact reaction from its parts of the shared tissue.
+//! 4. every hand's contact reaction from its parts of the shared tissue;
+//! 5. every hand's skin ([`set_skin`](HandWorld::set_skin)) over its bones and its part of the
+//!    shared tissue, in its hand frame.
 //!
-//! The world's hands carry no tissue and no skin of their own, and the world has no rigid
-//! objects: what touches each hand is the other hands.
+//! The world's hands carry no tissue of their own, and the world has no rigid objects: what
+//! touches each hand is the other hands.
 //!
 //! ```
 //! use bevy_hand::anatomy::HandModel;
@@ -44,17 +46,19 @@ use glam::DVec3;
 
 use crate::anatomy::HandModel;
 use crate::skeleton::{BonePose, HandSolution};
+use crate::skin::SkinError;
 use crate::tissue::{
     HandSlot, TissueConfig, TissueError, TissueStepOptions, TissueStepStats, TissueSystem,
 };
 
 use super::reaction::TissueView;
+use super::world_skin::WorldSkin;
 use super::{HandSimulation, is_step};
 
 /// Several hands whose tissue touches, stepped together.
 pub struct HandWorld {
     /// The hands, each with its own drive, targets and loads. Their `tissue` and `skin` stay
-    /// `None`: the tissue is the world's.
+    /// `None`: the tissue is the world's, and so are the skins ([`skin`](Self::skin)).
     pub hands: Vec<HandSimulation>,
     /// The tissue of every hand, in the world frame.
     pub tissue: TissueSystem,
@@ -68,6 +72,10 @@ pub struct HandWorld {
     poses: Vec<BonePose>,
     /// The tissue's pose list at the step before.
     previous: Vec<BonePose>,
+    /// The tissue every hand was built with.
+    pub(super) config: TissueConfig,
+    /// Each hand's skin, if it has one ([`set_skin`](Self::set_skin)).
+    pub(super) skins: Vec<Option<WorldSkin>>,
 }
 
 /// What [`HandWorld::new`] and [`HandWorld::set_root`] refuse.
@@ -87,6 +95,9 @@ pub enum WorldError {
     /// No hand of that index.
     #[error("hands[{0}] does not exist")]
     NoHand(usize),
+    /// The skin config does not build.
+    #[error("skin: {0}")]
+    Skin(SkinError),
 }
 
 fn is_pose(pose: &BonePose) -> bool {
@@ -120,6 +131,8 @@ impl HandWorld {
             roots: hands.iter().map(|(_, r)| *r).collect(),
             poses: vec![BonePose::default(); count],
             previous: Vec::new(),
+            config: tissue.clone(),
+            skins: Vec::new(),
         };
         world.place();
         world.previous.clone_from(&world.poses);
@@ -173,6 +186,9 @@ impl HandWorld {
                 to_hand: Some(root.inverse()),
             };
             hand.react(Some(&mut self.tissue), Some(&view));
+        }
+        for hand in 0..self.skins.len() {
+            self.place_skin(hand);
         }
         stats
     }
