@@ -2,9 +2,11 @@
 
 use glam::DVec3;
 
-/// Which barrier of a hand pushes: the digit, its phalanx and the sample along it.
+/// Which barrier pushes: the hand, the digit, its phalanx and the sample along it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BoneSite {
+    /// The hand among a world's ([`crate::simulation::HandWorld`]); 0 for a hand alone.
+    pub hand: u8,
     /// `Digit::index`.
     pub digit: u8,
     /// The phalanx (0 = proximal).

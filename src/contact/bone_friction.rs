@@ -96,6 +96,7 @@ mod tests {
     }
 
     const SITE: BoneSite = BoneSite {
+        hand: 0,
         digit: 1,
         segment: 2,
         sample: 0,

@@ -18,42 +18,61 @@ impl HandSimulation {
     /// bones' own pushes on the objects (the barriers) are added to the objects' loads first.
     pub fn contact_reaction(&mut self) {
         let mut tissue = self.tissue.take();
-        self.react(tissue.as_mut(), None);
+        self.react(tissue.as_mut(), None, 0);
         self.tissue = tissue;
     }
 
     /// [`contact_reaction`](Self::contact_reaction) from `tissue`: the hand's own, or (with a
-    /// `view` of its parts) a system it shares with other hands.
-    pub(super) fn react(&mut self, tissue: Option<&mut TissueSystem>, view: Option<&TissueView>) {
+    /// `view` of its parts) a system it shares with other hands, among which it is `hand`.
+    pub(super) fn react(
+        &mut self,
+        tissue: Option<&mut TissueSystem>,
+        view: Option<&TissueView>,
+        hand: u8,
+    ) {
         self.coupling.bone_reactions.clear();
         let mut tissue = tissue.filter(|_| self.options.reaction);
         if let Some(tissue) = tissue.as_deref_mut() {
             // The bones' push on the objects at the angles this step solved, before the loads
             // are measured afresh; each push carries its friction, whose reaction the bone
             // feels in the next equilibrium.
-            let to_hand = |v: DVec3| self.model.side.mirror(v);
+            // Model-frame (right-hand) vectors and points into the tissue's frame: the hand
+            // frame, mirrored for a left hand, then the world's for a hand in one.
+            let from_hand = view.and_then(|v| v.to_hand).map(|h| h.inverse());
+            let side = self.model.side;
+            let turn = |v: DVec3| {
+                let v = side.mirror(v);
+                from_hand.map_or(v, |f| f.rotation * v)
+            };
+            let place = |p: DVec3| {
+                let p = side.mirror(p);
+                from_hand.map_or(p, |f| f.transform_point(p))
+            };
+            // And back, for the friction the bone feels.
+            let back = |v: DVec3| side.mirror(from_hand.map_or(v, |f| f.rotation.inverse() * v));
             for (d, (digit, load)) in self.model.digits.iter().zip(&self.loads).enumerate() {
                 for push in load.barrier_forces(&digit_angles(digit, &self.angles)) {
                     if push.push <= 0.0 {
                         continue;
                     }
                     let k = push.object;
-                    let at = to_hand(push.point);
+                    let at = place(push.point);
                     let bone = BoneId::Phalanx(digit.digit, push.site.0);
-                    tissue.add_object_load(k, bone, to_hand(push.force), at, BARRIER_STIFFNESS);
+                    tissue.add_object_load(k, bone, turn(push.force), at, BARRIER_STIFFNESS);
                     let site = BoneSite {
+                        hand,
                         digit: digit.digit.index() as u8,
                         segment: push.site.0 as u8,
                         sample: push.site.1 as u8,
                     };
-                    let surface = (to_hand(push.surface), to_hand(push.normal));
+                    let surface = (place(push.surface), turn(push.normal));
                     let friction = tissue.add_bone_push(k, site, surface, push.push);
                     if friction != DVec3::ZERO {
                         self.coupling.bone_reactions.push(BoneReaction {
                             digit: d,
                             segment: push.site.0,
                             point: push.surface,
-                            force: -to_hand(friction),
+                            force: -back(friction),
                             stiffness: BONE_STICK_STIFFNESS,
                         });
                     }

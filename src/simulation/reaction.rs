@@ -109,7 +109,7 @@ pub fn gather_contact_loads(
             dofs: digit.dofs.len().min(MAX_DOFS),
         });
     }
-    gather_barriers(model, tissue, &scratch.digits, out);
+    gather_barriers(model, tissue, view.to_hand, &scratch.digits, out);
     let phalanx = |q: usize| match tissue.parts.get(q).and_then(|p| p.id) {
         Some(BoneId::Phalanx(d, s)) if view.parts.contains(&q) => Some((d.index(), s)),
         _ => None,
@@ -252,13 +252,14 @@ pub(crate) fn refresh_barriers(
     for load in loads.iter_mut() {
         load.clear_barriers();
     }
-    gather_barriers(model, tissue, &scratch.digits, loads);
+    gather_barriers(model, tissue, None, &scratch.digits, loads);
 }
 
 /// The rigid objects near each phalanx's axis, as barriers (see [`DigitLoad::add_barrier`]).
 fn gather_barriers(
     model: &HandModel,
     tissue: &TissueSystem,
+    to_hand: Option<BonePose>,
     frames: &[DigitFrame],
     out: &mut [DigitLoad],
 ) {
@@ -280,8 +281,10 @@ fn gather_barriers(
                     kinematics.bones[1 + s].transform_point(DVec3::X * (f * phalanx.length));
                 let in_hand = model.side.mirror(point);
                 for (k, object) in tissue.objects().iter().enumerate() {
-                    let Some(touch) =
-                        object.touch(&object.pose(), in_hand, keep + BARRIER_WINDOW, None)
+                    // The object where the hand sees it: in a world, carried into the hand's
+                    // frame.
+                    let pose = to_hand.map_or(object.pose(), |h| h.then(&object.pose()));
+                    let Some(touch) = object.touch(&pose, in_hand, keep + BARRIER_WINDOW, None)
                     else {
                         continue;
                     };

@@ -16,8 +16,9 @@
 //! 5. every hand's skin ([`set_skin`](HandWorld::set_skin)) over its bones and its part of the
 //!    shared tissue, in its hand frame.
 //!
-//! The world's hands carry no tissue of their own, and the world has no rigid objects: what
-//! touches each hand is the other hands.
+//! The world's hands carry no tissue of their own. Rigid objects posed in the world
+//! ([`add_object`](HandWorld::add_object)) are touched by every hand's tissue, and every hand's
+//! bones stop at them, each seeing them in its own frame.
 //!
 //! ```
 //! use bevy_hand::anatomy::HandModel;
@@ -45,6 +46,7 @@
 use glam::DVec3;
 
 use crate::anatomy::HandModel;
+use crate::contact::{ContactObject, ObjectError, ObjectLoad};
 use crate::skeleton::{BonePose, HandSolution};
 use crate::skin::SkinError;
 use crate::tissue::{
@@ -179,13 +181,19 @@ impl HandWorld {
         self.previous.clone_from(&self.poses);
         self.place();
         let stats = self.tissue.step(&self.previous, &self.poses, dt, options);
-        for ((hand, slot), root) in self.hands.iter_mut().zip(&self.slots).zip(&self.roots) {
+        for (h, ((hand, slot), root)) in self
+            .hands
+            .iter_mut()
+            .zip(&self.slots)
+            .zip(&self.roots)
+            .enumerate()
+        {
             let view = TissueView {
                 poses: &self.poses,
                 parts: slot.parts.clone(),
                 to_hand: Some(root.inverse()),
             };
-            hand.react(Some(&mut self.tissue), Some(&view));
+            hand.react(Some(&mut self.tissue), Some(&view), h as u8);
         }
         for hand in 0..self.skins.len() {
             self.place_skin(hand);
@@ -214,6 +222,29 @@ impl HandWorld {
                     .count()
             })
             .sum()
+    }
+
+    /// Adds a rigid object (posed in the world) that every hand's tissue touches and every
+    /// hand's bones stop at; returns its index.
+    pub fn add_object(&mut self, object: ContactObject) -> usize {
+        self.tissue.add_object(object)
+    }
+
+    /// Moves object `k` to `pose` (world frame) by the end of the next step. A pose that is
+    /// not finite or an unknown object is an error, and the object stays.
+    pub fn move_object(&mut self, k: usize, pose: BonePose) -> Result<(), ObjectError> {
+        self.tissue.move_object(k, pose)
+    }
+
+    /// The world's rigid objects.
+    pub fn objects(&self) -> &[ContactObject] {
+        self.tissue.objects()
+    }
+
+    /// The hands' load on each object over the last step (world frame): both hands' tissue
+    /// contacts and bones' pushes, one per object.
+    pub fn object_loads(&self) -> &[ObjectLoad] {
+        self.tissue.object_loads()
     }
 
     /// Carries every hand's bone poses into the world's pose list by its root.
