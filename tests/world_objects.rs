@@ -27,8 +27,9 @@ fn index_flexion(angles: &AngleTable) -> f64 {
         .sum()
 }
 
-#[test]
-fn two_hands_hold_a_ball_between_their_palms() {
+/// Both hands close on the ball with the grasp preset's forces over `transition` (s) and hold
+/// it for the rest of 1 s; asserts what the module says.
+fn hold_a_ball(transition: f64) {
     // The ball of a one-hand power grasp, 55 mm under the right palm; the left hand turned palm
     // up so that the ball sits the same in its palm.
     let centre = DVec3::new(0.08, -0.055, 0.005);
@@ -48,7 +49,9 @@ fn two_hands_hold_a_ball_between_their_palms() {
     };
     let k = world.add_object(ContactObject::new(SharedShape::ball(RADIUS as f32), ball).unwrap());
     for hand in &mut world.hands {
-        hand.drive.retarget(&Preset::Grasp.forces(), 0.4).unwrap();
+        hand.drive
+            .retarget(&Preset::Grasp.forces(), transition)
+            .unwrap();
     }
     let options = TissueStepOptions::default();
     let (mut penetration, mut volume, mut closest) = (0.0_f64, 0.0_f64, f64::INFINITY);
@@ -99,7 +102,7 @@ fn two_hands_hold_a_ball_between_their_palms() {
     }
     let flexion = [0, 1].map(|h| index_flexion(&world.hands[h].angles).to_degrees());
     println!(
-        "ball held: {above} pushes from above, {below} from below, the bones' {barriers:?} \
+        "closing over {transition} s, ball held: {above} pushes from above, {below} from below, the bones' {barriers:?} \
          pushing {:.3} N, their points on the ball within {:.1e} mm of its surface; net {:.3} \
          N, the pushes summing to it within {:.1e} N; index flexion {:.1}° and {:.1}°; \
          penetration {:.4} mm, volume error {:.1e}; the bones' origins at least {:.1} mm \
@@ -124,4 +127,18 @@ fn two_hands_hold_a_ball_between_their_palms() {
     assert!(volume <= 1e-3, "{volume}");
     assert!(closest > 0.0, "a bone reached {closest} m into the ball");
     assert!((sum - load.force).length() <= 1e-9 * load.force.length().max(1.0));
+}
+
+#[test]
+fn two_hands_hold_a_ball_between_their_palms() {
+    hold_a_ball(0.4);
+}
+
+#[test]
+#[ignore = "fails: closing over 0.5 s, the fingers of the two hands rest on each other beside \
+            the ball until the transition ends, then let go of each other in one step, and the \
+            joints of one finger jump 39 mm, from 22 mm outside the ball to 16 mm inside it, \
+            before its bones have barriers there"]
+fn two_hands_closing_more_slowly_hold_the_ball_too() {
+    hold_a_ball(0.5);
 }

@@ -1,15 +1,18 @@
 //! The runner's two-hand scenarios: a scenario with a `second_hand` runs as a
-//! [`HandWorld`], the first hand's frame the world's, each hand driven by its own keyframes;
-//! the summary gives the step's cost, the bounds over both hands' tissue, and how many nodes
-//! of one hand rest on the other.
+//! [`HandWorld`], the first hand's frame the world's, each hand driven by its own keyframes,
+//! its objects moved along their paths in the world and each hand skinned if the settings say
+//! so; the summary gives the step's cost, the bounds over both hands' tissue, how many nodes of
+//! one hand rest on the other, and the largest load on an object.
 
 use std::time::Instant;
 
 use bevy_hand::anatomy::HandModel;
+use bevy_hand::contact::{ContactObject, Friction};
 use bevy_hand::simulation::HandWorld;
 use bevy_hand::skeleton::BonePose;
+use bevy_hand::skin::SkinConfig;
 
-use super::scenario::{Scenario, SecondHand};
+use super::scenario::{ObjectSpec, Scenario, SecondHand};
 use super::{Flags, Series, StageSeries, angles_json, apply_keyframes, fail, limit_violation};
 use super::{step_options, timeline, tissue_config};
 
@@ -24,24 +27,10 @@ pub fn run(
     flags: &Flags,
 ) -> serde_json::Value {
     let s = &scenario.settings;
-    // The world's hands touch each other only: it has no rigid objects and no skin.
-    if !scenario.objects.is_empty() {
-        fail(format!(
-            "{path}: objects: a scenario with a second_hand has no objects (its hands touch \
-             each other only); found {}",
-            scenario.objects.len()
-        ));
-    }
     if !s.tissue {
         fail(format!(
             "{path}: settings.tissue = false: the hands of a scenario with a second_hand touch \
              through their tissue"
-        ));
-    }
-    if s.skin {
-        fail(format!(
-            "{path}: settings.skin = true: the hands of a scenario with a second_hand have no \
-             skin; set skin: false"
         ));
     }
     if csv_path.is_some() {
@@ -74,6 +63,36 @@ pub fn run(
     for hand in &mut world.hands {
         hand.options.reaction = flags.reaction.unwrap_or(s.reaction);
     }
+    let at = |spec: &ObjectSpec, t: f64| BonePose {
+        rotation: glam::DQuat::from_scaled_axis(glam::DVec3::from(spec.rotation)),
+        translation: spec.centre(t),
+    };
+    for (i, spec) in scenario.objects.iter().enumerate() {
+        spec.validate(i)
+            .unwrap_or_else(|e| fail(format!("{path}: {e}")));
+        let mut object = ContactObject::new(spec.shape.shape(), at(spec, 0.0))
+            .unwrap_or_else(|e| fail(format!("{path}: objects[{i}]: {e}")));
+        if let Some((st, kin)) = spec.friction {
+            object
+                .set_friction(Friction {
+                    static_coefficient: st,
+                    dynamic_coefficient: kin,
+                })
+                .unwrap_or_else(|e| fail(format!("{path}: objects[{i}]: {e}")));
+        }
+        world.add_object(object);
+    }
+    if s.skin {
+        let skin = SkinConfig {
+            triangles: s.skin_triangles,
+            ..Default::default()
+        };
+        for hand in 0..world.hands.len() {
+            world
+                .set_skin(hand, Some(&skin))
+                .unwrap_or_else(|e| fail(format!("{path}: settings: {e}")));
+        }
+    }
     let options = step_options(s, flags);
     let steps = (scenario.duration / scenario.dt).round() as usize;
     let mut next = [0, 0];
@@ -83,12 +102,19 @@ pub fn run(
     let (mut max_pen, mut max_vol, mut max_violation): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let (mut max_force, mut max_kkt): (f64, f64) = (0.0, 0.0);
     let mut most_across = 0;
+    let mut max_object_force: f64 = 0.0;
     let mut nan = false;
     for step in 0..steps {
         let time = step as f64 * scenario.dt;
         for (hand, field) in [(0, "keyframes"), (1, "second_hand.keyframes")] {
             let sim = &mut world.hands[hand];
             apply_keyframes(sim, &keyframes[hand], &mut next[hand], time, path, field);
+        }
+        for (k, spec) in scenario.objects.iter().enumerate() {
+            // Where the object is at the end of this step.
+            world
+                .move_object(k, at(spec, time + scenario.dt))
+                .unwrap_or_else(|e| fail(format!("{path}: objects[{k}]: {e}")));
         }
         let start = Instant::now();
         let stats = world.step(scenario.dt, &options);
@@ -103,8 +129,10 @@ pub fn run(
         );
         times.collision.push(stats.collision_us);
         times.deformation.push(stats.deformation_us);
-        times.skin.push(0.0);
-        times.objects.push(0.0);
+        times
+            .skin
+            .push(world.hands.iter().map(|h| h.report.timings.skin_us).sum());
+        times.objects.push(stats.objects_us);
         max_collision_substeps = max_collision_substeps.max(stats.collision_substeps);
         max_integration_substeps = max_integration_substeps.max(stats.integration_substeps);
         max_cg = max_cg.max(stats.solver_iterations);
@@ -114,6 +142,17 @@ pub fn run(
         max_vol = max_vol.max(stats.max_volume_error);
         max_force = max_force.max(stats.max_contact_force);
         most_across = most_across.max(across(&world));
+        for o in world.object_loads() {
+            max_object_force = max_object_force.max(o.force.length());
+            if std::env::var("DBG").is_ok() {
+                eprintln!(
+                    "step {step} F {:.3} bone {:.3} contacts {}",
+                    o.force.length(),
+                    o.bone_force.length(),
+                    o.contacts
+                );
+            }
+        }
         for (hand, solution) in world.hands.iter().zip(&world.solutions) {
             let (violation, bad_angle) = limit_violation(&hand.model, &hand.angles);
             max_violation = max_violation.max(violation);
@@ -131,7 +170,9 @@ pub fn run(
         "hands": world.hands.len(),
         "nodes": world.tissue.node_count(),
         "springs": world.tissue.spring_count(),
-        "skin_triangles": 0,
+        "skin_triangles": world.skin(0).map_or(0, |k| k.triangle_count()),
+        "objects": scenario.objects.len(),
+        "max_object_force_n": max_object_force,
         "steps": steps,
         "dt_s": scenario.dt,
         "integrator": s.integrator.name(),

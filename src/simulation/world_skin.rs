@@ -3,6 +3,8 @@
 
 use std::sync::Arc;
 
+use bevy_platform::time::Instant;
+
 use crate::skeleton::bone_layout;
 use crate::skin::{SkinConfig, SkinSurface, SkinTemplate};
 use crate::tissue::TissueSystem;
@@ -44,20 +46,23 @@ impl HandWorld {
         self.skins.get(hand)?.as_ref().map(|s| &s.skin)
     }
 
-    /// Places hand `hand`'s skin over its bones and its part of the shared tissue.
+    /// Places hand `hand`'s skin over its bones and its part of the shared tissue, and notes
+    /// what it cost in the hand's [`report`](super::HandSimulation::report).
     pub(super) fn place_skin(&mut self, hand: usize) {
         let (Some(Some(world_skin)), Some(slot), Some(sim)) = (
             self.skins.get_mut(hand),
             self.slots.get(hand),
-            self.hands.get(hand),
+            self.hands.get_mut(hand),
         ) else {
             return;
         };
+        let start = Instant::now();
         let shared = &self.tissue.parts[slot.parts.clone()];
         for (own, part) in world_skin.own.parts.iter_mut().zip(shared) {
             // The same mesh in the same bone frame: only the deformed positions differ.
             own.mesh.positions.copy_from_slice(&part.mesh.positions);
         }
         world_skin.skin.update(&sim.poses, Some(&world_skin.own));
+        sim.report.timings.skin_us = start.elapsed().as_secs_f64() * 1e6;
     }
 }
