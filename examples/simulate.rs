@@ -18,15 +18,14 @@ mod rng;
 mod scenario;
 #[path = "common/two_hand_run.rs"]
 mod two_hand_run;
-use scenario::{Keyframe, ObjectSpec, Scenario, Settings, timeline};
+use scenario::{Keyframe, Scenario, Settings, timeline};
 
 use std::fmt::Write as _;
 use std::time::Instant;
 
 use bevy_hand::anatomy::HandModel;
-use bevy_hand::contact::{ContactObject, Friction};
 use bevy_hand::simulation::HandSimulation;
-use bevy_hand::skeleton::{AngleTable, BonePose};
+use bevy_hand::skeleton::AngleTable;
 use bevy_hand::skin::SkinConfig;
 use bevy_hand::tissue::{CollisionSchedule, ContactModel, TissueConfig, TissueStepOptions};
 
@@ -338,28 +337,15 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
     if let Err(e) = sim.set_tissue(tissue.as_ref()) {
         fail(format!("{path}: settings: {e}"));
     }
-    let at = |spec: &ObjectSpec, centre: glam::DVec3| BonePose {
-        rotation: glam::DQuat::from_scaled_axis(glam::DVec3::from(spec.rotation)),
-        translation: centre,
-    };
     for (i, spec) in scenario.objects.iter().enumerate() {
-        spec.validate(i)
+        let object = spec
+            .object(i)
             .unwrap_or_else(|e| fail(format!("{path}: {e}")));
         let Some(tissue) = sim.tissue.as_mut() else {
             fail(format!(
                 "{path}: objects[{i}]: objects need tissue to touch"
             ));
         };
-        let mut object = ContactObject::new(spec.shape.shape(), at(spec, spec.centre(0.0)))
-            .unwrap_or_else(|e| fail(format!("{path}: objects[{i}]: {e}")));
-        if let Some((st, kin)) = spec.friction {
-            object
-                .set_friction(Friction {
-                    static_coefficient: st,
-                    dynamic_coefficient: kin,
-                })
-                .unwrap_or_else(|e| fail(format!("{path}: objects[{i}]: {e}")));
-        }
         tissue.add_object(object);
     }
     if s.skin {
@@ -408,7 +394,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         if let Some(tissue) = sim.tissue.as_mut() {
             for (k, spec) in scenario.objects.iter().enumerate() {
                 // Where the object is at the end of this step.
-                let pose = at(spec, spec.centre(time + scenario.dt));
+                let pose = spec.pose(time + scenario.dt);
                 tissue
                     .move_object(k, pose)
                     .unwrap_or_else(|e| fail(format!("{path}: objects[{k}]: {e}")));

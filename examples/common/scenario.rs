@@ -398,6 +398,30 @@ impl ObjectSpec {
         p(last)
     }
 
+    /// Its pose at time `t` (s): its orientation, its centre on the path.
+    pub fn pose(&self, t: f64) -> bevy_hand::skeleton::BonePose {
+        bevy_hand::skeleton::BonePose {
+            rotation: glam::DQuat::from_scaled_axis(glam::DVec3::from(self.rotation)),
+            translation: self.centre(t),
+        }
+    }
+
+    /// The object `objects[index]` describes, at its start, or an error naming the field.
+    pub fn object(&self, index: usize) -> Result<bevy_hand::contact::ContactObject, String> {
+        self.validate(index)?;
+        let mut object = bevy_hand::contact::ContactObject::new(self.shape.shape(), self.pose(0.0))
+            .map_err(|e| format!("objects[{index}]: {e}"))?;
+        if let Some((st, kin)) = self.friction {
+            object
+                .set_friction(bevy_hand::contact::Friction {
+                    static_coefficient: st,
+                    dynamic_coefficient: kin,
+                })
+                .map_err(|e| format!("objects[{index}]: {e}"))?;
+        }
+        Ok(object)
+    }
+
     /// The path must be non-empty, finite and in time order.
     pub fn validate(&self, index: usize) -> Result<(), String> {
         if self.path.is_empty() {

@@ -7,12 +7,11 @@
 use std::time::Instant;
 
 use bevy_hand::anatomy::HandModel;
-use bevy_hand::contact::{ContactObject, Friction};
 use bevy_hand::simulation::HandWorld;
 use bevy_hand::skeleton::BonePose;
 use bevy_hand::skin::SkinConfig;
 
-use super::scenario::{ObjectSpec, Scenario, SecondHand};
+use super::scenario::{Scenario, SecondHand};
 use super::{Flags, Series, StageSeries, angles_json, apply_keyframes, fail, limit_violation};
 use super::{step_options, timeline, tissue_config};
 
@@ -63,23 +62,10 @@ pub fn run(
     for hand in &mut world.hands {
         hand.options.reaction = flags.reaction.unwrap_or(s.reaction);
     }
-    let at = |spec: &ObjectSpec, t: f64| BonePose {
-        rotation: glam::DQuat::from_scaled_axis(glam::DVec3::from(spec.rotation)),
-        translation: spec.centre(t),
-    };
     for (i, spec) in scenario.objects.iter().enumerate() {
-        spec.validate(i)
+        let object = spec
+            .object(i)
             .unwrap_or_else(|e| fail(format!("{path}: {e}")));
-        let mut object = ContactObject::new(spec.shape.shape(), at(spec, 0.0))
-            .unwrap_or_else(|e| fail(format!("{path}: objects[{i}]: {e}")));
-        if let Some((st, kin)) = spec.friction {
-            object
-                .set_friction(Friction {
-                    static_coefficient: st,
-                    dynamic_coefficient: kin,
-                })
-                .unwrap_or_else(|e| fail(format!("{path}: objects[{i}]: {e}")));
-        }
         world.add_object(object);
     }
     if s.skin {
@@ -113,7 +99,7 @@ pub fn run(
         for (k, spec) in scenario.objects.iter().enumerate() {
             // Where the object is at the end of this step.
             world
-                .move_object(k, at(spec, time + scenario.dt))
+                .move_object(k, spec.pose(time + scenario.dt))
                 .unwrap_or_else(|e| fail(format!("{path}: objects[{k}]: {e}")));
         }
         let start = Instant::now();
