@@ -92,6 +92,20 @@ struct StageSeries {
 }
 
 impl StageSeries {
+    /// The summary's timing fields: each stage's median, mean, p95 and worst step (µs), and
+    /// the real-time factor of `steps` steps of `dt` (s).
+    fn summary(&self, steps: usize, dt: f64) -> serde_json::Map<String, serde_json::Value> {
+        let mut out = serde_json::Map::new();
+        out.insert("us_per_step".into(), self.json(Series::median));
+        out.insert("us_per_step_mean".into(), self.json(Series::mean));
+        out.insert("us_per_step_p95".into(), self.json(Series::p95));
+        out.insert("us_per_step_max".into(), self.json(Series::max));
+        // Simulated seconds per wall-clock second of stepping: above 1 is faster than real time.
+        let factor = steps as f64 * dt / (self.total.sum() * 1e-6).max(1e-12);
+        out.insert("realtime_factor".into(), factor.into());
+        out
+    }
+
     /// `{"total": …, "equilibrium": …, …}` of one statistic.
     fn json(&self, statistic: fn(&Series) -> f64) -> serde_json::Value {
         serde_json::json!({
@@ -486,7 +500,7 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         fail(format!("{p}: {e}"));
     }
     let final_angles = angles_json(&model, &sim.angles);
-    let summary = serde_json::json!({
+    let mut summary = serde_json::json!({
         "scenario": path,
         "nodes": nodes,
         "springs": springs,
@@ -501,12 +515,6 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
         "volume_passes": options.volume_passes,
         "bulk_modulus_pa": tissue.as_ref().map_or(0.0, |t| t.material.bulk_modulus),
         "septum_stiffness_n_per_m_per_kg": tissue.as_ref().map_or(0.0, |t| t.material.septum_stiffness),
-        "us_per_step": times.json(Series::median),
-        "us_per_step_mean": times.json(Series::mean),
-        "us_per_step_p95": times.json(Series::p95),
-        "us_per_step_max": times.json(Series::max),
-        // Simulated seconds per wall-clock second of stepping: above 1 is faster than real time.
-        "realtime_factor": steps as f64 * scenario.dt / (times.total.sum() * 1e-6).max(1e-12),
         "collision_substeps": max_collision_substeps,
         "integration_substeps": max_integration_substeps,
         // Mesh integrations per step, and the conjugate-gradient iterations of one (implicit).
@@ -539,6 +547,9 @@ fn run(path: &str, csv_path: Option<&str>, flags: &Flags) -> serde_json::Value {
             "ulnar": sim.wrist.angles[1].to_degrees(),
         },
     });
+    if let Some(fields) = summary.as_object_mut() {
+        fields.extend(times.summary(steps, scenario.dt));
+    }
     println!("{summary}");
     summary
 }

@@ -12,7 +12,7 @@ use bevy_hand::skeleton::BonePose;
 use bevy_hand::skin::SkinConfig;
 
 use super::scenario::{Scenario, SecondHand};
-use super::{Flags, Series, StageSeries, angles_json, apply_keyframes, fail, limit_violation};
+use super::{Flags, StageSeries, angles_json, apply_keyframes, fail, limit_violation};
 use super::{step_options, timeline, tissue_config};
 
 /// Runs a two-hand scenario: `model` is the first hand's (scaled, sided), `second` the
@@ -151,7 +151,7 @@ pub fn run(
             .iter()
             .any(|p| p.mesh.positions.iter().any(|x| !x.is_finite()));
     }
-    let summary = serde_json::json!({
+    let mut summary = serde_json::json!({
         "scenario": path,
         "hands": world.hands.len(),
         "nodes": world.tissue.node_count(),
@@ -164,12 +164,6 @@ pub fn run(
         "integrator": s.integrator.name(),
         "schedule": format!("{:?}", options.schedule),
         "contact_model": format!("{:?}", options.contact_model),
-        "us_per_step": times.json(Series::median),
-        "us_per_step_mean": times.json(Series::mean),
-        "us_per_step_p95": times.json(Series::p95),
-        "us_per_step_max": times.json(Series::max),
-        // Simulated seconds per wall-clock second of stepping: above 1 is faster than real time.
-        "realtime_factor": steps as f64 * scenario.dt / (times.total.sum() * 1e-6).max(1e-12),
         "collision_substeps": max_collision_substeps,
         "integration_substeps": max_integration_substeps,
         "solves_per_step_mean": solves as f64 / steps.max(1) as f64,
@@ -189,6 +183,9 @@ pub fn run(
             angles_json(&world.hands[1].model, &world.hands[1].angles),
         ],
     });
+    if let Some(fields) = summary.as_object_mut() {
+        fields.extend(times.summary(steps, scenario.dt));
+    }
     println!("{summary}");
     summary
 }
